@@ -1,0 +1,77 @@
+"""Lees-Edwards geometry of the square periodic box [0, L)^2 under shear.
+
+The image of the box above (y + L) is shifted in x by the offset
+``shear_rate * L * t mod L`` and moves with +shear_rate * L in x; the image
+below is shifted and moves the opposite way (Allen & Tildesley, Sec. 8.2).
+Every pair law is written against :func:`separation`, so a force never knows
+whether the box is sheared: with shear_rate = 0 it is an ordinary periodic box.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+def image_offset(shear_rate: float, box_length: float, time: float) -> float:
+    """x-shift [length] of the image above at ``time``, in [0, L)."""
+    return (shear_rate * box_length * time) % box_length
+
+
+@njit(cache=True, inline="always")
+def separation(xi, yi, xj, yj, box_length, offset):
+    """Minimum-image r_ij = r_i - r_j under Lees-Edwards, and the image used.
+
+    The y image is chosen first (shifting x by the offset), then the minimum
+    image in x. Returns (dx, dy, s): s = +1 when the nearest copy of j is its
+    image above, -1 its image below, 0 the original. The velocity of that copy
+    is v_j + s * shear_rate * L in x, so v_ij^x = v_i^x - v_j^x - s shear_rate L.
+    """
+    dx = xi - xj
+    dy = yi - yj
+    s = 0.0
+    half = 0.5 * box_length
+    if dy > half:
+        dy -= box_length
+        dx -= offset
+        s = 1.0
+    elif dy < -half:
+        dy += box_length
+        dx += offset
+        s = -1.0
+    dx -= box_length * math.floor(dx / box_length + 0.5)
+    return dx, dy, s
+
+
+@njit(cache=True)
+def wrap(x, y, vx, box_length, offset, image_vx):
+    """Put particles back into the box; Lees-Edwards shift on crossing y.
+
+    A particle leaving through the top re-enters at the bottom with x shifted
+    by -offset and v_x reduced by ``image_vx`` = shear_rate * L (and the
+    reverse through the bottom). Arrays are modified in place.
+    """
+    for i in range(x.shape[0]):
+        if y[i] >= box_length:
+            y[i] -= box_length
+            x[i] -= offset
+            vx[i] -= image_vx
+        elif y[i] < 0.0:
+            y[i] += box_length
+            x[i] += offset
+            vx[i] += image_vx
+        x[i] -= box_length * math.floor(x[i] / box_length)
+        # round-off can leave exactly L after the subtraction
+        if x[i] >= box_length:
+            x[i] -= box_length
+        if y[i] >= box_length:
+            y[i] -= box_length
+
+
+def streaming_velocity(y: np.ndarray, shear_rate: float, box_length: float) -> np.ndarray:
+    """Imposed shear profile u_x(y) = shear_rate (y - L/2) [length/time].
+
+    Centred on the box so that the streaming momentum is zero; with zero total
+    y momentum the choice of origin does not change P_xy.
+    """
+    return shear_rate * (y - 0.5 * box_length)

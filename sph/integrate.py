@@ -1,0 +1,213 @@
+"""Time stepping: velocity Verlet with the force evaluated at the half-step velocity.
+
+One step of length dt:
+
+    v <- v + (dt/2) a(r, v~)            half kick
+    r <- r + dt v                      drift (and Lees-Edwards wrap)
+    a <- F(r, v) / m                   forces at the new r, with v~ = v the half-step velocity
+    v <- v + (dt/2) a                  half kick
+
+This is the DPD velocity Verlet of Groot & Warren (J. Chem. Phys. 107, 4423,
+1997) with lambda = 1/2: for the conservative force it is the time-reversible,
+second-order velocity Verlet; the dissipative force, which depends on the
+velocities, sees the predicted (half-step) velocity, the O(dt) lag that the
+time-step-halving check of a campaign measures. Pair forces are antisymmetric,
+so the total momentum is conserved to round-off (the peculiar x momentum too:
+the Lees-Edwards shift changes v_x and the streaming velocity by the same
+amount).
+
+:class:`Integrator` holds the particle arrays and the neighbour buffers; its
+:meth:`~Integrator.advance` runs many steps in compiled code and returns the
+mean of the raw observables (:data:`sph.stress.OBSERVABLES`) over them.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .box import image_offset, streaming_velocity, wrap
+from .forces import density_pass, force_pass
+from .kernel import lucy_w0
+from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
+from .stress import N_OBSERVABLES, accumulate_kinetic
+
+# rows of the per-particle array permuted on every rebuild
+_VX, _VY, _DISP_X, _DISP_Y = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def _rebuild(x, y, moving, ids, box_length, n_cells, offset, rc, pairs, compact_ij, compact_geo):
+    start = sort_by_cell(x, y, moving, ids, box_length, n_cells)
+    pairs, n_pairs = build_pairs(x, y, start, n_cells, box_length, offset, rc, pairs)
+    if compact_ij.shape[1] < pairs.shape[1]:
+        compact_ij = np.empty((2, pairs.shape[1]), dtype=compact_ij.dtype)
+        compact_geo = np.empty((4, pairs.shape[1]), dtype=compact_geo.dtype)
+    moving[_DISP_X, :] = 0.0
+    moving[_DISP_Y, :] = 0.0
+    return pairs, n_pairs, compact_ij, compact_geo
+
+
+@njit(cache=True)
+def _forces(x, y, moving, d, fx, fy, scratch, pairs, n_pairs, compact_ij, compact_geo,
+            box_length, offset, h, w0, mass, p0, rho0, gamma, eta0, image_vx, obs):
+    n_compact = density_pass(x, y, pairs, n_pairs, box_length, offset, h, w0, d,
+                             compact_ij, compact_geo)
+    force_pass(moving[_VX], moving[_VY], d, n_compact, compact_ij, compact_geo,
+               mass, h, w0, p0, rho0, gamma, eta0, image_vx, fx, fy,
+               scratch[0], scratch[1], obs)
+    return n_compact
+
+
+@njit(cache=True)
+def _advance(x, y, moving, ids, d, fx, fy, scratch, pairs, n_pairs, compact_ij, compact_geo,
+             time, time_since_build, max_disp, n_steps, dt, box_length, shear_rate, n_cells,
+             h, rc, w0, mass, p0, rho0, gamma, eta0, obs):
+    n = x.shape[0]
+    image_vx = shear_rate * box_length
+    half_box = 0.5 * box_length
+    inv_m = 1.0 / mass
+    vx = moving[_VX]
+    vy = moving[_VY]
+    rebuilds = 0
+    for _ in range(n_steps):
+        offset_now = (shear_rate * box_length * (time + dt)) % box_length
+        step_max = 0.0
+        for i in range(n):
+            vx[i] += 0.5 * dt * fx[i] * inv_m
+            vy[i] += 0.5 * dt * fy[i] * inv_m
+            # peculiar displacement over the step, streaming taken at mid-step y
+            y_mid = y[i] + 0.5 * dt * vy[i]
+            moving[_DISP_X, i] += dt * (vx[i] - shear_rate * (y_mid - half_box))
+            moving[_DISP_Y, i] += dt * vy[i]
+            x[i] += dt * vx[i]
+            y[i] += dt * vy[i]
+            dd = moving[_DISP_X, i] ** 2 + moving[_DISP_Y, i] ** 2
+            if dd > step_max:
+                step_max = dd
+        time += dt
+        time_since_build += dt
+        max_disp = max(max_disp, math.sqrt(step_max))
+        wrap(x, y, vx, box_length, offset_now, image_vx)
+        if not list_still_valid(rc, h, shear_rate, max_disp, time_since_build):
+            pairs, n_pairs, compact_ij, compact_geo = _rebuild(
+                x, y, moving, ids, box_length, n_cells, offset_now, rc, pairs,
+                compact_ij, compact_geo)
+            vx = moving[_VX]
+            vy = moving[_VY]
+            time_since_build = 0.0
+            max_disp = 0.0
+            rebuilds += 1
+        _forces(x, y, moving, d, fx, fy, scratch, pairs, n_pairs, compact_ij, compact_geo,
+                box_length, offset_now, h, w0, mass, p0, rho0, gamma, eta0, image_vx, obs)
+        for i in range(n):
+            vx[i] += 0.5 * dt * fx[i] * inv_m
+            vy[i] += 0.5 * dt * fy[i] * inv_m
+        accumulate_kinetic(y, vx, vy, d, shear_rate, box_length, obs)
+    return pairs, n_pairs, compact_ij, compact_geo, time, time_since_build, max_disp, rebuilds
+
+
+class Integrator:
+    """Particles, neighbour buffers and the compiled stepper of one run.
+
+    Positions are kept in [0, L)^2; velocities are lab-frame (streaming
+    included). Particles are reordered by cell at every neighbour rebuild;
+    ``ids`` maps the storage order back to the particle labels, and
+    :meth:`by_id` returns any per-particle array in label order.
+    """
+
+    def __init__(self, params, x, y, vx, vy, eta0, shear_rate, time=0.0):
+        self.params = params
+        self.eta0 = float(eta0)
+        self.shear_rate = float(shear_rate)
+        n = params.n_particles
+        if not (len(x) == len(y) == len(vx) == len(vy) == n):
+            raise ValueError(f"need {n} particles for n_side = {params.n_side}, got {len(x)}")
+        self.x = np.array(x, dtype=np.float64)
+        self.y = np.array(y, dtype=np.float64)
+        self.moving = np.zeros((4, n))
+        self.moving[_VX] = vx
+        self.moving[_VY] = vy
+        self.ids = np.arange(n, dtype=np.int64)
+        self.d = np.zeros(n)
+        self.fx = np.zeros(n)
+        self.fy = np.zeros(n)
+        self.scratch = np.zeros((2, n))
+        self.time = float(time)
+        self.h = params.h
+        self.rc = params.h * (1.0 + params.skin)
+        self.n_cells = cells_per_side(params.box_length, self.rc)
+        self.w0 = lucy_w0(self.h)
+        capacity = max(64, int(1.5 * n * math.pi * self.rc**2 / params.volume * n / 2))
+        self.pairs = np.zeros((2, capacity), dtype=np.uint32)
+        self.compact_ij = np.zeros((2, capacity), dtype=np.uint32)
+        self.compact_geo = np.zeros((4, capacity))
+        self.rebuilds = 0
+        self.steps = 0
+        wrap(self.x, self.y, self.moving[_VX], params.box_length, self.offset, self.image_vx)
+        self._rebuild()
+        self._forces(np.zeros(N_OBSERVABLES))
+
+    @property
+    def image_vx(self) -> float:
+        return self.shear_rate * self.params.box_length
+
+    @property
+    def offset(self) -> float:
+        return image_offset(self.shear_rate, self.params.box_length, self.time)
+
+    @property
+    def vx(self):
+        return self.moving[_VX]
+
+    @property
+    def vy(self):
+        return self.moving[_VY]
+
+    def _rebuild(self):
+        p = self.params
+        self.pairs, self.n_pairs, self.compact_ij, self.compact_geo = _rebuild(
+            self.x, self.y, self.moving, self.ids, p.box_length, self.n_cells, self.offset,
+            self.rc, self.pairs, self.compact_ij, self.compact_geo)
+        self.time_since_build = 0.0
+        self.max_disp = 0.0
+
+    def _forces(self, obs):
+        p = self.params
+        return _forces(self.x, self.y, self.moving, self.d, self.fx, self.fy, self.scratch,
+                       self.pairs, self.n_pairs, self.compact_ij, self.compact_geo, p.box_length,
+                       self.offset, self.h, self.w0, p.mass, p.p0, p.rho0, p.gamma, self.eta0,
+                       self.image_vx, obs)
+
+    def advance(self, n_steps: int, dt: float) -> np.ndarray:
+        """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
+        p = self.params
+        obs = np.zeros(N_OBSERVABLES)
+        (self.pairs, self.n_pairs, self.compact_ij, self.compact_geo, self.time,
+         self.time_since_build, self.max_disp, rebuilds) = _advance(
+            self.x, self.y, self.moving, self.ids, self.d, self.fx, self.fy, self.scratch,
+            self.pairs, self.n_pairs, self.compact_ij, self.compact_geo, self.time,
+            self.time_since_build, self.max_disp, n_steps, dt, p.box_length, self.shear_rate,
+            self.n_cells, self.h, self.rc, self.w0, p.mass, p.p0, p.rho0, p.gamma, self.eta0, obs)
+        self.rebuilds += rebuilds
+        self.steps += n_steps
+        return obs / n_steps
+
+    def count_interacting_pairs(self) -> int:
+        """Pairs closer than h now (one force evaluation, observables discarded)."""
+        return self._forces(np.zeros(N_OBSERVABLES))
+
+    def by_id(self, values: np.ndarray) -> np.ndarray:
+        """``values`` (in storage order) reordered by particle label."""
+        out = np.empty_like(values)
+        out[self.ids] = values
+        return out
+
+    def accelerations(self):
+        """(a_x, a_y) [length/time^2] at the last force evaluation, storage order."""
+        return self.fx / self.params.mass, self.fy / self.params.mass
+
+    def peculiar_velocities(self):
+        """(c_x, c_y): velocities less the streaming profile, storage order."""
+        return (self.vx - streaming_velocity(self.y, self.shear_rate, self.params.box_length),
+                self.vy.copy())

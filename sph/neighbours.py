@@ -1,0 +1,130 @@
+"""Verlet pair list with a skin, built from a cell list that sees sheared images.
+
+The list holds every pair (i < j) closer than rc = h + skin under the
+Lees-Edwards minimum image (:func:`sph.box.separation`). It stores indices
+only: the geometry is recomputed at each step, so a particle crossing the box
+edge does not invalidate it. Building is O(N): particles are sorted by cell
+(which also keeps neighbours close in memory), and for each particle the
+3 x 3 cells around it are scanned; in a row reached across the top or bottom
+edge the x range is shifted by the image offset and spans 4 cells.
+
+The list stays valid while no pair can have come from beyond rc to within h.
+With D = 2 max_i |peculiar displacement of i since the build| and the affine
+drift of the shear, a pair's distance r obeys
+r(t) >= (r0 + D) exp(-shear_rate t) - 2 D (Gronwall on dr/dt = shear_rate y_ij e_x
++ c_ij), so the list is rebuilt as soon as (rc + D) exp(-shear_rate t) - 2 D <= h.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .box import separation
+
+_U1 = np.uint32(1)
+
+
+@njit(cache=True)
+def sort_by_cell(x, y, arrays, ids, box_length, n_cells):
+    """Reorder particles by cell (row-major); returns the cell start offsets.
+
+    ``arrays`` is a 2D float array of per-particle rows (positions,
+    velocities, ...) permuted along with x, y and ``ids``.
+    """
+    n = x.shape[0]
+    cell_width = box_length / n_cells
+    cell = np.empty(n, dtype=np.int64)
+    start = np.zeros(n_cells * n_cells + 1, dtype=np.int64)
+    for i in range(n):
+        cx = min(int(x[i] / cell_width), n_cells - 1)
+        cy = min(int(y[i] / cell_width), n_cells - 1)
+        cell[i] = cy * n_cells + cx
+        start[cell[i] + 1] += 1
+    for c in range(n_cells * n_cells):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        order[fill[cell[i]]] = i
+        fill[cell[i]] += 1
+    x[:] = x[order]
+    y[:] = y[order]
+    ids[:] = ids[order]
+    for row in range(arrays.shape[0]):
+        arrays[row, :] = arrays[row, order]
+    return start
+
+
+@njit(cache=True)
+def _grown(pairs):
+    bigger = np.empty((2, 2 * pairs.shape[1]), dtype=pairs.dtype)
+    bigger[:, : pairs.shape[1]] = pairs
+    return bigger
+
+
+@njit(cache=True)
+def build_pairs(x, y, start, n_cells, box_length, offset, rc, pairs):
+    """Fill ``pairs`` (2 x capacity, uint32) with all i < j closer than rc.
+
+    Particles must be sorted by cell (``start`` from :func:`sort_by_cell`).
+    Returns (pairs, n_pairs); ``pairs`` is a larger copy when it overflowed.
+    With fewer than 4 cells a side every pair is tested (small boxes).
+    """
+    n = x.shape[0]
+    rc2 = rc * rc
+    n_pairs = 0
+    if n_cells < 4:
+        for i in range(n):
+            for j in range(i + 1, n):
+                dx, dy, s = separation(x[i], y[i], x[j], y[j], box_length, offset)
+                if dx * dx + dy * dy < rc2:
+                    if n_pairs == pairs.shape[1]:
+                        pairs = _grown(pairs)
+                    pairs[0, n_pairs] = i
+                    pairs[1, n_pairs] = j
+                    n_pairs += 1
+        return pairs, n_pairs
+    cell_width = box_length / n_cells
+    shift = offset / cell_width
+    for cy in range(n_cells):
+        for cx in range(n_cells):
+            c = cy * n_cells + cx
+            for i in range(start[c], start[c + 1]):
+                for dyc in range(-1, 2):
+                    row = cy + dyc
+                    if row == n_cells:  # image above, shifted by +offset
+                        row = 0
+                        first = int(math.floor(cx - shift)) - 1
+                        width = 4
+                    elif row < 0:  # image below, shifted by -offset
+                        row = n_cells - 1
+                        first = int(math.floor(cx + shift)) - 1
+                        width = 4
+                    else:
+                        first = cx - 1
+                        width = 3
+                    for k in range(width):
+                        col = (first + k) % n_cells
+                        cj = row * n_cells + col
+                        for j in range(max(start[cj], i + 1), start[cj + 1]):
+                            dx, dy, s = separation(x[i], y[i], x[j], y[j], box_length, offset)
+                            if dx * dx + dy * dy < rc2:
+                                if n_pairs == pairs.shape[1]:
+                                    pairs = _grown(pairs)
+                                pairs[0, n_pairs] = i
+                                pairs[1, n_pairs] = j
+                                n_pairs += 1
+    return pairs, n_pairs
+
+
+@njit(cache=True, inline="always")
+def list_still_valid(rc, h, shear_rate, max_displacement, time_since_build):
+    """True while no pair can have entered the support h since the build."""
+    d = 2.0 * max_displacement
+    return (rc + d) * math.exp(-abs(shear_rate) * time_since_build) - 2.0 * d > h
+
+
+def cells_per_side(box_length: float, rc: float) -> int:
+    """Largest number of cells a side with cells at least rc wide."""
+    return max(int(box_length / rc), 1)

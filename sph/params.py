@@ -1,0 +1,127 @@
+"""Model and numerical parameters: one frozen, validated dataclass.
+
+Units: the box length L, the density rho0 and the inverse shear rate set the
+scales (the paper takes L = rho0 = shear_rate = 1). The Mach number is based on
+the velocity difference across the box, Ma = shear_rate L / c_s, so Ma = 0.1
+gives c_s = 10 and Ma = 3 gives c_s = 1/3.
+"""
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+
+class ParameterError(ValueError):
+    """A parameter is out of its allowed range; the message names it."""
+
+
+@dataclass(frozen=True)
+class Params:
+    """Parameters of one SPH run.
+
+    n_side      particles per side of the initial square lattice; N = n_side^2
+    kappa       kernel support over lattice spacing, h = kappa L / n_side
+    mach        Ma = shear_rate L / c_s
+    eta0        input shear viscosity [mass/(length time)] (Eq. 5)
+    gamma       exponent of the equation of state (Eq. 6)
+    shear_rate  imposed shear rate [1/time]
+    rho0        reference density [mass/length^2]
+    box_length  L [length]
+    dt          time step [time]; None chooses it (see :mod:`sph.timestep`)
+    seed        seed of the initial perturbation
+    skin        Verlet skin as a fraction of h
+    """
+
+    n_side: int = 32
+    kappa: float = 3.0
+    mach: float = 0.1
+    eta0: float = 0.1
+    gamma: float = 7.0
+    shear_rate: float = 1.0
+    rho0: float = 1.0
+    box_length: float = 1.0
+    dt: float | None = None
+    seed: int = 1
+    skin: float = 0.1
+
+    def __post_init__(self):
+        def need(name, ok, allowed):
+            if not ok:
+                raise ParameterError(f"{name} = {getattr(self, name)!r} is not allowed: {allowed}")
+
+        for name in ("kappa", "mach", "eta0", "gamma", "shear_rate", "rho0", "box_length", "skin"):
+            value = getattr(self, name)
+            need(name, isinstance(value, (int, float)) and not isinstance(value, bool)
+                 and math.isfinite(value), "a finite number is required")
+        need("n_side", isinstance(self.n_side, int) and not isinstance(self.n_side, bool)
+             and self.n_side >= 4, "an integer >= 4 is required")
+        need("mach", self.mach > 0, "Ma must be > 0")
+        need("eta0", self.eta0 > 0, "eta0 must be > 0")
+        need("gamma", self.gamma >= 1, "gamma must be >= 1")
+        need("shear_rate", self.shear_rate > 0, "the shear rate must be > 0 (it also sets c_s)")
+        need("rho0", self.rho0 > 0, "rho0 must be > 0")
+        need("box_length", self.box_length > 0, "L must be > 0")
+        need("skin", 0 <= self.skin <= 1, "the skin is a fraction of h in [0, 1]")
+        max_kappa = 0.5 * self.n_side / (1 + self.skin)
+        need("kappa", 1 < self.kappa < max_kappa,
+             f"1 < kappa < {max_kappa:g} (h + skin must stay below L/2 for n_side = {self.n_side})")
+        need("dt", self.dt is None or (isinstance(self.dt, (int, float)) and math.isfinite(self.dt)
+                                       and self.dt > 0), "dt must be > 0, or None to choose it")
+        need("seed", isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0,
+             "an integer >= 0 is required")
+
+    def replace(self, **changes) -> "Params":
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def n_particles(self) -> int:
+        return self.n_side * self.n_side
+
+    @property
+    def spacing(self) -> float:
+        """Lattice spacing dx = L / n_side [length]."""
+        return self.box_length / self.n_side
+
+    @property
+    def h(self) -> float:
+        """Kernel support h = kappa dx [length]."""
+        return self.kappa * self.spacing
+
+    @property
+    def volume(self) -> float:
+        return self.box_length**2
+
+    @property
+    def mass(self) -> float:
+        """Particle mass m = rho0 L^2 / N [mass]."""
+        return self.rho0 * self.volume / self.n_particles
+
+    @property
+    def c_s(self) -> float:
+        """Speed of sound c_s = shear_rate L / Ma [length/time]."""
+        return self.shear_rate * self.box_length / self.mach
+
+    @property
+    def p0(self) -> float:
+        """EOS pressure scale p0 = rho0 c_s^2 / gamma, from c_s^2 = gamma p0 / rho0."""
+        return self.rho0 * self.c_s**2 / self.gamma
+
+    def as_attrs(self) -> dict:
+        """Every parameter and the derived quantities, for netCDF attributes."""
+        attrs = {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
+        attrs.update(n_particles=self.n_particles, h=self.h, mass=self.mass, c_s=self.c_s,
+                     p0=self.p0, spacing=self.spacing)
+        return attrs
+
+    @classmethod
+    def from_attrs(cls, attrs) -> "Params":
+        """Rebuild from netCDF attributes written by :meth:`as_attrs`."""
+        fields = {f.name: f.type for f in dataclasses.fields(cls)}
+        kwargs = {}
+        for name in fields:
+            if name in attrs:
+                value = attrs[name]
+                value = value.item() if hasattr(value, "item") else value
+                kwargs[name] = int(value) if name in ("n_side", "seed") else float(value)
+        return cls(**kwargs)

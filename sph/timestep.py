@@ -1,0 +1,74 @@
+"""Choice of the time step, checked against the stability limits.
+
+Default: the paper's dt (2.3e-4 at Ma 0.1, 2.3e-3 at Ma 3, for its h = 3/32 L).
+Elsewhere the same rule that reproduces both: a Courant number of 0.025 on the
+larger of c_s and the velocity difference shear_rate L, dt = 0.025 h / max(c_s, shear_rate L).
+
+Limits, with h the kernel support:
+- sound:   dt <= 0.125 h / c_s (the usual 0.25 h_sml / c_s with h_sml = h / 2);
+- viscous: dt <= 0.035 rho0 h^2 / eta0 (half the limit of about 0.07 measured on
+  this model: the paper's Ma 3 step violates it for eta0 above about 0.13);
+- force:   dt <= 0.25 sqrt(h / |a|max), known only at run time: the runs
+  record the smallest value met (``dt_limit_force_min``).
+A dt above the sound or viscous limit is replaced by the limit, and the
+attributes say so and why.
+"""
+
+import math
+from dataclasses import dataclass
+
+from .params import Params
+
+PAPER_DT = {0.1: 2.3e-4, 3.0: 2.3e-3}
+PAPER_H = 3.0 / 32.0
+COURANT = 0.025
+SOUND_LIMIT = 0.125
+VISCOUS_LIMIT = 0.035
+FORCE_LIMIT = 0.25
+
+
+@dataclass(frozen=True)
+class TimeStep:
+    """The chosen dt and how it was chosen."""
+
+    dt: float
+    source: str
+    limit_sound: float
+    limit_viscous: float
+
+    def as_attrs(self) -> dict:
+        return {"dt": self.dt, "dt_source": self.source,
+                "dt_limit_sound": self.limit_sound, "dt_limit_viscous": self.limit_viscous}
+
+
+def force_limit(h: float, max_acceleration: float) -> float:
+    """dt <= 0.25 sqrt(h / |a|max); infinite when nothing accelerates."""
+    return FORCE_LIMIT * math.sqrt(h / max_acceleration) if max_acceleration > 0 else math.inf
+
+
+def choose_time_step(params: Params, eta0: float | None = None, factor: float = 1.0) -> TimeStep:
+    """dt for ``params`` (at viscosity ``eta0``, default params.eta0), times ``factor``.
+
+    ``factor`` (e.g. 0.5 for the time-step check) applies after the limits.
+    """
+    if not (math.isfinite(factor) and 0 < factor <= 1):
+        raise ValueError(f"dt factor = {factor!r} is not allowed: 0 < factor <= 1")
+    eta0 = params.eta0 if eta0 is None else eta0
+    h = params.h
+    sound = SOUND_LIMIT * h / params.c_s
+    viscous = VISCOUS_LIMIT * params.rho0 * h * h / eta0
+    paper = next((dt for ma, dt in PAPER_DT.items() if math.isclose(params.mach, ma)), None)
+    if params.dt is not None:
+        dt, source = params.dt, "given"
+    elif paper is not None and math.isclose(h / params.box_length, PAPER_H):
+        dt, source = paper, "paper"
+    else:
+        dt = COURANT * h / max(params.c_s, params.shear_rate * params.box_length)
+        source = "Courant 0.025 on max(c_s, shear_rate L)"
+    if dt > min(sound, viscous):
+        which, limit = ("sound", sound) if sound < viscous else ("viscous", viscous)
+        source = f"{which} limit ({source} dt {dt:.4g} exceeds it)"
+        dt = limit
+    if factor != 1.0:
+        source = f"{source}, times {factor:g}"
+    return TimeStep(dt * factor, source, sound, viscous)
