@@ -1,0 +1,369 @@
+"""Statistics for SPH shear-flow time series and acceleration distributions.
+
+The simulations write time series (e.g. the shear stress P_xy) that are strongly
+correlated in time, so naive error bars are far too small.  This module turns
+them into numbers with honest uncertainties:
+
+* error bars of time averages by Flyvbjerg-Petersen blocking
+  (:func:`block_average`) and the integrated autocorrelation time
+  (:func:`integrated_autocorrelation_time`);
+* removal of the initial transient by Chodera's automated equilibration
+  detection (:func:`equilibration_cut`);
+* the shear viscosity eta = -<P_xy> / shear_rate (:func:`viscosity`);
+* the acceleration statistics of Ellero, Espanol & Adams, Phys. Rev. E 82,
+  046702 (2010): kurtosis, the unit-variance PDF and the stretched-exponential
+  form used there (:func:`kurtosis`, :func:`scaled_pdf`,
+  :func:`stretched_exponential`, :func:`fit_stretched_exponential`).
+
+All functions take plain 1-D float numpy arrays and do no I/O.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import quad
+from scipy.optimize import curve_fit
+
+# Shape parameters of the stretched exponential in Fig. 2 of Ellero et al. (2010);
+# also the starting guess of the fit.
+PAPER_BETA = 0.63
+PAPER_G = 1.56
+
+# Upper bound on g in the fit.  The density is normalisable only for g < 2; near
+# 2 its tail exp(-|a|^(2-g) / beta^g) is so heavy that the normalisation runs out
+# of floating-point range (at g = 1.9, beta = 10 the mass extends to |a| ~ 1e47).
+_FIT_G_MAX = 1.9
+_FIT_BETA_MAX = 10.0
+
+
+@dataclass(frozen=True)
+class BlockAverage:
+    """Mean of a correlated series with its blocking standard error.
+
+    ``block_size`` is the number of samples per block and ``n_blocks`` the
+    number of blocks at the level the error was taken from.  ``plateau`` is
+    False when no plateau was found: the error then comes from the largest
+    blocks (or from the raw samples for short series) and is a lower bound.
+    """
+
+    mean: float
+    stderr: float
+    block_size: int
+    n_blocks: int
+    plateau: bool
+
+
+def _as_series(values: np.ndarray, name: str) -> np.ndarray:
+    """Return ``values`` as a finite, non-empty 1-D float array or raise ValueError."""
+    series = np.asarray(values, dtype=float)
+    if series.ndim != 1:
+        raise ValueError(f"{name} must be 1-D, got shape {series.shape}")
+    if series.size == 0:
+        raise ValueError(f"{name} is empty")
+    if not np.all(np.isfinite(series)):
+        raise ValueError(f"{name} contains NaN or infinite values")
+    return series
+
+
+def _blocking_levels(x: np.ndarray, min_blocks: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Standard error of the mean, its uncertainty and block count per blocking level.
+
+    Level k averages 2**k consecutive samples (a trailing odd sample is dropped
+    at each halving).  With n_k blocks of variance c0 (1/n_k normalisation),
+    se_k = sqrt(c0 / (n_k - 1)) and its uncertainty is se_k / sqrt(2 (n_k - 1))
+    (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989)).  Levels
+    are generated while n_k >= min_blocks.
+    """
+    stderrs, stderr_errors, block_counts = [], [], []
+    blocks = x
+    while blocks.size >= min_blocks:
+        n_k = blocks.size
+        stderr = np.sqrt(blocks.var() / (n_k - 1))
+        stderrs.append(stderr)
+        stderr_errors.append(stderr / np.sqrt(2.0 * (n_k - 1)))
+        block_counts.append(n_k)
+        paired = 2 * (n_k // 2)
+        blocks = 0.5 * (blocks[0:paired:2] + blocks[1:paired:2])
+    return np.array(stderrs), np.array(stderr_errors), np.array(block_counts)
+
+
+def block_average(x: np.ndarray, min_blocks: int = 16) -> BlockAverage:
+    """Mean of a time-correlated series and its standard error by blocking.
+
+    Flyvbjerg-Petersen blocking (J. Chem. Phys. 91, 461 (1989)): the series is
+    repeatedly halved by averaging neighbouring pairs.  At level k (blocks of
+    2**k samples, n_k blocks) the standard error estimate is
+    se_k = sqrt(var_k / (n_k - 1)) with uncertainty d_k = se_k / sqrt(2 (n_k - 1)).
+    se_k rises with k until the blocks are longer than the correlation time,
+    then stays flat within noise.  Only levels with n_k >= ``min_blocks`` are
+    used.
+
+    Plateau rule: the chosen level is the smallest k for which neither of the
+    next two levels (k+1 and k+2, those that exist) exceeds it by more than its
+    own error bar, i.e. se_j <= se_k + d_j.  At least one larger level must
+    exist to confirm the plateau.  Comparing with the next two levels, not just
+    one, guards against stopping on a single downward fluctuation in the rising
+    part; not comparing with all larger levels keeps the noisy few-block levels
+    from vetoing a converged one.  If no level qualifies, the estimate of the
+    largest blocks is returned with ``plateau=False`` (a lower bound).
+
+    Series shorter than ``2 * min_blocks`` give the naive sqrt(var / (n - 1))
+    with ``plateau=False`` (NaN for a single sample); a constant series gives
+    stderr 0.  The mean is always that of all samples.
+    """
+    series = _as_series(x, "x")
+    if min_blocks < 2:
+        raise ValueError(f"min_blocks must be at least 2, got {min_blocks}")
+    n = series.size
+    mean = float(series.mean())
+    if n < 2 * min_blocks:
+        naive = float(np.sqrt(series.var() / (n - 1))) if n > 1 else float("nan")
+        return BlockAverage(mean, naive, block_size=1, n_blocks=n, plateau=False)
+    if np.all(series == series[0]):
+        return BlockAverage(mean, 0.0, block_size=1, n_blocks=n, plateau=True)
+
+    stderrs, stderr_errors, block_counts = _blocking_levels(series, min_blocks)
+    n_levels = stderrs.size
+    chosen, plateau = n_levels - 1, False
+    for level in range(n_levels - 1):
+        later = slice(level + 1, min(level + 3, n_levels))
+        if np.all(stderrs[later] <= stderrs[level] + stderr_errors[later]):
+            chosen, plateau = level, True
+            break
+    return BlockAverage(
+        mean=mean,
+        stderr=float(stderrs[chosen]),
+        block_size=2**chosen,
+        n_blocks=int(block_counts[chosen]),
+        plateau=plateau,
+    )
+
+
+def _autocorrelation(series: np.ndarray) -> np.ndarray:
+    """Normalised autocorrelation rho(t), t = 0..n-1, by zero-padded FFT.
+
+    Uses the biased estimator C(t) = sum_s dx_s dx_{s+t} / n, which is positive
+    semi-definite; rho(t) = C(t) / C(0).  The series must not be constant.
+    """
+    n = series.size
+    fft_size = 1 << int(np.ceil(np.log2(2 * n)))
+    transform = np.fft.rfft(series - series.mean(), n=fft_size)
+    covariance = np.fft.irfft(transform * np.conj(transform), n=fft_size)[:n]
+    return covariance / covariance[0]
+
+
+def integrated_autocorrelation_time(x: np.ndarray, c: float = 5.0) -> float:
+    """Integrated autocorrelation time tau_int in units of the sample spacing.
+
+    Convention: tau_int = 1/2 + sum_{t>=1} rho(t), so that the standard error
+    of the mean is sqrt(2 tau_int var / n) and g = 2 tau_int is the statistical
+    inefficiency (tau_int = 1/2 for uncorrelated samples).  rho is computed by
+    FFT and the sum is truncated with Sokal's automatic window: the smallest
+    W >= 1 with W >= c * tau_int(W), where tau_int(W) = 1/2 + sum_{t=1}^{W} rho(t)
+    (A. D. Sokal, "Monte Carlo methods in statistical mechanics: foundations and
+    new algorithms", Cargese lectures, 1996).
+    If no such W exists (series too short) the full sum is used.  A constant
+    series returns 1/2.
+    """
+    series = _as_series(x, "x")
+    if c <= 0:
+        raise ValueError(f"c must be positive, got {c}")
+    if np.all(series == series[0]):
+        return 0.5
+    tau_by_window = np.cumsum(_autocorrelation(series)) - 0.5
+    windows = np.arange(series.size)
+    satisfied = (windows >= 1) & (windows >= c * tau_by_window)
+    window = int(np.argmax(satisfied)) if satisfied.any() else series.size - 1
+    return float(tau_by_window[window])
+
+
+def equilibration_cut(x: np.ndarray, n_candidates: int = 50) -> int:
+    """Index of the first sample to keep after discarding the initial transient.
+
+    Automated equilibration detection (J. D. Chodera, J. Chem. Theory Comput.
+    12, 1799 (2016)): for candidate cuts t0 evenly spaced over the first half
+    of the series, the effective number of uncorrelated samples of the kept
+    part is N_eff(t0) = (n - t0) / g(t0), with g = max(1, 2 tau_int(x[t0:])) the
+    statistical inefficiency (:func:`integrated_autocorrelation_time`).  A
+    transient inflates the variance and correlation time of any segment that
+    contains it, so the t0 maximising N_eff is returned (the earliest one on
+    ties).  Series shorter than 20 samples return 0.
+    """
+    series = _as_series(x, "x")
+    if n_candidates < 1:
+        raise ValueError(f"n_candidates must be at least 1, got {n_candidates}")
+    n = series.size
+    if n < 20:
+        return 0
+    candidates = np.unique(np.linspace(0, n // 2, n_candidates).round().astype(int))
+    effective_samples = [
+        (n - t0) / max(1.0, 2.0 * integrated_autocorrelation_time(series[t0:]))
+        for t0 in candidates
+    ]
+    return int(candidates[int(np.argmax(effective_samples))])
+
+
+def viscosity(p_xy: np.ndarray, shear_rate: float) -> BlockAverage:
+    """Shear viscosity eta = -<P_xy> / shear_rate with its blocking standard error.
+
+    The sign convention is that of Ellero et al. (2010), where a positive
+    viscosity gives a negative mean shear stress P_xy under positive shear.
+    The error is that of :func:`block_average` applied to -P_xy / shear_rate.
+    """
+    series = _as_series(p_xy, "p_xy")
+    if not np.isfinite(shear_rate) or shear_rate == 0:
+        raise ValueError(f"shear_rate must be finite and non-zero, got {shear_rate}")
+    return block_average(-series / shear_rate)
+
+
+def kurtosis(a: np.ndarray) -> float:
+    """Kurtosis <da^4> / <da^2>^2 of the samples about their mean (Gaussian = 3).
+
+    Ellero et al. (2010) use it to quantify the non-Gaussian, heavy-tailed
+    acceleration statistics of the SPH particles.
+    """
+    samples = _as_series(a, "a")
+    deviations = samples - samples.mean()
+    second_moment = np.mean(deviations**2)
+    if second_moment == 0:
+        raise ValueError("a has zero variance; its kurtosis is undefined")
+    return float(np.mean(deviations**4) / second_moment**2)
+
+
+def scaled_pdf(
+    a: np.ndarray, bins: int = 81, span: float = 10.0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Histogram density of the samples scaled to zero mean and unit variance.
+
+    z = (a - mean) / std is binned into ``bins`` equal bins over [-span, span];
+    pdf = count / (n * width), normalised by the total sample count so that it
+    integrates to the fraction of samples inside the span.  The Poisson error
+    is sqrt(count) / (n * width); empty bins have pdf 0 and error 0.  This is
+    the representation of Fig. 2 of Ellero et al. (2010).
+
+    Returns (bin centres, pdf, pdf standard error).
+    """
+    samples = _as_series(a, "a")
+    if bins < 1:
+        raise ValueError(f"bins must be at least 1, got {bins}")
+    if not np.isfinite(span) or span <= 0:
+        raise ValueError(f"span must be positive and finite, got {span}")
+    spread = samples.std()
+    if spread == 0:
+        raise ValueError("a has zero variance; it cannot be scaled to unit variance")
+    scaled = (samples - samples.mean()) / spread
+    counts, edges = np.histogram(scaled, bins=bins, range=(-span, span))
+    normalisation = samples.size * np.diff(edges)
+    centers = 0.5 * (edges[:-1] + edges[1:])
+    return centers, counts / normalisation, np.sqrt(counts) / normalisation
+
+
+def _check_stretched_parameters(beta: float, g: float, sigma: float) -> None:
+    """Raise ValueError unless the stretched exponential is normalisable."""
+    if not np.isfinite(beta) or beta < 0:
+        raise ValueError(f"beta must be finite and non-negative, got {beta}")
+    if not 0 <= g < 2:
+        raise ValueError(f"g must be in [0, 2) for a normalisable density, got {g}")
+    if not np.isfinite(sigma) or sigma <= 0:
+        raise ValueError(f"sigma must be positive and finite, got {sigma}")
+
+
+def _stretched_exponent(u: np.ndarray, beta: float, g: float) -> np.ndarray:
+    """Exponent -u^2 / (1 + |u beta|^g) of the stretched exponential, u = a / sigma."""
+    return -(u**2) / (1.0 + np.abs(u * beta) ** g)
+
+
+def _stretched_normalisation(beta: float, g: float, sigma: float) -> float:
+    """Integral over the real line of exp(-a^2 / ((1 + |a beta / sigma|^g) sigma^2)).
+
+    Integrates the even integrand over u = a / sigma >= 0 decade by decade, so
+    heavy tails (g near 2) are resolved, until the integrand times u falls
+    below 1e-16 of the accumulated integral.
+    """
+
+    def integrand(u: float) -> float:
+        return float(np.exp(_stretched_exponent(u, beta, g)))
+
+    half_integral = quad(integrand, 0.0, 1.0)[0]
+    lower = 1.0
+    while True:
+        upper = 10.0 * lower
+        half_integral += quad(integrand, lower, upper, limit=200)[0]
+        if integrand(upper) * upper <= 1e-16 * half_integral:
+            return 2.0 * sigma * half_integral
+        if upper >= 1e300:
+            raise ValueError(
+                f"stretched exponential with beta={beta}, g={g} is too heavy-tailed "
+                "to normalise in floating point"
+            )
+        lower = upper
+
+
+def _log_stretched_exponential(
+    a: np.ndarray, beta: float, g: float, sigma: float = 1.0
+) -> np.ndarray:
+    """Natural log of :func:`stretched_exponential` (no underflow in the tails)."""
+    _check_stretched_parameters(beta, g, sigma)
+    exponent = _stretched_exponent(np.asarray(a, dtype=float) / sigma, beta, g)
+    return exponent - np.log(_stretched_normalisation(beta, g, sigma))
+
+
+def stretched_exponential(a: np.ndarray, beta: float, g: float, sigma: float = 1.0) -> np.ndarray:
+    """Normalised stretched exponential P(a) ~ exp(-a^2 / ((1 + |a beta / sigma|^g) sigma^2)).
+
+    This is the form Ellero, Espanol & Adams, Phys. Rev. E 82, 046702 (2010)
+    take from La Porta et al., Nature 409, 1017 (2001) for the acceleration PDF;
+    with sigma = 1, beta = 0.63, g = 1.56 it is the curve of their Fig. 2.  Near
+    a = 0 it is Gaussian with width sigma; for large |a| it decays as
+    exp(-|a|^(2-g) / (beta^g sigma^(2-g))), so it is normalisable only for g < 2.
+    sigma is a core width, not the standard deviation: the paper's curve has
+    variance of about 8.7.  The normalisation (integral 1 over the real line) is
+    computed numerically with scipy.integrate.quad once per call.
+    """
+    return np.exp(_log_stretched_exponential(a, beta, g, sigma))
+
+
+def fit_stretched_exponential(
+    centers: np.ndarray, pdf: np.ndarray, pdf_stderr: np.ndarray
+) -> tuple[float, float, float, float]:
+    """Fit beta and g of :func:`stretched_exponential` to a unit-variance histogram.
+
+    sigma is fixed at 1, as in Ellero et al. (2010): the data are scaled to unit
+    variance (:func:`scaled_pdf`) and fixing the core width keeps beta and g
+    comparable with the paper's 0.63 and 1.56 (also the starting guess).  The
+    fit is weighted least squares on log(pdf) over non-empty bins, with the
+    error of log(pdf) taken as pdf_stderr / pdf and treated as absolute (Poisson
+    errors are known, not rescaled by chi^2).  Bounds: 0 <= beta <= 10 and
+    0 <= g <= 1.9 (g must stay below 2 for the density to be normalisable).
+
+    Returns (beta, beta_err, g, g_err) with one-standard-deviation errors.
+    """
+    centers = _as_series(centers, "centers")
+    pdf = _as_series(pdf, "pdf")
+    pdf_stderr = _as_series(pdf_stderr, "pdf_stderr")
+    if not centers.shape == pdf.shape == pdf_stderr.shape:
+        raise ValueError(
+            f"centers, pdf and pdf_stderr must have the same shape, got "
+            f"{centers.shape}, {pdf.shape}, {pdf_stderr.shape}"
+        )
+    if np.any(pdf < 0) or np.any(pdf_stderr < 0):
+        raise ValueError("pdf and pdf_stderr must be non-negative")
+    filled = (pdf > 0) & (pdf_stderr > 0)
+    if np.count_nonzero(filled) < 3:
+        raise ValueError("pdf needs at least 3 non-empty bins to fit two parameters")
+
+    def log_model(a: np.ndarray, beta: float, g: float) -> np.ndarray:
+        return _log_stretched_exponential(a, beta, g)
+
+    parameters, covariance = curve_fit(
+        log_model,
+        centers[filled],
+        np.log(pdf[filled]),
+        p0=(PAPER_BETA, PAPER_G),
+        sigma=pdf_stderr[filled] / pdf[filled],
+        absolute_sigma=True,
+        bounds=([0.0, 0.0], [_FIT_BETA_MAX, _FIT_G_MAX]),
+    )
+    beta, g = parameters
+    beta_err, g_err = np.sqrt(np.diag(covariance))
+    return float(beta), float(beta_err), float(g), float(g_err)
