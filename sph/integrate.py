@@ -146,7 +146,7 @@ class Integrator:
         self.steps = 0
         wrap(self.x, self.y, self.moving[_VX], params.box_length, self.offset, self.image_vx)
         self._rebuild()
-        self._forces(np.zeros(N_OBSERVABLES))
+        self.measure()
 
     @property
     def image_vx(self) -> float:
@@ -172,7 +172,7 @@ class Integrator:
         self.time_since_build = 0.0
         self.max_disp = 0.0
 
-    def _forces(self, obs):
+    def _forces(self, obs) -> int:
         p = self.params
         return _forces(self.x, self.y, self.moving, self.d, self.fx, self.fy, self.scratch,
                        self.pairs, self.n_pairs, self.compact_ij, self.compact_geo, p.box_length,
@@ -193,9 +193,13 @@ class Integrator:
         self.steps += n_steps
         return obs / n_steps
 
-    def count_interacting_pairs(self) -> int:
-        """Pairs closer than h now (one force evaluation, observables discarded)."""
-        return self._forces(np.zeros(N_OBSERVABLES))
+    def measure(self) -> np.ndarray:
+        """Raw observables of the current configuration (one force evaluation, no step)."""
+        obs = np.zeros(N_OBSERVABLES)
+        self.n_interacting = self._forces(obs)
+        accumulate_kinetic(self.y, self.vx, self.vy, self.d, self.shear_rate,
+                           self.params.box_length, obs)
+        return obs
 
     def by_id(self, values: np.ndarray) -> np.ndarray:
         """``values`` (in storage order) reordered by particle label."""

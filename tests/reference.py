@@ -1,0 +1,66 @@
+"""Brute-force numpy reference of the SPH model: every pair, every image.
+
+Independent of the engine's geometry (no minimum-image shortcut, no cell or
+Verlet list): for each pair the nearest of the nine Lees-Edwards images is
+found by trying them all. O(N^2); for tests on small systems only.
+"""
+
+import numpy as np
+
+
+def lucy(r, h):
+    w0 = 5.0 / (np.pi * h * h)
+    q = np.minimum(r / h, 1.0)
+    return w0 * (1 + 3 * q) * (1 - q) ** 3, -12.0 * w0 * (r / h**2) * (1 - q) ** 2
+
+
+def pair_geometry(x, y, vx, vy, L, shear_rate, offset):
+    """r_ij and v_ij (i < j) to the nearest image of j, trying all nine."""
+    i, j = np.triu_indices(len(x), k=1)
+    best = None
+    for sy in (-1, 0, 1):
+        for sx in (-1, 0, 1):
+            dx = x[i] - (x[j] + sy * offset + sx * L)
+            dy = y[i] - (y[j] + sy * L)
+            dvx = vx[i] - (vx[j] + sy * shear_rate * L)
+            r2 = dx * dx + dy * dy
+            if best is None:
+                best = [r2, dx, dy, dvx]
+            else:
+                closer = r2 < best[0]
+                for k, v in enumerate((r2, dx, dy, dvx)):
+                    best[k] = np.where(closer, v, best[k])
+    r2, dx, dy, dvx = best
+    return i, j, dx, dy, dvx, vy[i] - vy[j], np.sqrt(r2)
+
+
+def forces(params, x, y, vx, vy, eta0, shear_rate, offset):
+    """Densities, pair forces summed per particle, and the virial tensors."""
+    p = params
+    i, j, dx, dy, dvx, dvy, r = pair_geometry(x, y, vx, vy, p.box_length, shear_rate, offset)
+    inside = r < p.h
+    i, j, dx, dy, dvx, dvy, r = (a[inside] for a in (i, j, dx, dy, dvx, dvy, r))
+    w, dw = lucy(r, p.h)
+    n = len(x)
+    d = np.full(n, lucy(np.zeros(1), p.h)[0][0])
+    np.add.at(d, i, w)
+    np.add.at(d, j, w)
+    rho = p.mass * d
+    pressure = p.p0 * ((rho / p.rho0) ** p.gamma - 1)
+    ex, ey = dx / r, dy / r
+    fc = -p.mass**2 * (pressure[i] / rho[i] ** 2 + pressure[j] / rho[j] ** 2) * dw
+    ev = ex * dvx + ey * dvy
+    fd = eta0 * p.mass**2 * dw / (3 * rho[i] * rho[j] * r)
+    fdx, fdy = fd * (4 * ev * ex + 5 * dvx), fd * (4 * ev * ey + 5 * dvy)
+    fx = np.zeros(n)
+    fy = np.zeros(n)
+    for f, comp in ((fx, fc * ex + fdx), (fy, fc * ey + fdy)):
+        np.add.at(f, i, comp)
+        np.add.at(f, j, -comp)
+    # virial W^ab = sum r^a F^b, per force
+    cons = np.array([[np.sum(dx * fc * ex), np.sum(dx * fc * ey)],
+                     [np.sum(dy * fc * ex), np.sum(dy * fc * ey)]])
+    diss = np.array([[np.sum(dx * fdx), np.sum(dx * fdy)], [np.sum(dy * fdx), np.sum(dy * fdy)]])
+    dissipation = -np.sum(dvx * fdx + dvy * fdy)
+    return {"d": d, "fx": fx, "fy": fy, "W_cons": cons, "W_diss": diss,
+            "dissipation": dissipation, "pairs": (i, j)}

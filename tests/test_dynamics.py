@@ -1,0 +1,145 @@
+"""Sheared dynamics: conservation, the Verlet list, the stress convention, eta_diss = eta0."""
+
+import numpy as np
+import pytest
+
+import sph
+from sph.analysis import block_average, viscosity
+from sph.box import streaming_velocity
+from sph.integrate import Integrator
+from sph.stress import observables
+
+from . import reference
+
+
+def sheared_engine(state, eta0):
+    p = sph.state_params(state, eta0=eta0)
+    y = state.y.values
+    vx = state.vx.values + streaming_velocity(y, p.shear_rate, p.box_length)
+    return p, Integrator(p, state.x.values, y, vx, state.vy.values, eta0=eta0,
+                         shear_rate=p.shear_rate)
+
+
+def test_momentum_conserved_in_sheared_run(relaxed_small_ma3):
+    """Kinetic regime (Ma 3, eta0 = 1e-4, many Lees-Edwards crossings): the total
+    y momentum and the peculiar x momentum stay at their initial values to
+    round-off (1e-12 of N m shear_rate L) over 2000 steps."""
+    p, engine = sheared_engine(relaxed_small_ma3, 1e-4)
+    scale = p.n_particles * p.mass * p.shear_rate * p.box_length
+
+    def momentum():
+        cx, cy = engine.peculiar_velocities()
+        return p.mass * cx.sum(), p.mass * cy.sum()
+
+    before = momentum()
+    engine.advance(2000, 2.3e-3)
+    after = momentum()
+    assert engine.rebuilds > 5
+    assert abs(after[0] - before[0]) < 1e-12 * scale
+    assert abs(after[1] - before[1]) < 1e-12 * scale
+
+
+def test_verlet_list_never_misses_a_pair(relaxed_small_ma3):
+    """After every step of an agitated sheared run, every pair closer than h (by
+    the all-images reference) is in the Verlet list: the rebuild criterion,
+    affine drift of the images included, is safe. The skin is small so that
+    the list is reused for several steps and the criterion is exercised."""
+    state = relaxed_small_ma3
+    p = sph.state_params(state, eta0=3e-4, skin=0.05)
+    x, y = state.x.values, state.y.values
+    vx = streaming_velocity(y, 1.0, 1.0) + 0.3 * np.sin(7 * y)
+    vy = 0.3 * np.cos(5 * x)
+    engine = Integrator(p, x, y, vx, vy, eta0=p.eta0, shear_rate=1.0)
+    reused = 0
+    for _ in range(150):
+        before = engine.rebuilds
+        engine.advance(1, 2.3e-3)
+        reused += engine.rebuilds == before
+        ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, 1.0,
+                               engine.offset)
+        listed = set(zip(engine.pairs[0, : engine.n_pairs].tolist(),
+                         engine.pairs[1, : engine.n_pairs].tolist()))
+        needed = set(zip(ref["pairs"][0].tolist(), ref["pairs"][1].tolist()))
+        assert needed <= listed
+    assert reused > 50
+
+
+def test_stress_convention_gives_eta0(relaxed_ma01):
+    """The uniform shear profile imposed on a relaxed disordered configuration:
+    the dissipative stress in the (A5) ordering sum F^x y gives eta_diss = eta0;
+    the continuum estimate is exactly eta0 for uniform density. Tolerance 3%:
+    the SPH density exceeds the number density by ~0.5% (self term; enters
+    squared) and the quadrature of the second moment of w' on ~28 neighbours
+    is off by 1.5% on the perfect lattice (test below). The other ordering,
+    sum x F^y, gives eta0/6 in the continuum: far outside."""
+    p, engine = sheared_engine(relaxed_ma01.assign(vx=relaxed_ma01.vx * 0,
+                                                   vy=relaxed_ma01.vy * 0), 0.1)
+    values = observables(engine.measure(), p.mass, p.volume, p.n_particles)
+    eta_diss = -values["P_xy_diss"] / (p.shear_rate * p.eta0)
+    other = -values["P_xy_diss_transposed"] / (p.shear_rate * p.eta0)
+    assert eta_diss == pytest.approx(1.0, abs=0.03)
+    assert other == pytest.approx(1 / 6, abs=0.03)
+
+
+def test_lattice_quadrature_of_eta_diss():
+    """On the affinely sheared lattice, eta_diss/eta0 equals the lattice sum that
+    replaces the continuum integral, computed here from the lattice vectors
+    alone (rtol 1e-12: same terms, other order); it differs from 1 by the
+    quadrature error of ~28 neighbours, which bounds the 3% above."""
+    from .conftest import affine_lattice
+    p = sph.Params(mach=0.1, eta0=0.2)
+    engine = affine_lattice(p, 0.0)
+    values = observables(engine.measure(), p.mass, p.volume, p.n_particles)
+    dx = p.spacing
+    k = np.arange(-4, 5)
+    X, Y = np.meshgrid(k * dx, k * dx)
+    r = np.hypot(X, Y)
+    inside = (r > 0) & (r < p.h)
+    w, dw = reference.lucy(r[inside], p.h)
+    X, Y, r = X[inside], Y[inside], r[inside]
+    rho = p.mass * (reference.lucy(np.zeros(1), p.h)[0][0] + w.sum())
+    # per particle: (1/2) sum_j y F^x with v_ij = shear_rate y e_x
+    per_particle = 0.5 * np.sum(p.eta0 * p.mass**2 * dw / (3 * rho**2 * r)
+                                * (4 * X * X * Y * Y / r**2 + 5 * Y * Y)) * p.shear_rate
+    expected = -per_particle * p.n_particles / p.volume / (p.shear_rate * p.eta0)
+    got = -values["P_xy_diss"] / (p.shear_rate * p.eta0)
+    assert got == pytest.approx(expected, rel=1e-12)
+    assert 0.97 < got < 1.0
+
+
+@pytest.mark.slow
+def test_short_sheared_run_eta_diss_and_energy_balance(relaxed_ma01):
+    """Ma 0.1, eta0 = 0.1, 10000 steps: eta_diss/eta0 = 1 within the 3% of the
+    convention test, and the energy balance <D> = eta_total V shear_rate^2 holds
+    within 3 standard errors plus 1% (kinetic-energy drift over a finite window
+    and the O(dt) lag of the half-step velocity in D)."""
+    p = sph.state_params(relaxed_ma01, eta0=0.1)
+    series = sph.shear(relaxed_ma01, p, steps=10_000, sample_every=50, accel_every=0,
+                       progress=False)
+    keep = slice(20, None)
+    eta = {k: viscosity(series[f"P_xy_{k}"].values[keep], p.shear_rate) for k in
+           ("kin", "pot", "diss")}
+    assert eta["diss"].mean / p.eta0 == pytest.approx(1.0, abs=0.03)
+    total = -(series.P_xy_kin + series.P_xy_pot + series.P_xy_diss).values[keep] / p.shear_rate
+    energy = series.dissipation.values[keep] / (p.shear_rate**2 * p.volume)
+    diff = block_average(energy - total)
+    assert abs(diff.mean) < 3 * diff.stderr + 0.01 * total.mean()
+    # the potential part is near 10% of eta0 at Ma 0.1 (paper, Sec. IV)
+    assert 0.03 < eta["pot"].mean / p.eta0 < 0.3
+
+
+def test_same_seed_same_output_bit_for_bit():
+    """Two relaxations and shear runs with the same seed are identical to the bit;
+    another seed is not."""
+    p = sph.Params(n_side=12, mach=3.0)
+    runs = []
+    for seed in (4, 4, 5):
+        state = sph.relax(p.replace(seed=seed), progress=False)
+        series = sph.shear(state, steps=400, sample_every=20, accel_every=200, progress=False)
+        runs.append((state, series))
+    (s1, r1), (s2, r2), (s3, _) = runs
+    for name in ("x", "y", "vx", "vy"):
+        assert np.array_equal(s1[name].values, s2[name].values)
+    for name in ("P_xy_kin", "P_xy_pot", "P_xy_diss", "accel_x"):
+        assert np.array_equal(r1[name].values, r2[name].values)
+    assert not np.array_equal(s1.x.values, s3.x.values)

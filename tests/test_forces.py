@@ -1,0 +1,46 @@
+"""Densities, pair forces (Eqs. 1, 4-6) and their virials against a brute-force reference."""
+
+import numpy as np
+import pytest
+
+import sph
+from sph.integrate import Integrator
+from sph.stress import OBSERVABLES
+
+from . import reference
+from .conftest import random_configuration
+
+
+@pytest.mark.parametrize("n_side", [12, 24])  # brute-force pair search / cell list
+@pytest.mark.parametrize("time", [0.0, 0.37, 1.8])
+def test_engine_matches_all_images_reference(n_side, time):
+    """Random positions and velocities in a sheared box: the engine's densities,
+    forces, virials and dissipation equal the O(N^2) all-images reference to
+    1e-9 relative (sums of a few thousand terms in a different order)."""
+    p = sph.Params(n_side=n_side, mach=3.0, eta0=0.3)
+    x, y, vx, vy = random_configuration(p, seed=n_side)
+    engine = Integrator(p, x, y, vx, vy, eta0=p.eta0, shear_rate=p.shear_rate, time=time)
+    obs = dict(zip(OBSERVABLES, engine.measure()))
+    # the engine wraps and reorders particles; compare in its order
+    ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
+                           engine.offset)
+    assert engine.n_interacting == len(ref["pairs"][0])
+    np.testing.assert_allclose(engine.d, ref["d"], rtol=1e-12)
+    scale = np.abs(ref["fx"]).max()
+    np.testing.assert_allclose(engine.fx, ref["fx"], rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(engine.fy, ref["fy"], rtol=0, atol=1e-9 * scale)
+    wc, wd = ref["W_cons"], ref["W_diss"]
+    got_c = np.array([[obs["Wc_xx"], obs["Wc_xy"]], [obs["Wc_xy"], obs["Wc_yy"]]])
+    got_d = np.array([[obs["Wd_xx"], obs["Wd_xy"]], [obs["Wd_yx"], obs["Wd_yy"]]])
+    np.testing.assert_allclose(got_c, wc, rtol=1e-9, atol=1e-12 * np.abs(wc).max())
+    np.testing.assert_allclose(got_d, wd, rtol=1e-9, atol=1e-12 * np.abs(wd).max())
+    assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
+
+
+def test_pair_forces_conserve_momentum_exactly():
+    """Each pair force is added to i and subtracted from j: sum F = 0 to round-off."""
+    p = sph.Params(n_side=24, mach=0.1, eta0=0.1)
+    engine = Integrator(p, *random_configuration(p, seed=5), eta0=p.eta0,
+                        shear_rate=p.shear_rate, time=0.4)
+    scale = np.abs(engine.fx).sum()
+    assert abs(engine.fx.sum()) < 1e-12 * scale and abs(engine.fy.sum()) < 1e-12 * scale

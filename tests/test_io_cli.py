@@ -1,0 +1,110 @@
+"""netCDF contract, provenance, atomic writes, and the command line."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import sph
+from sph.cli import main
+
+SERIES_VARS = {"P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy",
+               "dissipation", "accel_x"}
+PARAM_ATTRS = {"eta0", "mach", "c_s", "n_particles", "kappa", "h", "dt", "gamma", "shear_rate",
+               "rho0", "box_length", "seed", "steps"}
+PROVENANCE = {"sph_version", "git_commit", "git_dirty", "config_json", "config_sha256",
+              "python_version", "numpy_version", "numba_version", "xarray_version",
+              "netcdf4_version", "platform", "time_start", "time_end", "wall_seconds",
+              "command_line", "history", "source", "references", "Conventions",
+              "input_0_sha256"}
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("cli")
+    state, series = tmp / "relaxed.nc", tmp / "series.nc"
+    assert main(["relax", "--mach", "3", "--n-side", "12", "--out", str(state), "--quiet"]) == 0
+    assert main(["shear", str(state), "--eta0", "0.01", "--steps", "200", "--sample-every",
+                 "20", "--accel-every", "100", "--snapshot-every", "200", "--out", str(series),
+                 "--quiet"]) == 0
+    return state, series
+
+
+def test_series_follows_the_contract(files):
+    state, series = files
+    ds = sph.read_dataset(series, kind="series")
+    assert SERIES_VARS <= set(ds.data_vars)
+    assert ds.P_xy_diss.dims == ("time",) and ds.accel_x.dims == ("sample",)
+    assert ds.sizes["time"] == 10 and ds.sizes["sample"] == 2 * 144
+    assert ds.snapshot_rho.dims == ("snapshot", "particle")
+    assert PARAM_ATTRS | PROVENANCE <= set(ds.attrs)
+    assert ds.attrs["eta0"] == 0.01 and ds.attrs["n_particles"] == 144
+    assert ds.attrs["input_0_sha256"] == sph.provenance.sha256_file(state)
+    assert "10.1103/PhysRevE.82.046702" in ds.attrs["references"]
+    assert np.all(np.isfinite(ds.P_xy_diss.values))
+
+
+def test_state_records_relaxation_criteria(files):
+    ds = sph.read_dataset(files[0], kind="state")
+    assert ds.attrs["relax_lattice_order_final"] * 144 < ds.attrs["relax_order_tol"]
+    assert ds.attrs["relax_v_rms_final"] < ds.attrs["relax_calm_tol"] * ds.attrs["c_s"]
+    assert ds.relax_lattice_order.dims == ("cycle",)
+
+
+def test_info_prints_parameters_and_provenance(files, capsys):
+    assert main(["info", str(files[1])]) == 0
+    out = capsys.readouterr().out
+    for word in ("series", "eta0 = 0.01", "git_commit", "config_sha256", "P_xy_kin"):
+        assert word in out
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["shear", "{state}", "--eta0", "0", "--steps", "10", "--out", "{tmp}/x.nc"], "eta0 = 0.0"),
+    (["shear", "{tmp}/missing.nc", "--eta0", "1", "--steps", "10", "--out", "{tmp}/x.nc"],
+     "no such file"),
+    (["shear", "{series}", "--eta0", "1", "--steps", "10", "--out", "{tmp}/x.nc"],
+     "expected a state file"),
+    (["shear", "{state}", "--eta0", "1", "--steps", "15", "--sample-every", "10", "--out",
+      "{tmp}/x.nc"], "multiple of sample_every"),
+    (["relax", "--mach", "-1", "--out", "{tmp}/x.nc"], "mach = -1.0"),
+    (["relax", "--mach", "1", "--n-side", "3", "--out", "{tmp}/x.nc"], "n_side = 3"),
+    (["relax", "--mach", "1", "--kappa", "9", "--n-side", "12", "--out", "{tmp}/x.nc"],
+     "kappa = 9.0"),
+])
+def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
+    state, series = files
+    argv = [a.format(state=state, series=series, tmp=tmp_path) for a in argv]
+    assert main(argv) == 2
+    assert words in capsys.readouterr().err
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_unreadable_state_is_refused(tmp_path, capsys):
+    bad = tmp_path / "bad.nc"
+    bad.write_bytes(b"not netcdf at all")
+    assert main(["shear", str(bad), "--eta0", "1", "--steps", "10", "--out",
+                 str(tmp_path / "x.nc")]) == 2
+    assert "not a readable netCDF file" in capsys.readouterr().err
+
+
+def test_write_is_atomic(tmp_path, monkeypatch):
+    """A write that fails half-way leaves neither the target nor a temporary file."""
+    import xarray as xr
+    ds = xr.Dataset({"a": ("x", np.arange(3.0))})
+
+    def broken(self, path, **kwargs):
+        open(path, "wb").write(b"partial")
+        raise OSError("disk full")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", broken)
+    with pytest.raises(OSError):
+        sph.write_dataset(ds, tmp_path / "out.nc")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_module_entry_point_and_help():
+    out = subprocess.run([sys.executable, "-m", "sph", "shear", "--help"], capture_output=True,
+                         text=True, check=True).stdout
+    for option in ("--eta0", "--steps", "--dt-factor", "--sample-every", "mass/(length time)"):
+        assert option in out
