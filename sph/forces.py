@@ -24,49 +24,57 @@ Layout of ``obs`` (summed into, so a caller can accumulate over steps): see
 
 import math
 
+import numpy as np
 from numba import njit
 
 from .box import separation
 
 
 @njit(cache=True, fastmath=True)
-def density_pass(x, y, pairs, n_pairs, box_length, offset, h, w0, d, compact_ij, compact_geo):
-    """Number densities into ``d``; returns the number of pairs with r < h.
+def density_pass(x, y, first, neighbours, box_length, offset, h, w0, d,
+                 compact_first, compact_j, compact_geo):
+    """Number densities into ``d``; the pairs with r < h into the compact list.
 
-    ``compact_ij`` (2 x capacity, uint32) and ``compact_geo`` (4 x capacity:
-    dx, dy, r, image sign) receive those pairs; capacity >= n_pairs.
+    Input and output lists are compressed rows (see
+    :func:`sph.neighbours.build_pairs`); ``compact_geo`` rows are dx, dy, r
+    and the image sign s. Branch-free: every listed pair is written, and the
+    write position advances only when r < h.
     """
     n = x.shape[0]
     for i in range(n):
         d[i] = w0
     h2 = h * h
     inv_h = 1.0 / h
-    n_compact = 0
-    for k in range(n_pairs):
-        i = pairs[0, k]
-        j = pairs[1, k]
-        dx, dy, s = separation(x[i], y[i], x[j], y[j], box_length, offset)
-        r2 = dx * dx + dy * dy
-        if r2 < h2:
+    n_compact = np.uint64(0)
+    for i in range(np.uint64(n)):
+        compact_first[i] = n_compact
+        xi = x[i]
+        yi = y[i]
+        di = 0.0
+        for k in range(np.uint64(first[i]), np.uint64(first[i + 1])):
+            j = neighbours[k]
+            dx, dy, s = separation(xi, yi, x[j], y[j], box_length, offset)
+            r2 = dx * dx + dy * dy
             r = math.sqrt(r2)
-            q = r * inv_h
+            q = min(r * inv_h, 1.0)
             omq = 1.0 - q
             w = w0 * (1.0 + 3.0 * q) * omq * omq * omq
-            d[i] += w
+            di += w
             d[j] += w
-            compact_ij[0, n_compact] = i
-            compact_ij[1, n_compact] = j
+            compact_j[n_compact] = j
             compact_geo[0, n_compact] = dx
             compact_geo[1, n_compact] = dy
             compact_geo[2, n_compact] = r
             compact_geo[3, n_compact] = s
-            n_compact += 1
+            n_compact += np.uint64(r2 < h2)
+        d[i] += di
+    compact_first[n] = n_compact
     return n_compact
 
 
 @njit(cache=True, fastmath=True)
 def force_pass(
-    vx, vy, d, n_compact, compact_ij, compact_geo,
+    vx, vy, d, compact_first, compact_j, compact_geo,
     mass, h, w0, p0, rho0, gamma, eta0, image_vx,
     fx, fy, pressure_term, inv_rho, obs,
 ):
@@ -94,36 +102,44 @@ def force_pass(
     wd_yx = 0.0
     wd_yy = 0.0
     dissipation = 0.0
-    for k in range(n_compact):
-        i = compact_ij[0, k]
-        j = compact_ij[1, k]
-        dx = compact_geo[0, k]
-        dy = compact_geo[1, k]
-        r = compact_geo[2, k]
-        s = compact_geo[3, k]
-        omq = 1.0 - r * inv_h
-        wr = dw_over_r * omq * omq
-        dvx = vx[i] - vx[j] - s * image_vx
-        dvy = vy[i] - vy[j]
-        fc = -m2 * (pressure_term[i] + pressure_term[j]) * wr
-        fd = diss * wr * inv_rho[i] * inv_rho[j]
-        along = 4.0 * (dx * dvx + dy * dvy) / (r * r)
-        fdx = fd * (along * dx + 5.0 * dvx)
-        fdy = fd * (along * dy + 5.0 * dvy)
-        fpx = fc * dx + fdx
-        fpy = fc * dy + fdy
-        fx[i] += fpx
-        fy[i] += fpy
-        fx[j] -= fpx
-        fy[j] -= fpy
-        wc_xx += fc * dx * dx
-        wc_xy += fc * dx * dy
-        wc_yy += fc * dy * dy
-        wd_xx += dx * fdx
-        wd_xy += dx * fdy
-        wd_yx += dy * fdx
-        wd_yy += dy * fdy
-        dissipation -= dvx * fdx + dvy * fdy
+    for i in range(np.uint64(n)):
+        vxi = vx[i]
+        vyi = vy[i]
+        pi_ = pressure_term[i]
+        ri = inv_rho[i]
+        fxi = 0.0
+        fyi = 0.0
+        for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
+            j = compact_j[k]
+            dx = compact_geo[0, k]
+            dy = compact_geo[1, k]
+            r = compact_geo[2, k]
+            s = compact_geo[3, k]
+            omq = 1.0 - r * inv_h
+            wr = dw_over_r * omq * omq
+            dvx = vxi - vx[j] - s * image_vx
+            dvy = vyi - vy[j]
+            fc = -m2 * (pi_ + pressure_term[j]) * wr
+            fd = diss * wr * ri * inv_rho[j]
+            along = 4.0 * (dx * dvx + dy * dvy) / (r * r)
+            fdx = fd * (along * dx + 5.0 * dvx)
+            fdy = fd * (along * dy + 5.0 * dvy)
+            fpx = fc * dx + fdx
+            fpy = fc * dy + fdy
+            fxi += fpx
+            fyi += fpy
+            fx[j] -= fpx
+            fy[j] -= fpy
+            wc_xx += fc * dx * dx
+            wc_xy += fc * dx * dy
+            wc_yy += fc * dy * dy
+            wd_xx += dx * fdx
+            wd_xy += dx * fdy
+            wd_yx += dy * fdx
+            wd_yy += dy * fdy
+            dissipation -= dvx * fdx + dvy * fdy
+        fx[i] += fxi
+        fy[i] += fyi
     obs[3] += wc_xx
     obs[4] += wc_xy
     obs[5] += wc_yy

@@ -37,31 +37,32 @@ _VX, _VY, _DISP_X, _DISP_Y = 0, 1, 2, 3
 
 
 @njit(cache=True)
-def _rebuild(x, y, moving, ids, box_length, n_cells, offset, rc, pairs, compact_ij, compact_geo):
+def _rebuild(x, y, moving, ids, box_length, n_cells, offset, rc, lists):
     start = sort_by_cell(x, y, moving, ids, box_length, n_cells)
-    pairs, n_pairs = build_pairs(x, y, start, n_cells, box_length, offset, rc, pairs)
-    if compact_ij.shape[1] < pairs.shape[1]:
-        compact_ij = np.empty((2, pairs.shape[1]), dtype=compact_ij.dtype)
-        compact_geo = np.empty((4, pairs.shape[1]), dtype=compact_geo.dtype)
+    first, neighbours, compact_first, compact_j, compact_geo = lists
+    neighbours = build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
+    if compact_j.shape[0] < neighbours.shape[0]:
+        compact_j = np.empty(neighbours.shape[0], dtype=compact_j.dtype)
+        compact_geo = np.empty((4, neighbours.shape[0]), dtype=compact_geo.dtype)
     moving[_DISP_X, :] = 0.0
     moving[_DISP_Y, :] = 0.0
-    return pairs, n_pairs, compact_ij, compact_geo
+    return first, neighbours, compact_first, compact_j, compact_geo
 
 
 @njit(cache=True)
-def _forces(x, y, moving, d, fx, fy, scratch, pairs, n_pairs, compact_ij, compact_geo,
+def _forces(x, y, moving, d, fx, fy, scratch, lists,
             box_length, offset, h, w0, mass, p0, rho0, gamma, eta0, image_vx, obs):
-    n_compact = density_pass(x, y, pairs, n_pairs, box_length, offset, h, w0, d,
-                             compact_ij, compact_geo)
-    force_pass(moving[_VX], moving[_VY], d, n_compact, compact_ij, compact_geo,
+    first, neighbours, compact_first, compact_j, compact_geo = lists
+    n_compact = density_pass(x, y, first, neighbours, box_length, offset, h, w0, d,
+                             compact_first, compact_j, compact_geo)
+    force_pass(moving[_VX], moving[_VY], d, compact_first, compact_j, compact_geo,
                mass, h, w0, p0, rho0, gamma, eta0, image_vx, fx, fy,
                scratch[0], scratch[1], obs)
     return n_compact
 
 
 @njit(cache=True)
-def _advance(x, y, moving, ids, d, fx, fy, scratch, pairs, n_pairs, compact_ij, compact_geo,
-             time, time_since_build, max_disp, n_steps, dt, box_length, shear_rate, n_cells,
+def _advance(x, y, moving, ids, d, fx, fy, scratch, lists, time, time_since_build, max_disp, n_steps, dt, box_length, shear_rate, n_cells,
              h, rc, w0, mass, p0, rho0, gamma, eta0, obs):
     n = x.shape[0]
     image_vx = shear_rate * box_length
@@ -90,21 +91,18 @@ def _advance(x, y, moving, ids, d, fx, fy, scratch, pairs, n_pairs, compact_ij, 
         max_disp = max(max_disp, math.sqrt(step_max))
         wrap(x, y, vx, box_length, offset_now, image_vx)
         if not list_still_valid(rc, h, shear_rate, max_disp, time_since_build):
-            pairs, n_pairs, compact_ij, compact_geo = _rebuild(
-                x, y, moving, ids, box_length, n_cells, offset_now, rc, pairs,
-                compact_ij, compact_geo)
+            lists = _rebuild(x, y, moving, ids, box_length, n_cells, offset_now, rc, lists)
             vx = moving[_VX]
             vy = moving[_VY]
             time_since_build = 0.0
             max_disp = 0.0
             rebuilds += 1
-        _forces(x, y, moving, d, fx, fy, scratch, pairs, n_pairs, compact_ij, compact_geo,
-                box_length, offset_now, h, w0, mass, p0, rho0, gamma, eta0, image_vx, obs)
+        _forces(x, y, moving, d, fx, fy, scratch, lists, box_length, offset_now, h, w0, mass, p0, rho0, gamma, eta0, image_vx, obs)
         for i in range(n):
             vx[i] += 0.5 * dt * fx[i] * inv_m
             vy[i] += 0.5 * dt * fy[i] * inv_m
         accumulate_kinetic(y, vx, vy, d, shear_rate, box_length, obs)
-    return pairs, n_pairs, compact_ij, compact_geo, time, time_since_build, max_disp, rebuilds
+    return lists, time, time_since_build, max_disp, rebuilds
 
 
 class Integrator:
@@ -139,9 +137,10 @@ class Integrator:
         self.n_cells = cells_per_side(params.box_length, self.rc)
         self.w0 = lucy_w0(self.h)
         capacity = max(64, int(1.5 * n * math.pi * self.rc**2 / params.volume * n / 2))
-        self.pairs = np.zeros((2, capacity), dtype=np.uint32)
-        self.compact_ij = np.zeros((2, capacity), dtype=np.uint32)
-        self.compact_geo = np.zeros((4, capacity))
+        # Verlet list and the compact list of pairs inside h, both compressed rows
+        self.lists = (np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
+                      np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
+                      np.zeros((4, capacity)))
         self.rebuilds = 0
         self.steps = 0
         wrap(self.x, self.y, self.moving[_VX], params.box_length, self.offset, self.image_vx)
@@ -166,27 +165,24 @@ class Integrator:
 
     def _rebuild(self):
         p = self.params
-        self.pairs, self.n_pairs, self.compact_ij, self.compact_geo = _rebuild(
-            self.x, self.y, self.moving, self.ids, p.box_length, self.n_cells, self.offset,
-            self.rc, self.pairs, self.compact_ij, self.compact_geo)
+        self.lists = _rebuild(self.x, self.y, self.moving, self.ids, p.box_length, self.n_cells,
+                              self.offset, self.rc, self.lists)
         self.time_since_build = 0.0
         self.max_disp = 0.0
 
     def _forces(self, obs) -> int:
         p = self.params
         return _forces(self.x, self.y, self.moving, self.d, self.fx, self.fy, self.scratch,
-                       self.pairs, self.n_pairs, self.compact_ij, self.compact_geo, p.box_length,
-                       self.offset, self.h, self.w0, p.mass, p.p0, p.rho0, p.gamma, self.eta0,
+                       self.lists, p.box_length, self.offset, self.h, self.w0, p.mass, p.p0, p.rho0, p.gamma, self.eta0,
                        self.image_vx, obs)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
         p = self.params
         obs = np.zeros(N_OBSERVABLES)
-        (self.pairs, self.n_pairs, self.compact_ij, self.compact_geo, self.time,
-         self.time_since_build, self.max_disp, rebuilds) = _advance(
+        self.lists, self.time, self.time_since_build, self.max_disp, rebuilds = _advance(
             self.x, self.y, self.moving, self.ids, self.d, self.fx, self.fy, self.scratch,
-            self.pairs, self.n_pairs, self.compact_ij, self.compact_geo, self.time,
+            self.lists, self.time,
             self.time_since_build, self.max_disp, n_steps, dt, p.box_length, self.shear_rate,
             self.n_cells, self.h, self.rc, self.w0, p.mass, p.p0, p.rho0, p.gamma, self.eta0, obs)
         self.rebuilds += rebuilds
@@ -200,6 +196,17 @@ class Integrator:
         accumulate_kinetic(self.y, self.vx, self.vy, self.d, self.shear_rate,
                            self.params.box_length, obs)
         return obs
+
+    @property
+    def n_pairs(self) -> int:
+        """Pairs in the Verlet list (closer than h + skin at the last build)."""
+        return int(self.lists[0][-1])
+
+    def listed_pairs(self) -> set:
+        """The Verlet list as a set of (i, j), storage order, for tests."""
+        first, neighbours = self.lists[0], self.lists[1]
+        return {(i, int(j)) for i in range(self.params.n_particles)
+                for j in neighbours[first[i]:first[i + 1]]}
 
     def by_id(self, values: np.ndarray) -> np.ndarray:
         """``values`` (in storage order) reordered by particle label."""

@@ -22,9 +22,6 @@ from numba import njit
 
 from .box import separation
 
-_U1 = np.uint32(1)
-
-
 @njit(cache=True)
 def sort_by_cell(x, y, arrays, ids, box_length, n_cells):
     """Reorder particles by cell (row-major); returns the cell start offsets.
@@ -57,65 +54,67 @@ def sort_by_cell(x, y, arrays, ids, box_length, n_cells):
 
 
 @njit(cache=True)
-def _grown(pairs):
-    bigger = np.empty((2, 2 * pairs.shape[1]), dtype=pairs.dtype)
-    bigger[:, : pairs.shape[1]] = pairs
+def _grown(neighbours):
+    bigger = np.empty(2 * neighbours.shape[0], dtype=neighbours.dtype)
+    bigger[: neighbours.shape[0]] = neighbours
     return bigger
 
 
 @njit(cache=True)
-def build_pairs(x, y, start, n_cells, box_length, offset, rc, pairs):
-    """Fill ``pairs`` (2 x capacity, uint32) with all i < j closer than rc.
+def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours):
+    """Half Verlet list in compressed rows: the j > i of particle i closer than rc
+    are ``neighbours[first[i]:first[i + 1]]``.
 
     Particles must be sorted by cell (``start`` from :func:`sort_by_cell`).
-    Returns (pairs, n_pairs); ``pairs`` is a larger copy when it overflowed.
-    With fewer than 4 cells a side every pair is tested (small boxes).
+    Returns ``neighbours``, a larger copy when it overflowed. With fewer than
+    4 cells a side every pair is tested (small boxes).
     """
     n = x.shape[0]
     rc2 = rc * rc
     n_pairs = 0
     if n_cells < 4:
         for i in range(n):
+            first[i] = n_pairs
             for j in range(i + 1, n):
                 dx, dy, s = separation(x[i], y[i], x[j], y[j], box_length, offset)
                 if dx * dx + dy * dy < rc2:
-                    if n_pairs == pairs.shape[1]:
-                        pairs = _grown(pairs)
-                    pairs[0, n_pairs] = i
-                    pairs[1, n_pairs] = j
+                    if n_pairs == neighbours.shape[0]:
+                        neighbours = _grown(neighbours)
+                    neighbours[n_pairs] = j
                     n_pairs += 1
-        return pairs, n_pairs
+        first[n] = n_pairs
+        return neighbours
     cell_width = box_length / n_cells
     shift = offset / cell_width
     for cy in range(n_cells):
         for cx in range(n_cells):
             c = cy * n_cells + cx
-            for i in range(start[c], start[c + 1]):
+            for i in range(start[c], start[c + 1]):  # i ascends: cells are in storage order
+                first[i] = n_pairs
                 for dyc in range(-1, 2):
                     row = cy + dyc
                     if row == n_cells:  # image above, shifted by +offset
                         row = 0
-                        first = int(math.floor(cx - shift)) - 1
+                        col0 = int(math.floor(cx - shift)) - 1
                         width = 4
                     elif row < 0:  # image below, shifted by -offset
                         row = n_cells - 1
-                        first = int(math.floor(cx + shift)) - 1
+                        col0 = int(math.floor(cx + shift)) - 1
                         width = 4
                     else:
-                        first = cx - 1
+                        col0 = cx - 1
                         width = 3
                     for k in range(width):
-                        col = (first + k) % n_cells
-                        cj = row * n_cells + col
+                        cj = row * n_cells + (col0 + k) % n_cells
                         for j in range(max(start[cj], i + 1), start[cj + 1]):
                             dx, dy, s = separation(x[i], y[i], x[j], y[j], box_length, offset)
                             if dx * dx + dy * dy < rc2:
-                                if n_pairs == pairs.shape[1]:
-                                    pairs = _grown(pairs)
-                                pairs[0, n_pairs] = i
-                                pairs[1, n_pairs] = j
+                                if n_pairs == neighbours.shape[0]:
+                                    neighbours = _grown(neighbours)
+                                neighbours[n_pairs] = j
                                 n_pairs += 1
-    return pairs, n_pairs
+    first[n] = n_pairs
+    return neighbours
 
 
 @njit(cache=True, inline="always")

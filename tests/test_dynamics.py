@@ -57,8 +57,7 @@ def test_verlet_list_never_misses_a_pair(relaxed_small_ma3):
         reused += engine.rebuilds == before
         ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, 1.0,
                                engine.offset)
-        listed = set(zip(engine.pairs[0, : engine.n_pairs].tolist(),
-                         engine.pairs[1, : engine.n_pairs].tolist()))
+        listed = engine.listed_pairs()
         needed = set(zip(ref["pairs"][0].tolist(), ref["pairs"][1].tolist()))
         assert needed <= listed
     assert reused > 50

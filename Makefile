@@ -1,0 +1,32 @@
+# Set-up and entry points. A fresh machine needs only Python >= 3.11, pip, gcc and make.
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+CORES ?= 2
+
+.PHONY: setup test campaign quick smoke report bench clean
+
+$(BIN)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	touch $@
+
+setup: $(BIN)/.installed
+
+test: setup  ## the test suite, including the smoke workflow end to end
+	$(BIN)/python -m pytest
+
+campaign: setup  ## the paper's campaign (config/config.yaml): Figs. 1-4 and the report
+	$(BIN)/snakemake --cores $(CORES)
+	$(BIN)/snakemake --cores $(CORES) --report reports/report.html
+
+quick: setup  ## the same grid and figures from short runs (a quick look)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
+	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml --report reports/quick.html
+
+bench: setup  ## engine speed for N = 32^2 ... 256^2
+	$(BIN)/python -m sph.bench
+
+clean:
+	rm -rf $(VENV) .snakemake results reports

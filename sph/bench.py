@@ -1,0 +1,92 @@
+"""Speed benchmark of the engine: ``python -m sph.bench [--sizes 32 64 128 256]``.
+
+For each N = n_side^2 at kappa = 3 (single thread, after JIT warm-up, in a
+fresh process per size so that peak memory is that size's own): a disordered
+configuration (lattice sites moved by up to 3 spacings, particle order
+shuffled as a flow would) is sheared at Ma 0.1, eta0 = 0.1 with the paper's
+dt; after a warm-up it runs ``--repeats`` blocks of steps and prints the
+median wall time per step, particle-steps per second, pairs per step (inside
+h, and in the Verlet list), rebuilds, and peak resident memory.
+"""
+
+import argparse
+import json
+import resource
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+
+def measure(n_side: int, repeats: int, particle_steps: float) -> dict:
+    """One size, in this process."""
+    from .box import streaming_velocity
+    from .integrate import Integrator
+    from .lattice import perturbed_lattice
+    from .params import Params
+    from .timestep import choose_time_step
+
+    p = Params(n_side=n_side, mach=0.1, eta0=0.1)
+    dt = choose_time_step(p).dt
+    rng = np.random.default_rng(1)
+    x, y = perturbed_lattice(p, 3.0, rng)
+    order = rng.permutation(p.n_particles)
+    x, y = x[order], y[order]
+    engine = Integrator(p, x, y, streaming_velocity(y, p.shear_rate, p.box_length),
+                        np.zeros_like(y), eta0=p.eta0, shear_rate=p.shear_rate)
+    steps = max(10, int(particle_steps / p.n_particles))
+    engine.advance(steps, dt)  # warm-up: compile, settle the start-up
+    rebuilds = engine.rebuilds
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        engine.advance(steps, dt)
+        times.append((time.perf_counter() - start) / steps)
+    step = float(np.median(times))
+    engine.measure()
+    return {"n_side": n_side, "N": p.n_particles, "seconds_per_step": step,
+            "particle_steps_per_s": p.n_particles / step,
+            "pairs_in_support": engine.n_interacting, "pairs_listed": engine.n_pairs,
+            "steps_per_rebuild": repeats * steps / max(engine.rebuilds - rebuilds, 1),
+            "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+            "spread": float((max(times) - min(times)) / step)}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m sph.bench", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--sizes", type=int, nargs="+", default=[32, 64, 128, 256],
+                        help="n_side values (N = n_side^2)")
+    parser.add_argument("--repeats", type=int, default=7, help="timed blocks per size")
+    parser.add_argument("--particle-steps", type=float, default=2e6,
+                        help="particle-steps per timed block")
+    parser.add_argument("--one", type=int, help=argparse.SUPPRESS)  # a child process
+    args = parser.parse_args(argv)
+    if args.one:
+        print(json.dumps(measure(args.one, args.repeats, args.particle_steps)))
+        return 0
+    import os
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    print(f"{'N':>7} {'us/step':>10} {'Mp-steps/s':>11} {'ns/particle-step':>17} "
+          f"{'pairs<h':>9} {'listed':>9} {'steps/rebuild':>13} {'peak MB':>8} {'spread':>7}")
+    rows = []
+    for n_side in args.sizes:
+        out = subprocess.run([sys.executable, "-m", "sph.bench", "--one", str(n_side),
+                              "--repeats", str(args.repeats), "--particle-steps",
+                              str(args.particle_steps)], capture_output=True, text=True,
+                             env=env, check=True)
+        r = json.loads(out.stdout.strip().splitlines()[-1])
+        rows.append(r)
+        print(f"{r['N']:>7} {r['seconds_per_step'] * 1e6:>10.1f} "
+              f"{r['particle_steps_per_s'] / 1e6:>11.2f} "
+              f"{1e9 / r['particle_steps_per_s']:>17.1f} {r['pairs_in_support']:>9} "
+              f"{r['pairs_listed']:>9} {r['steps_per_rebuild']:>13.1f} {r['peak_rss_mb']:>8.0f} "
+              f"{r['spread']:>7.2f}", flush=True)
+    cost = [1 / r["particle_steps_per_s"] for r in rows]
+    print(f"cost per particle-step, largest/smallest over sizes: {max(cost) / min(cost):.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
