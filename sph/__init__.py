@@ -7,10 +7,14 @@ Ellero, Espanol & Adams, Phys. Rev. E 82, 046702 (2010).
     series = sph.shear(state, params, steps=20_000)
 """
 
-from .io import FileContractError, read_dataset, write_dataset
-from .params import ParameterError, Params
-from .provenance import package_version
-from .simulate import RelaxationError, SimulationError, relax, shear, state_params
+from ._numba_cache import use_fingerprinted_cache
+
+use_fingerprinted_cache()
+
+from .io import FileContractError, read_dataset, write_dataset  # noqa: E402
+from .params import ParameterError, Params  # noqa: E402
+from .provenance import package_version  # noqa: E402
+from .simulate import RelaxationError, SimulationError, relax, shear, state_params  # noqa: E402
 
 __version__ = package_version()
 

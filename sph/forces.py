@@ -28,9 +28,10 @@ import numpy as np
 from numba import njit
 
 from .box import separation
+from .kernel import FASTMATH
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=FASTMATH)
 def density_pass(x, y, first, neighbours, box_length, offset, h, w0, d,
                  compact_first, compact_j, compact_geo):
     """Number densities into ``d``; the pairs with r < h into the compact list.
@@ -72,7 +73,7 @@ def density_pass(x, y, first, neighbours, box_length, offset, h, w0, d,
     return n_compact
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=FASTMATH)
 def force_pass(
     vx, vy, d, compact_first, compact_j, compact_geo,
     mass, h, w0, p0, rho0, gamma, eta0, image_vx,

@@ -12,6 +12,12 @@ import math
 
 from numba import njit
 
+#: LLVM fast-math flags of the hot loops: reciprocal, contraction (FMA), no signed
+#: zeros, approximate functions. Not reassociation: with it LLVM vectorises sums in
+#: an order that depends on memory alignment, and a run is no longer reproducible
+#: bit for bit across processes (a checkpoint resumed elsewhere would diverge).
+FASTMATH = {"arcp", "contract", "nsz", "afn"}
+
 
 def lucy_w0(h: float) -> float:
     """Normalisation 5/(pi h^2) [1/length^2] of the 2D Lucy kernel of support h."""

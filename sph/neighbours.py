@@ -22,6 +22,15 @@ from numba import njit
 
 from .box import separation
 
+@njit(cache=True, inline="always")
+def _cell(u, n_cells):
+    """Cell index of coordinate u (in cell widths); a non-finite u (a run blowing
+    up) goes to cell 0 instead of indexing out of bounds."""
+    if u >= 0.0 and u < n_cells:
+        return int(u)
+    return n_cells - 1 if u >= n_cells else 0
+
+
 @njit(cache=True)
 def sort_by_cell(x, y, arrays, ids, box_length, n_cells):
     """Reorder particles by cell (row-major); returns the cell start offsets.
@@ -34,8 +43,8 @@ def sort_by_cell(x, y, arrays, ids, box_length, n_cells):
     cell = np.empty(n, dtype=np.int64)
     start = np.zeros(n_cells * n_cells + 1, dtype=np.int64)
     for i in range(n):
-        cx = min(int(x[i] / cell_width), n_cells - 1)
-        cy = min(int(y[i] / cell_width), n_cells - 1)
+        cx = _cell(x[i] / cell_width, n_cells)
+        cy = _cell(y[i] / cell_width, n_cells)
         cell[i] = cy * n_cells + cx
         start[cell[i] + 1] += 1
     for c in range(n_cells * n_cells):
@@ -54,8 +63,8 @@ def sort_by_cell(x, y, arrays, ids, box_length, n_cells):
 
 
 @njit(cache=True)
-def _grown(neighbours):
-    bigger = np.empty(2 * neighbours.shape[0], dtype=neighbours.dtype)
+def _grown(neighbours, needed):
+    bigger = np.empty(max(2 * neighbours.shape[0], needed), dtype=neighbours.dtype)
     bigger[: neighbours.shape[0]] = neighbours
     return bigger
 
@@ -66,8 +75,11 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
     are ``neighbours[first[i]:first[i + 1]]``.
 
     Particles must be sorted by cell (``start`` from :func:`sort_by_cell`).
-    Returns ``neighbours``, a larger copy when it overflowed. With fewer than
-    4 cells a side every pair is tested (small boxes).
+    Each scanned cell is one image of the box, so the image shift of its
+    particles (y by 0 or +-L with x by +-offset; x by a multiple of L) is known
+    per cell and the inner loop needs no minimum-image arithmetic. Returns
+    ``neighbours``, a larger copy when it overflowed. With fewer than 4 cells a
+    side every pair is tested with :func:`sph.box.separation` (small boxes).
     """
     n = x.shape[0]
     rc2 = rc * rc
@@ -75,42 +87,47 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
     if n_cells < 4:
         for i in range(n):
             first[i] = n_pairs
+            if n_pairs + n > neighbours.shape[0]:
+                neighbours = _grown(neighbours, n_pairs + n)
             for j in range(i + 1, n):
                 dx, dy, s = separation(x[i], y[i], x[j], y[j], box_length, offset)
                 if dx * dx + dy * dy < rc2:
-                    if n_pairs == neighbours.shape[0]:
-                        neighbours = _grown(neighbours)
                     neighbours[n_pairs] = j
                     n_pairs += 1
         first[n] = n_pairs
         return neighbours
     cell_width = box_length / n_cells
     shift = offset / cell_width
+    most = 0
+    for c in range(n_cells * n_cells):
+        most = max(most, start[c + 1] - start[c])
     for cy in range(n_cells):
         for cx in range(n_cells):
             c = cy * n_cells + cx
             for i in range(start[c], start[c + 1]):  # i ascends: cells are in storage order
                 first[i] = n_pairs
-                for dyc in range(-1, 2):
-                    row = cy + dyc
-                    if row == n_cells:  # image above, shifted by +offset
-                        row = 0
-                        col0 = int(math.floor(cx - shift)) - 1
-                        width = 4
-                    elif row < 0:  # image below, shifted by -offset
-                        row = n_cells - 1
-                        col0 = int(math.floor(cx + shift)) - 1
-                        width = 4
+                if n_pairs + 12 * most > neighbours.shape[0]:  # at most 12 cells are scanned
+                    neighbours = _grown(neighbours, n_pairs + 12 * most)
+                xi = x[i]
+                yi = y[i]
+                for sy in range(-1, 2):
+                    row = cy + sy
+                    if row == n_cells:  # image above: x + offset, y + L
+                        row, image, col0, width = 0, 1, int(math.floor(cx - shift)) - 1, 4
+                    elif row < 0:  # image below: x - offset, y - L
+                        row, image, col0, width = n_cells - 1, -1, int(math.floor(cx + shift)) - 1, 4
                     else:
-                        col0 = cx - 1
-                        width = 3
+                        image, col0, width = 0, cx - 1, 3
+                    y_image = yi - image * box_length
                     for k in range(width):
-                        cj = row * n_cells + (col0 + k) % n_cells
+                        col = col0 + k
+                        wraps = (col + 2 * n_cells) // n_cells - 2  # col0 >= -n_cells - 1
+                        cj = row * n_cells + col - wraps * n_cells
+                        x_image = xi - image * offset - wraps * box_length
                         for j in range(max(start[cj], i + 1), start[cj + 1]):
-                            dx, dy, s = separation(x[i], y[i], x[j], y[j], box_length, offset)
+                            dx = x_image - x[j]
+                            dy = y_image - y[j]
                             if dx * dx + dy * dy < rc2:
-                                if n_pairs == neighbours.shape[0]:
-                                    neighbours = _grown(neighbours)
                                 neighbours[n_pairs] = j
                                 n_pairs += 1
     first[n] = n_pairs

@@ -18,6 +18,8 @@ The force loop and :func:`accumulate_kinetic` sum raw tensors into one array
 import numpy as np
 from numba import njit
 
+from .kernel import FASTMATH
+
 #: Slots of the raw observable array: kinetic sum_i c^a c^b (no mass), conservative
 #: virial sum r^a F^b (symmetric), dissipative virial, dissipation rate, sum_i d_i.
 OBSERVABLES = (
@@ -29,7 +31,7 @@ OBSERVABLES = (
 N_OBSERVABLES = len(OBSERVABLES)
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=FASTMATH)
 def accumulate_kinetic(y, vx, vy, d, shear_rate, box_length, obs):
     """Add sum_i c^a c^b over the peculiar velocities, and sum_i d_i, to ``obs``."""
     kxx = 0.0

@@ -8,8 +8,10 @@ Limits, with h the kernel support:
 - sound:   dt <= 0.125 h / c_s (the usual 0.25 h_sml / c_s with h_sml = h / 2);
 - viscous: dt <= 0.035 rho0 h^2 / eta0 (half the limit of about 0.07 measured on
   this model: the paper's Ma 3 step violates it for eta0 above about 0.13);
-- force:   dt <= 0.25 sqrt(h / |a|max), known only at run time: the runs
-  record the smallest value met (``dt_limit_force_min``).
+- force:   dt <= 0.25 sqrt(h / |a|max), and
+- flow:    dt <= 0.125 h / |c|max (the peculiar velocity: in the kinetic regime
+  it can exceed c_s), both known only at run time: the runs record the
+  smallest values met (``dt_limit_force_min``, ``dt_limit_flow_min``).
 A dt above the sound or viscous limit is replaced by the limit, and the
 attributes say so and why.
 """
@@ -42,8 +44,17 @@ class TimeStep:
 
 
 def force_limit(h: float, max_acceleration: float) -> float:
-    """dt <= 0.25 sqrt(h / |a|max); infinite when nothing accelerates."""
+    """dt <= 0.25 sqrt(h / |a|max); infinite when nothing accelerates, 0 if not finite."""
+    if not math.isfinite(max_acceleration):
+        return 0.0
     return FORCE_LIMIT * math.sqrt(h / max_acceleration) if max_acceleration > 0 else math.inf
+
+
+def flow_limit(h: float, max_speed: float) -> float:
+    """dt <= 0.125 h / |c|max; infinite at rest, 0 if not finite."""
+    if not math.isfinite(max_speed):
+        return 0.0
+    return SOUND_LIMIT * h / max_speed if max_speed > 0 else math.inf
 
 
 def choose_time_step(params: Params, eta0: float | None = None, factor: float = 1.0) -> TimeStep:
