@@ -32,6 +32,9 @@ from .kernel import lucy_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
 from .stress import N_OBSERVABLES, accumulate_kinetic
 
+#: widest Verlet skin the adaptation may choose, as a fraction of h
+MAX_SKIN = 0.6
+
 # rows of the per-particle array permuted on every rebuild
 _VX, _VY, _DISP_X, _DISP_Y = 0, 1, 2, 3
 
@@ -115,17 +118,26 @@ class Integrator:
     """
 
     def __init__(self, params, x, y, vx, vy, eta0, shear_rate, time=0.0):
+        n = params.n_particles
+        if not (len(x) == len(y) == len(vx) == len(vy) == n):
+            raise ValueError(f"need {n} particles for n_side = {params.n_side}, got {len(x)}")
+        self._allocate(params, eta0, shear_rate, time)
+        self.x[:] = x
+        self.y[:] = y
+        self.moving[_VX] = vx
+        self.moving[_VY] = vy
+        wrap(self.x, self.y, self.moving[_VX], params.box_length, self.offset, self.image_vx)
+        self._rebuild()
+        self.measure()
+
+    def _allocate(self, params, eta0, shear_rate, time):
         self.params = params
         self.eta0 = float(eta0)
         self.shear_rate = float(shear_rate)
         n = params.n_particles
-        if not (len(x) == len(y) == len(vx) == len(vy) == n):
-            raise ValueError(f"need {n} particles for n_side = {params.n_side}, got {len(x)}")
-        self.x = np.array(x, dtype=np.float64)
-        self.y = np.array(y, dtype=np.float64)
+        self.x = np.zeros(n)
+        self.y = np.zeros(n)
         self.moving = np.zeros((4, n))
-        self.moving[_VX] = vx
-        self.moving[_VY] = vy
         self.ids = np.arange(n, dtype=np.int64)
         self.d = np.zeros(n)
         self.fx = np.zeros(n)
@@ -133,8 +145,7 @@ class Integrator:
         self.scratch = np.zeros((2, n))
         self.time = float(time)
         self.h = params.h
-        self.rc = params.h * (1.0 + params.skin)
-        self.n_cells = cells_per_side(params.box_length, self.rc)
+        self._set_skin(params.skin)
         self.w0 = lucy_w0(self.h)
         capacity = max(64, int(1.5 * n * math.pi * self.rc**2 / params.volume * n / 2))
         # Verlet list and the compact list of pairs inside h, both compressed rows
@@ -143,9 +154,75 @@ class Integrator:
                       np.zeros((4, capacity)))
         self.rebuilds = 0
         self.steps = 0
-        wrap(self.x, self.y, self.moving[_VX], params.box_length, self.offset, self.image_vx)
-        self._rebuild()
-        self.measure()
+        self.time_since_build = 0.0
+        self.max_disp = 0.0
+        self.window = (0, 0)  # steps and rebuilds since the skin was last reconsidered
+        self.n_interacting = None
+
+    def _set_skin(self, skin: float) -> None:
+        self.skin = float(skin)
+        self.rc = self.params.h * (1.0 + self.skin)
+        self.n_cells = cells_per_side(self.params.box_length, self.rc)
+
+    def _adapt_skin(self, n_steps: int, rebuilds: int) -> None:
+        """Every 64 steps or more, reconsider the skin from the steps per rebuild:
+        below 8 (a build costs about two steps) widen it by 1.5, above 64 narrow
+        it back towards ``params.skin``; below 1.5 (particles move further in a
+        step than any affordable skin) go back to ``params.skin``, since a wider
+        list then only costs.
+
+        The kinetic regime moves particles fast: there a wider list that lasts
+        beats rebuilding nearly every step. Deterministic (it depends only on
+        the trajectory and the block sizes), so runs stay reproducible bit for bit.
+        """
+        self.window = (self.window[0] + n_steps, self.window[1] + rebuilds)
+        steps, builds = self.window
+        if steps < 64:
+            return
+        self.window = (0, 0)
+        if steps < 1.5 * builds:
+            skin = self.params.skin
+        elif steps < 8 * builds:
+            skin = min(1.5 * self.skin, MAX_SKIN, 0.999 * 0.5 * self.params.box_length / self.h - 1)
+        elif 64 * builds < steps:
+            skin = max(self.skin / 1.5, self.params.skin)
+        else:
+            return
+        if skin != self.skin:
+            # the next step rebuilds with it (before its forces: a rebuild reorders particles)
+            self._set_skin(skin)
+            self.max_disp = math.inf
+
+    def save(self) -> dict:
+        """Everything needed to continue this run bit for bit (copies)."""
+        first, neighbours = self.lists[0], self.lists[1]
+        saved = {name: np.copy(getattr(self, name)) for name in
+                 ("x", "y", "moving", "ids", "d", "fx", "fy")}
+        saved.update(first=first.copy(), neighbours=neighbours[: self.n_pairs].copy(),
+                     skin=self.skin, window=np.array(self.window), time=self.time, time_since_build=self.time_since_build,
+                     max_disp=self.max_disp, steps=self.steps, rebuilds=self.rebuilds)
+        return saved
+
+    @classmethod
+    def restore(cls, params, eta0, shear_rate, saved: dict) -> "Integrator":
+        """An integrator continuing exactly where the one that made ``saved`` stopped."""
+        engine = cls.__new__(cls)
+        engine._allocate(params, eta0, shear_rate, float(saved["time"]))
+        for name in ("x", "y", "moving", "ids", "d", "fx", "fy"):
+            getattr(engine, name)[...] = saved[name]
+        neighbours = np.asarray(saved["neighbours"], dtype=np.uint32)
+        capacity = max(engine.lists[1].shape[0], neighbours.shape[0])
+        engine.lists = (np.asarray(saved["first"], dtype=np.uint32).copy(),
+                        np.zeros(capacity, dtype=np.uint32), engine.lists[2],
+                        np.zeros(capacity, dtype=np.uint32), np.zeros((4, capacity)))
+        engine.lists[1][: neighbours.shape[0]] = neighbours
+        engine._set_skin(float(saved["skin"]))
+        engine.window = tuple(int(v) for v in saved["window"])
+        engine.time_since_build = float(saved["time_since_build"])
+        engine.max_disp = float(saved["max_disp"])
+        engine.steps = int(saved["steps"])
+        engine.rebuilds = int(saved["rebuilds"])
+        return engine
 
     @property
     def image_vx(self) -> float:
@@ -187,6 +264,7 @@ class Integrator:
             self.n_cells, self.h, self.rc, self.w0, p.mass, p.p0, p.rho0, p.gamma, self.eta0, obs)
         self.rebuilds += rebuilds
         self.steps += n_steps
+        self._adapt_skin(n_steps, rebuilds)
         return obs / n_steps
 
     def measure(self) -> np.ndarray:
@@ -207,6 +285,16 @@ class Integrator:
         first, neighbours = self.lists[0], self.lists[1]
         return {(i, int(j)) for i in range(self.params.n_particles)
                 for j in neighbours[first[i]:first[i + 1]]}
+
+    def closest_pair(self) -> tuple[float, int, int] | None:
+        """(r, i, j) of the closest pair at the last force evaluation; None if none is inside h."""
+        compact_first, compact_j, compact_geo = self.lists[2], self.lists[3], self.lists[4]
+        n_compact = int(compact_first[-1])
+        if n_compact == 0:
+            return None
+        k = int(np.argmin(compact_geo[2, :n_compact]))
+        i = int(np.searchsorted(compact_first, k, side="right")) - 1
+        return float(compact_geo[2, k]), i, int(compact_j[k])
 
     def by_id(self, values: np.ndarray) -> np.ndarray:
         """``values`` (in storage order) reordered by particle label."""

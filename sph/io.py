@@ -18,6 +18,14 @@ class FileContractError(ValueError):
     """A file is unreadable, or not the kind of file expected."""
 
 
+#: variables a file of each kind must have (the rest of the contract is in the README)
+REQUIRED = {
+    "state": ("x", "y", "vx", "vy"),
+    "series": ("P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy",
+               "dissipation", "accel_x"),
+}
+
+
 def _netcdf_safe(value):
     if isinstance(value, bool | np.bool_):
         return int(value)
@@ -56,4 +64,9 @@ def read_dataset(path, kind: str | None = None) -> xr.Dataset:
     found = ds.attrs.get("sph_kind")
     if kind is not None and found != kind:
         raise FileContractError(f"{path}: expected a {kind} file, found sph_kind = {found!r}")
+    missing = [name for name in REQUIRED.get(found, ()) if name not in ds.variables]
+    if missing:
+        raise FileContractError(f"{path}: a {found} file without {', '.join(missing)}")
+    if found == "state" and not all(np.all(np.isfinite(ds[v].values)) for v in REQUIRED[found]):
+        raise FileContractError(f"{path}: a state file with non-finite positions or velocities")
     return ds

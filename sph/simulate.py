@@ -3,24 +3,29 @@
 Both return xarray Datasets that follow the project's data contract (see the
 README): a *state* (positions and velocities to start from) and a *series*
 (the stress parts and other observables in time, acceleration samples,
-optional field snapshots). The Python layer holds validation, recording and
-progress; all stepping happens in :class:`sph.integrate.Integrator`.
+optional field snapshots). The Python layer holds validation, recording,
+health checks, checkpoints and progress; all stepping happens in
+:class:`sph.integrate.Integrator`.
 """
 
+import hashlib
+import json
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 
 from .box import streaming_velocity
+from .checkpoint import Checkpointer, RunInterrupted, deferred_signals
 from .integrate import Integrator
 from .lattice import lattice_order, perturbed_lattice
 from .params import ParameterError, Params
 from .progress import Progress
 from .provenance import now, provenance_attrs
 from .stress import observables
-from .timestep import choose_time_step, force_limit
+from .timestep import TimeStep, choose_time_step, flow_limit, force_limit
 
 SERIES_UNITS = {
     "P_xy_kin": ("kinetic part of P_xy, m sum c_x c_y / V", "mass time-2"),
@@ -34,6 +39,7 @@ SERIES_UNITS = {
     "kinetic_energy": ("peculiar kinetic energy sum m c^2 / 2", "mass length2 time-2"),
     "dissipation": ("dissipation rate D = -sum v_ij . F_ij^diss", "mass length2 time-3"),
 }
+SNAPSHOT_FIELDS = ("x", "y", "cx", "cy", "ax", "ay", "rho")
 
 
 class RelaxationError(RuntimeError):
@@ -41,7 +47,23 @@ class RelaxationError(RuntimeError):
 
 
 class SimulationError(RuntimeError):
-    """A run produced non-finite values."""
+    """A run became unphysical; ``partial`` holds what it had recorded, marked failed."""
+
+    def __init__(self, message: str, partial: xr.Dataset | None = None):
+        super().__init__(message)
+        self.partial = partial
+
+
+@dataclass(frozen=True)
+class HealthLimits:
+    """Bounds outside which a run is stopped with a diagnosis.
+
+    density: particle densities allowed, in units of rho0;
+    min_separation: closest pair allowed, in lattice spacings.
+    """
+
+    density: tuple[float, float] = (0.2, 5.0)
+    min_separation: float = 1e-3
 
 
 def _positive_int(name, value, minimum=1):
@@ -50,9 +72,48 @@ def _positive_int(name, value, minimum=1):
     return int(value)
 
 
+def _diagnose(engine: Integrator, step: TimeStep, limits: HealthLimits,
+              dt_force_min: float) -> str | None:
+    """None if the configuration is sane, else what is wrong, where, and the likely cause."""
+    p = engine.params
+    where = f"at step {engine.steps} (t = {engine.time:.6g})"
+    if dt_force_min < step.dt:
+        cause = (f"dt = {step.dt:.3g} is above the force limit {dt_force_min:.3g} "
+                 f"reached in this run: use a smaller dt (--dt or --dt-factor)")
+    else:
+        cause = (f"dt = {step.dt:.3g} ({step.source}) may still be too large for this flow "
+                 f"(sound limit {step.limit_sound:.3g}, viscous limit {step.limit_viscous:.3g}); "
+                 "try --dt-factor 0.5")
+    for name, values in (("x", engine.x), ("y", engine.y), ("v_x", engine.vx),
+                         ("v_y", engine.vy), ("density", engine.d)):
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            return f"{where}: {name} of particle {engine.ids[bad[0]]} is {values[bad[0]]}; {cause}"
+    rho = p.mass * engine.d / p.rho0
+    for i, bound, word in ((int(np.argmin(rho)), limits.density[0], "below"),
+                           (int(np.argmax(rho)), limits.density[1], "above")):
+        if (rho[i] < bound) if word == "below" else (rho[i] > bound):
+            return (f"{where}: density of particle {engine.ids[i]} is {rho[i]:.3g} rho0, {word} "
+                    f"the bound {bound:g} rho0; {cause}")
+    closest = engine.closest_pair()
+    if closest is not None and closest[0] < limits.min_separation * p.spacing:
+        r, i, j = closest
+        return (f"{where}: particles {engine.ids[i]} and {engine.ids[j]} are {r / p.spacing:.3g} "
+                f"spacings apart, closer than {limits.min_separation:g}; {cause}")
+    return None
+
+
+def _identity(config: dict, *arrays: np.ndarray) -> str:
+    digest = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode())
+    for a in arrays:
+        digest.update(np.ascontiguousarray(a).tobytes())
+    return digest.hexdigest()
+
+
 def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
           order_tol: float = 10.0, calm_tol: float = 1e-3, cycle_sound_times: float = 10.0,
-          max_steps: int = 200_000, progress: bool = True) -> xr.Dataset:
+          max_steps: int = 200_000, progress: bool = True,
+          checkpoint: Checkpointer | None = None) -> xr.Dataset:
     """Relax a perturbed square lattice, without shear, into a disordered calm state.
 
     Every lattice site is moved uniformly within +-displacement/2 spacings;
@@ -78,55 +139,70 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
     started, wall = now(), time.perf_counter()
     step = choose_time_step(params, eta0=eta0)
     cycle = max(10, math.ceil(cycle_sound_times * params.spacing / (params.c_s * step.dt)))
-    rng = np.random.default_rng(params.seed)
-    x, y = perturbed_lattice(params, displacement, rng)
-    zero = np.zeros_like(x)
-    engine = Integrator(params, x, y, zero, zero, eta0=eta0, shear_rate=0.0)
-    n = params.n_particles
-    history = {"lattice_order": [], "v_rms": []}
-    report = Progress(max_steps, "relax", enabled=progress)
-    while True:
-        if engine.steps + cycle > max_steps:
-            raise RelaxationError(
-                f"relaxation not reached in max_steps = {max_steps}: lattice order S N = "
-                f"{history['lattice_order'][-1] * n if history['lattice_order'] else float('nan'):.3g}"
-                f" (need < {order_tol:g}), v_rms / c_s = "
-                f"{history['v_rms'][-1] / params.c_s if history['v_rms'] else float('nan'):.3g}"
-                f" (need < {calm_tol:g}); raise max_steps or eta0")
-        engine.vx[:] = 0.0
-        engine.vy[:] = 0.0
-        engine.advance(cycle, step.dt)
-        order = lattice_order(engine.x, engine.y, params)
-        v_rms = float(np.sqrt(np.mean(engine.vx**2 + engine.vy**2)))
-        if not (math.isfinite(v_rms) and np.all(np.isfinite(engine.x))):
-            raise SimulationError(f"relaxation blew up by step {engine.steps} (dt = {step.dt:.3g})")
-        history["lattice_order"].append(order)
-        history["v_rms"].append(v_rms)
-        report.update(engine.steps, f"S N = {order * n:.2f}, v_rms/c_s = {v_rms / params.c_s:.2e}")
-        if order * n < order_tol and v_rms < calm_tol * params.c_s:
-            break
-    report.finish(engine.steps)
+    model = {k: v for k, v in params.as_attrs().items() if k not in ("eta0", "dt")}
     settings = {"relax_eta0": eta0, "relax_displacement": displacement,
                 "relax_order_tol": order_tol, "relax_calm_tol": calm_tol,
                 "relax_cycle_steps": cycle, "relax_max_steps": max_steps,
-                "relax_steps": engine.steps, "relax_dt": step.dt, "relax_dt_source": step.source,
-                "relax_lattice_order_final": history["lattice_order"][-1],
-                "relax_v_rms_final": history["v_rms"][-1]}
-    model = {k: v for k, v in params.as_attrs().items() if k not in ("eta0", "dt")}
-    particle = np.arange(n)
+                "relax_dt": step.dt, "relax_dt_source": step.source}
+    checkpoint = checkpoint or Checkpointer()
+    checkpoint.identity = _identity({**model, **settings})
+    saved = checkpoint.load()
+    n = params.n_particles
+    if saved is None:
+        x, y = perturbed_lattice(params, displacement, np.random.default_rng(params.seed))
+        zero = np.zeros_like(x)
+        engine = Integrator(params, x, y, zero, zero, eta0=eta0, shear_rate=0.0)
+        history = {"lattice_order": [], "v_rms": []}
+        earlier_wall = 0.0
+    else:
+        engine = Integrator.restore(params, eta0, 0.0, saved)
+        history = {k: list(saved[k]) for k in ("lattice_order", "v_rms")}
+        started, earlier_wall = saved["time_start"], saved["wall_seconds"]
+    report = Progress(max_steps, "relax", enabled=progress)
+    with deferred_signals() as stop:
+        while not (history["v_rms"] and history["lattice_order"][-1] * n < order_tol
+                   and history["v_rms"][-1] < calm_tol * params.c_s):
+            if engine.steps + cycle > max_steps:
+                raise RelaxationError(
+                    f"relaxation not reached in max_steps = {max_steps}: lattice order S N = "
+                    f"{history['lattice_order'][-1] * n if history['v_rms'] else math.nan:.3g}"
+                    f" (need < {order_tol:g}), v_rms / c_s = "
+                    f"{history['v_rms'][-1] / params.c_s if history['v_rms'] else math.nan:.3g}"
+                    f" (need < {calm_tol:g}); raise max_steps or eta0")
+            engine.vx[:] = 0.0
+            engine.vy[:] = 0.0
+            engine.advance(cycle, step.dt)
+            problem = _diagnose(engine, step, HealthLimits(), math.inf)
+            if problem:
+                raise SimulationError(f"relaxation failed {problem}")
+            history["lattice_order"].append(lattice_order(engine.x, engine.y, params))
+            history["v_rms"].append(float(np.sqrt(np.mean(engine.vx**2 + engine.vy**2))))
+            report.update(engine.steps, f"S N = {history['lattice_order'][-1] * n:.2f}, "
+                          f"v_rms/c_s = {history['v_rms'][-1] / params.c_s:.2e}")
+            if stop.requested or checkpoint.due(engine.steps):
+                checkpoint.save({**engine.save(), **{k: np.array(v) for k, v in history.items()},
+                                 "time_start": started,
+                                 "wall_seconds": earlier_wall + time.perf_counter() - wall},
+                                engine.steps)
+                if stop.requested:
+                    raise RunInterrupted(stop.requested, checkpoint.path)
+    report.finish(engine.steps)
+    settings.update(relax_steps=engine.steps,
+                    relax_lattice_order_final=history["lattice_order"][-1],
+                    relax_v_rms_final=history["v_rms"][-1])
     ds = xr.Dataset(
         {name: ("particle", engine.by_id(values), {"units": units})
          for name, values, units in (("x", engine.x, "length"), ("y", engine.y, "length"),
                                      ("vx", engine.vx, "length time-1"),
                                      ("vy", engine.vy, "length time-1"))},
-        coords={"particle": particle, "cycle": np.arange(len(history["v_rms"]))})
+        coords={"particle": np.arange(n), "cycle": np.arange(len(history["v_rms"]))})
     ds["relax_lattice_order"] = ("cycle", np.array(history["lattice_order"]),
                                  {"long_name": "lattice structure factor S after each cycle"})
     ds["relax_v_rms"] = ("cycle", np.array(history["v_rms"]),
                          {"long_name": "rms velocity after each cycle", "units": "length time-1"})
     ds.attrs = {"sph_kind": "state", **model, **settings,
                 **provenance_attrs({**model, **settings}, started=started,
-                                   wall_seconds=time.perf_counter() - wall,
+                                   wall_seconds=earlier_wall + time.perf_counter() - wall,
                                    what="Relaxed SPH state (no shear)")}
     return ds
 
@@ -136,9 +212,65 @@ def state_params(state: xr.Dataset, **changes) -> Params:
     return Params.from_attrs(state.attrs).replace(**changes)
 
 
+class _Recorder:
+    """The records of a sheared run: window means, a_x samples, snapshots."""
+
+    def __init__(self, n_records: int, n_particles: int, saved: dict | None = None):
+        self.series = {name: np.full(n_records, np.nan) for name in SERIES_UNITS}
+        self.done = 0
+        self.n_particles = n_particles
+        self.accel, self.accel_time, self.snapshots, self.snapshot_time = [], [], [], []
+        self.dt_force_min = math.inf
+        self.dt_flow_min = math.inf
+        if saved is not None:
+            for name in SERIES_UNITS:
+                self.series[name][:] = saved[f"record_{name}"]
+            self.done = int(saved["records_done"])
+            self.accel = list(saved["accel"])
+            self.accel_time = list(saved["accel_time"])
+            self.snapshots = list(saved["snapshots"])
+            self.snapshot_time = list(saved["snapshot_time"])
+            self.dt_force_min = float(saved["dt_force_min"])
+            self.dt_flow_min = float(saved["dt_flow_min"])
+
+    def _arrays(self):
+        n, f = self.n_particles, len(SNAPSHOT_FIELDS)
+        return (np.array(self.accel, np.float32).reshape(-1, n), np.array(self.accel_time),
+                np.array(self.snapshots).reshape(-1, f, n), np.array(self.snapshot_time))
+
+    def save(self) -> dict:
+        accel, accel_time, snapshots, snapshot_time = self._arrays()
+        return {**{f"record_{k}": v for k, v in self.series.items()}, "records_done": self.done,
+                "accel": accel, "accel_time": accel_time, "snapshots": snapshots,
+                "snapshot_time": snapshot_time, "dt_force_min": self.dt_force_min,
+                "dt_flow_min": self.dt_flow_min}
+
+    def dataset(self, sample_every: int, dt: float) -> xr.Dataset:
+        k = self.done
+        times = (np.arange(k) + 1) * sample_every * dt
+        ds = xr.Dataset(coords={"time": ("time", times, {
+            "units": "time", "long_name": "end of the averaging window of sample_every steps"})})
+        for name, (long_name, units) in SERIES_UNITS.items():
+            ds[name] = ("time", self.series[name][:k], {"long_name": long_name, "units": units,
+                                                        "cell_methods": "time: mean"})
+        ds["step"] = ("time", (np.arange(k) + 1) * sample_every)
+        accel, accel_time, snapshots, snapshot_time = self._arrays()
+        ds["accel_x"] = ("sample", accel.ravel(), {
+            "long_name": "x acceleration of every particle, every accel_every steps",
+            "units": "length time-2", "normalised": 0})
+        ds["sample_time"] = ("sample", np.repeat(accel_time, self.n_particles), {"units": "time"})
+        if snapshot_time.size:
+            for f, name in enumerate(SNAPSHOT_FIELDS):
+                ds[f"snapshot_{name}"] = (("snapshot", "particle"), snapshots[:, f, :])
+            ds = ds.assign_coords(snapshot_time=("snapshot", snapshot_time))
+        return ds
+
+
 def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
           sample_every: int = 100, accel_every: int = 1000, snapshot_every: int = 0,
-          dt_factor: float = 1.0, progress: bool = True, inputs=()) -> xr.Dataset:
+          dt_factor: float = 1.0, progress: bool = True, inputs=(),
+          checkpoint: Checkpointer | None = None,
+          limits: HealthLimits = HealthLimits()) -> xr.Dataset:
     """Shear a relaxed ``state`` under Lees-Edwards boundaries and record the stress.
 
     ``params`` defaults to the state's own (:func:`state_params`); its model
@@ -149,6 +281,10 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     SERIES_UNITS observables are recorded; every ``accel_every`` steps (0: never)
     a_x of all particles; every ``snapshot_every`` steps (0: never) the fields.
     ``inputs`` are paths whose sha256 goes into the provenance (the state file).
+    With a ``checkpoint``, the run saves itself periodically and on SIGTERM or
+    SIGINT (then raises :class:`~sph.checkpoint.RunInterrupted`), and resumes
+    from it bit for bit. A run that leaves ``limits`` (or produces NaN) raises
+    :class:`SimulationError` with a diagnosis and the partial series.
     """
     steps = _positive_int("steps", steps)
     sample_every = _positive_int("sample_every", sample_every)
@@ -167,62 +303,71 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
                                  f"{getattr(own, name)!r}: relax a state with these parameters")
     started, wall = now(), time.perf_counter()
     step = choose_time_step(params, factor=dt_factor)
-    x = state["x"].values
-    y = state["y"].values
-    vx = state["vx"].values - state["vx"].values.mean()
-    vy = state["vy"].values - state["vy"].values.mean()
-    vx = vx + streaming_velocity(y, params.shear_rate, params.box_length)
-    engine = Integrator(params, x, y, vx, vy, eta0=params.eta0, shear_rate=params.shear_rate)
-    n_records = steps // sample_every
-    records = {name: np.empty(n_records) for name in SERIES_UNITS}
-    accel, accel_time, snaps, snap_time = [], [], [], []
-    dt_force_min = math.inf
-    report = Progress(steps, f"shear eta0={params.eta0:g} Ma={params.mach:g}", enabled=progress)
-    for k in range(n_records):
-        values = observables(engine.advance(sample_every, step.dt), params.mass,
-                             params.volume, params.n_particles)
-        if not all(math.isfinite(v) for v in values.values()):
-            raise SimulationError(f"non-finite observables by step {engine.steps} (t = "
-                                  f"{engine.time:.6g}, dt = {step.dt:.3g}, {step.source})")
-        for name in SERIES_UNITS:
-            records[name][k] = values[name]
-        ax, ay = engine.accelerations()
-        dt_force_min = min(dt_force_min, force_limit(params.h, float(np.sqrt(ax**2 + ay**2).max())))
-        if accel_every and engine.steps % accel_every == 0:
-            accel.append(engine.by_id(ax).astype(np.float32))
-            accel_time.append(np.full(params.n_particles, engine.time))
-        if snapshot_every and engine.steps % snapshot_every == 0:
-            cx, cy = engine.peculiar_velocities()
-            snaps.append([engine.by_id(v) for v in (engine.x, engine.y, cx, cy, ax, ay,
-                                                    params.mass * engine.d)])
-            snap_time.append(engine.time)
-        report.update(engine.steps, f"eta_total/eta0 = "
-                      f"{-sum(values[p] for p in ('P_xy_kin', 'P_xy_pot', 'P_xy_diss')) / (params.shear_rate * params.eta0):.3g}")
-    times = (np.arange(n_records) + 1) * sample_every * step.dt
-    ds = xr.Dataset(coords={"time": ("time", times, {
-        "units": "time", "long_name": "end of the averaging window of sample_every steps"})})
-    for name, (long_name, units) in SERIES_UNITS.items():
-        ds[name] = ("time", records[name], {"long_name": long_name, "units": units,
-                                            "cell_methods": "time: mean"})
-    ds["step"] = ("time", (np.arange(n_records) + 1) * sample_every)
-    ds["accel_x"] = ("sample", np.concatenate(accel) if accel else np.empty(0, np.float32), {
-        "long_name": "x acceleration of every particle, every accel_every steps",
-        "units": "length time-2", "normalised": 0})
-    ds["sample_time"] = ("sample", np.concatenate(accel_time) if accel else np.empty(0))
-    if snaps:
-        names = ("x", "y", "cx", "cy", "ax", "ay", "rho")
-        fields = np.array(snaps)  # snapshot, field, particle
-        for f, name in enumerate(names):
-            ds[f"snapshot_{name}"] = (("snapshot", "particle"), fields[:, f, :])
-        ds = ds.assign_coords(snapshot_time=("snapshot", np.array(snap_time)))
     run = {"steps": steps, "sample_every": sample_every, "accel_every": accel_every,
            "snapshot_every": snapshot_every, "dt_factor": dt_factor}
     config = {**params.as_attrs(), **step.as_attrs(), **run}
-    ds.attrs = {"sph_kind": "series", **config,
-                "dt_limit_force_min": dt_force_min, "neighbour_rebuilds": engine.rebuilds,
-                "state_config_sha256": state.attrs.get("config_sha256", "unknown"),
-                "state_git_commit": state.attrs.get("git_commit", "unknown"),
-                **provenance_attrs(config, inputs=inputs, started=started,
-                                   wall_seconds=time.perf_counter() - wall,
-                                   what="SPH shear stress time series (Lees-Edwards)")}
-    return ds
+    x, y = state["x"].values, state["y"].values
+    checkpoint = checkpoint or Checkpointer()
+    checkpoint.identity = _identity(config, x, y, state["vx"].values, state["vy"].values)
+    saved = checkpoint.load()
+    n_records = steps // sample_every
+    if saved is None:
+        vx = state["vx"].values - state["vx"].values.mean()
+        vy = state["vy"].values - state["vy"].values.mean()
+        vx = vx + streaming_velocity(y, params.shear_rate, params.box_length)
+        engine = Integrator(params, x, y, vx, vy, eta0=params.eta0, shear_rate=params.shear_rate)
+        earlier_wall = 0.0
+    else:
+        engine = Integrator.restore(params, params.eta0, params.shear_rate, saved)
+        started, earlier_wall = saved["time_start"], saved["wall_seconds"]
+    rec = _Recorder(n_records, params.n_particles, saved)
+    report = Progress(steps, f"shear eta0={params.eta0:g} Ma={params.mach:g}", enabled=progress)
+
+    def finished(status: str, **extra) -> xr.Dataset:
+        ds = rec.dataset(sample_every, step.dt)
+        ds.attrs = {"sph_kind": "series", "status": status, **config,
+                    "dt_limit_force_min": rec.dt_force_min, "dt_limit_flow_min": rec.dt_flow_min,
+                    "dt_within_run_limits": int(step.dt <= min(rec.dt_force_min, rec.dt_flow_min)),
+                    "neighbour_rebuilds": engine.rebuilds, "resumed": int(saved is not None),
+                    "state_config_sha256": state.attrs.get("config_sha256", "unknown"),
+                    "state_git_commit": state.attrs.get("git_commit", "unknown"), **extra,
+                    **provenance_attrs(config, inputs=inputs, started=started,
+                                       wall_seconds=earlier_wall + time.perf_counter() - wall,
+                                       what="SPH shear stress time series (Lees-Edwards)")}
+        return ds
+
+    with deferred_signals() as stop:
+        while rec.done < n_records:
+            values = observables(engine.advance(sample_every, step.dt), params.mass,
+                                 params.volume, params.n_particles)
+            ax, ay = engine.accelerations()
+            a_max = float(np.sqrt(ax**2 + ay**2).max())
+            cx, cy = engine.peculiar_velocities()
+            rec.dt_force_min = min(rec.dt_force_min, force_limit(params.h, a_max))
+            rec.dt_flow_min = min(rec.dt_flow_min,
+                                  flow_limit(params.h, float(np.sqrt(cx**2 + cy**2).max())))
+            problem = _diagnose(engine, step, limits, rec.dt_force_min)
+            if problem or not all(math.isfinite(v) for v in values.values()):
+                problem = problem or f"at step {engine.steps}: non-finite stress {values}"
+                raise SimulationError(f"shear run failed {problem}",
+                                      partial=finished("failed", failure=problem))
+            for name in SERIES_UNITS:
+                rec.series[name][rec.done] = values[name]
+            rec.done += 1
+            if accel_every and engine.steps % accel_every == 0:
+                rec.accel.append(engine.by_id(ax).astype(np.float32))
+                rec.accel_time.append(engine.time)
+            if snapshot_every and engine.steps % snapshot_every == 0:
+                rec.snapshots.append(np.array([engine.by_id(v) for v in (
+                    engine.x, engine.y, cx, cy, ax, ay, params.mass * engine.d)]))
+                rec.snapshot_time.append(engine.time)
+            eta_total = -sum(values[f"P_xy_{p}"] for p in ("kin", "pot", "diss"))
+            report.update(engine.steps, f"eta_total/eta0 = "
+                          f"{eta_total / (params.shear_rate * params.eta0):.3g}")
+            if stop.requested or checkpoint.due(engine.steps):
+                checkpoint.save({**engine.save(), **rec.save(), "time_start": started,
+                                 "wall_seconds": earlier_wall + time.perf_counter() - wall},
+                                engine.steps)
+                if stop.requested:
+                    raise RunInterrupted(stop.requested, checkpoint.path)
+    return finished("complete")

@@ -1,0 +1,177 @@
+"""Runs that survive: checkpoints with bit-for-bit resume, blow-up diagnosis, bad files."""
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import sph
+from sph.checkpoint import Checkpointer, RunInterrupted
+from sph.cli import main
+from sph.simulate import HealthLimits
+
+DATA = ("P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy", "dissipation",
+        "accel_x", "sample_time", "snapshot_x", "snapshot_rho")
+
+
+@pytest.fixture(scope="module")
+def state_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("ckpt") / "relaxed.nc"
+    sph.write_dataset(sph.relax(sph.Params(n_side=16, mach=3.0), progress=False), path)
+    return path
+
+
+def shear_command(state, out, *extra):
+    return [sys.executable, "-m", "sph", "shear", str(state), "--eta0", "3e-4", "--steps", "30000",
+            "--sample-every", "50", "--accel-every", "1000", "--snapshot-every", "10000",
+            "--quiet", "--out", str(out), *extra]
+
+
+def assert_same_data(a, b):
+    a, b = sph.read_dataset(a, kind="series"), sph.read_dataset(b, kind="series")
+    for name in DATA:
+        assert np.array_equal(a[name].values, b[name].values), name
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(state_file, tmp_path_factory):
+    out = tmp_path_factory.mktemp("ref") / "series.nc"
+    subprocess.run(shear_command(state_file, out, "--no-checkpoint"), check=True)
+    return out
+
+
+def start_and_wait_for_checkpoint(cmd, checkpoint, timeout=120):
+    proc = subprocess.Popen(cmd)
+    deadline = time.monotonic() + timeout
+    while not checkpoint.exists():
+        assert proc.poll() is None, "the run ended before its first checkpoint"
+        assert time.monotonic() < deadline
+        time.sleep(0.02)
+    return proc
+
+
+@pytest.mark.slow
+def test_sigkill_at_a_random_point_then_resume_is_bit_for_bit(state_file, uninterrupted, tmp_path):
+    """Killed with SIGKILL (no chance to save) somewhere after its first periodic
+    checkpoint, the same command resumes from the last checkpoint; the final
+    series equals the uninterrupted run's to the bit."""
+    out = tmp_path / "series.nc"
+    cmd = shear_command(state_file, out, "--checkpoint-every", "500")
+    proc = start_and_wait_for_checkpoint(cmd, tmp_path / "series.nc.checkpoint")
+    time.sleep(random.Random().uniform(0.0, 0.8))
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not out.exists()
+    subprocess.run(cmd, check=True)
+    assert_same_data(out, uninterrupted)
+    assert sph.read_dataset(out).attrs["resumed"] == 1
+    assert not (tmp_path / "series.nc.checkpoint").exists()  # cleaned when done
+
+
+@pytest.mark.slow
+def test_sigterm_saves_exits_nonzero_and_resumes(state_file, uninterrupted, tmp_path):
+    """SIGTERM: the run saves a checkpoint at once and exits 128 + 15; run again,
+    it finishes with the same data as an uninterrupted run."""
+    out = tmp_path / "series.nc"
+    cmd = shear_command(state_file, out, "--checkpoint-minutes", "0.005")
+    proc = start_and_wait_for_checkpoint(cmd, tmp_path / "series.nc.checkpoint")
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=60) == 128 + signal.SIGTERM
+    subprocess.run(cmd, check=True)
+    assert_same_data(out, uninterrupted)
+
+
+def test_checkpoint_of_another_run_is_refused(state_file, tmp_path, capsys):
+    state = sph.read_dataset(state_file)
+    ckpt = Checkpointer(tmp_path / "c.nc", every_steps=100)
+    sph.shear(state, sph.state_params(state, eta0=1e-3), steps=200, sample_every=50,
+              progress=False, checkpoint=ckpt)
+    with pytest.raises(sph.FileContractError, match="checkpoint of another run"):
+        sph.shear(state, sph.state_params(state, eta0=2e-3), steps=200, sample_every=50,
+                  progress=False, checkpoint=ckpt)
+
+
+def test_relaxation_interrupted_and_resumed_equals_uninterrupted(tmp_path):
+    """The prerun, stopped by SIGTERM between cycles and resumed from its
+    checkpoint, gives the same state to the bit."""
+    params = sph.Params(n_side=16, mach=0.1)
+    reference = sph.relax(params, progress=False)
+    ckpt = Checkpointer(tmp_path / "relax.ckpt", every_steps=10**9)
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGTERM))
+    timer.start()
+    with pytest.raises(RunInterrupted):
+        # slow the cycles down just enough for the signal to land mid-run
+        sph.relax(params, progress=False, checkpoint=ckpt, cycle_sound_times=10.0,
+                  calm_tol=1e-12, max_steps=10**7)
+    timer.join()
+    assert ckpt.path.exists()
+    with pytest.raises(sph.FileContractError, match="another run"):
+        sph.relax(params, progress=False, checkpoint=ckpt)  # other calm_tol: other run
+    resumed = sph.relax(params, progress=False, checkpoint=Checkpointer(tmp_path / "none"))
+    for name in ("x", "y", "vx", "vy"):
+        assert np.array_equal(resumed[name].values, reference[name].values)
+
+
+def test_blow_up_is_diagnosed_and_the_partial_series_kept(state_file, tmp_path, capsys):
+    """A run leaving the density bounds stops with step, particle, quantity and a
+    likely cause; the CLI keeps the partial series, marked failed."""
+    state = sph.read_dataset(state_file)
+    with pytest.raises(sph.SimulationError, match=r"density of particle \d+ is") as err:
+        sph.shear(state, sph.state_params(state, eta0=1e-4), steps=5000, sample_every=50,
+                  progress=False, limits=HealthLimits(density=(0.9, 1.02)))
+    assert "at step" in str(err.value) and "dt =" in str(err.value)
+    partial = err.value.partial
+    assert partial.attrs["status"] == "failed" and partial.sizes["time"] < 100
+    # NaN through the CLI
+    bad = state.copy(deep=True)
+    bad["vx"].values[7] = np.nan
+    bad.attrs["sph_kind"] = "state"
+    path = tmp_path / "nan.nc"
+    bad.to_netcdf(path)
+    assert main(["shear", str(path), "--eta0", "1e-3", "--steps", "100", "--out",
+                         str(tmp_path / "s.nc"), "--quiet"]) == 2
+    assert "non-finite" in capsys.readouterr().err
+
+
+def test_diagnosis_names_nan_particle_and_keeps_partial_series(state_file, tmp_path, capsys,
+                                                               monkeypatch):
+    """A NaN that appears during a run (here: injected into one particle's
+    velocity after the first records) is caught at the next record; the CLI
+    writes OUT.failed.nc with status 'failed' and exits 1."""
+    from sph.integrate import Integrator
+    original = Integrator.advance
+    calls = {"n": 0}
+
+    def poisoned(self, n_steps, dt):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            self.vx[5] = np.nan
+        return original(self, n_steps, dt)
+
+    monkeypatch.setattr(Integrator, "advance", poisoned)
+    out = tmp_path / "s.nc"
+    assert main(["shear", str(state_file), "--eta0", "1e-3", "--steps", "500",
+                         "--sample-every", "50", "--out", str(out), "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert "of particle" in err and "at step 150" in err
+    failed = sph.read_dataset(f"{out}.failed.nc", kind="series")
+    assert failed.attrs["status"] == "failed" and failed.sizes["time"] == 2
+    assert not out.exists()
+
+
+def test_truncated_or_corrupt_files_are_refused(state_file, tmp_path):
+    data = state_file.read_bytes()
+    truncated = tmp_path / "truncated.nc"
+    truncated.write_bytes(data[: len(data) // 2])
+    with pytest.raises(sph.FileContractError, match="not a readable netCDF file"):
+        sph.read_dataset(truncated, kind="state")
+    incomplete = tmp_path / "incomplete.nc"
+    sph.read_dataset(state_file).drop_vars("vy").to_netcdf(incomplete)
+    with pytest.raises(sph.FileContractError, match="without vy"):
+        sph.read_dataset(incomplete, kind="state")
