@@ -1,9 +1,15 @@
-"""Command line: ``sph relax``, ``sph shear``, ``sph info`` (also ``python -m sph``)."""
+"""Command line (also ``python -m sph``).
+
+Runs: ``sph relax``, ``sph shear``. Campaign analysis: ``sph analyse`` (one
+series -> one point file), ``sph timestep-check``, ``sph summarize`` (points ->
+summary), ``sph figures``. Any file: ``sph info``.
+"""
 
 import argparse
 import json
 import sys
 
+from .checkpoint import Checkpointer, RunInterrupted
 from .io import FileContractError, read_dataset, write_dataset
 from .params import ParameterError, Params
 from .simulate import RelaxationError, SimulationError, relax, shear, state_params
@@ -44,6 +50,7 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--max-steps", type=int, default=200_000,
                    help="step cap; the run fails if not relaxed by then")
     r.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _checkpoint_options(r)
 
     s = sub.add_parser("shear", help="sheared production run from a state file",
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -66,11 +73,71 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--skin", type=float, default=None, help="Verlet skin [fraction of h]; "
                    "default: the state's")
     s.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _checkpoint_options(s)
+
+    a = sub.add_parser("analyse", help="transient cut, viscosities, density and acceleration "
+                       "statistics of one series file into a point file",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    a.add_argument("series", help="series file written by 'sph shear'")
+    a.add_argument("--out", required=True, help="point file to write (netCDF)")
+    a.add_argument("--bins", type=int, default=81, help="bins of the a_x / sigma histogram")
+    a.add_argument("--span", type=float, default=10.0, help="histogram range, +-span sigma")
+
+    t = sub.add_parser("timestep-check", help="compare the points at dt and at dt * factor",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    t.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
+    t.add_argument("--dt-factor", type=float, required=True, help="factor of the smaller dt")
+    t.add_argument("--n-sigma", type=float, default=2.0,
+                   help="pass if |difference| <= n_sigma * combined standard error")
+    t.add_argument("--out", required=True, help="verdicts (netCDF)")
+    t.add_argument("--csv", required=True, help="table of every comparison (CSV)")
+
+    m = sub.add_parser("summarize", help="points and time-step verdicts into the campaign summary")
+    m.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
+    m.add_argument("--timestep", required=True, help="verdicts written by 'sph timestep-check'")
+    m.add_argument("--config-json", default="{}", help="the campaign configuration (JSON), "
+                   "recorded in the provenance")
+    m.add_argument("--out", required=True, help="summary file to write (netCDF)")
+
+    f = sub.add_parser("figures", help="draw one of the paper's figures (PNG, PDF, ...)")
+    f.add_argument("figure", choices=["fig1", "fig2", "fig3", "fig4"])
+    f.add_argument("--summary", help="summary file (fig1, fig2, fig3)")
+    f.add_argument("--series", nargs="*", default=[], help="series files with snapshots (fig4)")
+    f.add_argument("--out", nargs="+", required=True, help="files to write; format from suffix")
+    f.add_argument("--title", default="", help="label printed above the figure")
+    f.add_argument("--quick-look", action="store_true", help="mark the figure as a quick look")
+    f.add_argument("--pdf-mach", type=float, default=3.0, help="Mach number of fig2")
+    f.add_argument("--pdf-eta0", type=float, nargs="+", default=[1e-5, 1e-4, 1e-3, 1e-2],
+                   help="eta0 values of fig2 (the fit is to the smallest)")
 
     i = sub.add_parser("info", help="print the parameters and provenance of a file")
     i.add_argument("file", help="state, series or summary file")
     i.add_argument("--json", action="store_true", help="attributes as JSON")
     return parser
+
+
+def _checkpoint_options(parser) -> None:
+    group = parser.add_argument_group(
+        "checkpoints", "the run saves itself periodically and on SIGTERM/SIGINT (then exits "
+        "128 + signal); the same command again resumes it bit for bit")
+    group.add_argument("--checkpoint", default=None,
+                       help="checkpoint file (default: OUT.checkpoint; removed when done)")
+    group.add_argument("--checkpoint-every", type=int, default=0,
+                       help="steps between checkpoints (0: by time only)")
+    group.add_argument("--checkpoint-minutes", type=float, default=10.0,
+                       help="minutes between checkpoints (0: by steps only)")
+    group.add_argument("--no-checkpoint", action="store_true", help="no checkpoints, no resume")
+
+
+def _checkpointer(args) -> Checkpointer:
+    if args.no_checkpoint:
+        return Checkpointer()
+    if args.checkpoint_every < 0 or args.checkpoint_minutes < 0:
+        raise ParameterError(f"--checkpoint-every = {args.checkpoint_every}, --checkpoint-minutes"
+                             f" = {args.checkpoint_minutes} are not allowed: both must be >= 0")
+    return Checkpointer(args.checkpoint or f"{args.out}.checkpoint",
+                        every_steps=args.checkpoint_every,
+                        every_seconds=60.0 * args.checkpoint_minutes)
 
 
 def _relax(args) -> None:
@@ -79,8 +146,9 @@ def _relax(args) -> None:
                     shear_rate=args.shear_rate, skin=args.skin)
     state = relax(params, eta0=args.relax_eta0, displacement=args.displacement,
                   order_tol=args.order_tol, calm_tol=args.calm_tol, max_steps=args.max_steps,
-                  progress=not args.quiet)
+                  progress=not args.quiet, checkpoint=(checkpoint := _checkpointer(args)))
     write_dataset(state, args.out)
+    checkpoint.remove()
 
 
 def _shear(args) -> None:
@@ -91,8 +159,59 @@ def _shear(args) -> None:
     params = state_params(state, **changes)
     series = shear(state, params, steps=args.steps, sample_every=args.sample_every,
                    accel_every=args.accel_every, snapshot_every=args.snapshot_every,
-                   dt_factor=args.dt_factor, progress=not args.quiet, inputs=[args.state])
+                   dt_factor=args.dt_factor, progress=not args.quiet, inputs=[args.state],
+                   checkpoint=(checkpoint := _checkpointer(args)))
     write_dataset(series, args.out)
+    checkpoint.remove()
+
+
+def _analyse(args) -> None:
+    from .campaign import analyse_run
+    from .provenance import provenance_attrs
+
+    point = analyse_run(read_dataset(args.series, kind="series"), bins=args.bins, span=args.span)
+    point.attrs.update(provenance_attrs({"bins": args.bins, "span": args.span},
+                                        inputs=[args.series], what="Analysis of one SPH run"))
+    write_dataset(point, args.out)
+
+
+def _timestep_check(args) -> None:
+    from pathlib import Path
+
+    from .campaign import open_points, timestep_check, timestep_table
+
+    points = open_points(args.points)
+    check = timestep_check(points, args.dt_factor, args.n_sigma)
+    write_dataset(check, args.out)
+    Path(args.csv).write_text(timestep_table(points, check))
+
+
+def _summarize(args) -> None:
+    from .campaign import open_points, summarize
+
+    check = read_dataset(args.timestep, kind="timestep_check")
+    summary = summarize(open_points(args.points), check, json.loads(args.config_json),
+                        inputs=[*args.points, args.timestep])
+    write_dataset(summary, args.out)
+
+
+def _figures(args) -> None:
+    from . import figures
+
+    style = {"title": args.title, "quick_look": args.quick_look}
+    if args.figure == "fig4":
+        if not args.series:
+            raise ParameterError("fig4 needs --series files with snapshots")
+        fig = figures.fig4([read_dataset(p, kind="series") for p in args.series], **style)
+    else:
+        if not args.summary:
+            raise ParameterError(f"{args.figure} needs --summary")
+        summary = read_dataset(args.summary, kind="summary")
+        if args.figure == "fig2":
+            fig = figures.fig2(summary, args.pdf_mach, args.pdf_eta0, **style)
+        else:
+            fig = getattr(figures, args.figure)(summary, **style)
+    figures.save(fig, args.out)
 
 
 def _info(args) -> None:
@@ -113,12 +232,21 @@ def _info(args) -> None:
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
-        {"relax": _relax, "shear": _shear, "info": _info}[args.command](args)
+        {"relax": _relax, "shear": _shear, "info": _info, "analyse": _analyse,
+         "timestep-check": _timestep_check, "summarize": _summarize,
+         "figures": _figures}[args.command](args)
     except (ParameterError, FileContractError) as err:
         print(f"sph {args.command}: error: {err}", file=sys.stderr)
         return 2
+    except RunInterrupted as err:
+        print(f"sph {args.command}: {err}", file=sys.stderr)
+        return 128 + err.signum
     except (RelaxationError, SimulationError) as err:
         print(f"sph {args.command}: failed: {err}", file=sys.stderr)
+        if getattr(err, "partial", None) is not None:
+            kept = write_dataset(err.partial, f"{args.out}.failed.nc")
+            print(f"sph {args.command}: the partial series, marked failed, is in {kept}",
+                  file=sys.stderr)
         return 1
     return 0
 

@@ -1,0 +1,46 @@
+"""SPH shear-viscosity campaign after Ellero, Espanol & Adams, PRE 82, 046702 (2010).
+
+    snakemake --cores 2                                   # the paper's campaign (config/config.yaml)
+    snakemake --cores 2 --configfile config/quick.yaml    # the same grid, short runs (~10 min)
+    snakemake --cores 2 --configfile config/smoke.yaml    # CI smoke test (1-3 min)
+    snakemake --report reports/report.html [--configfile ...]
+
+The config says what to compute and is checked against
+workflow/schemas/config.schema.yaml before any job starts.
+"""
+
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import min_version, validate
+
+from sph.campaign import ConfigError, check_config, config_error_message
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+try:
+    validate(config, schema="workflow/schemas/config.schema.yaml")  # also fills the defaults
+except WorkflowError as err:
+    raise ConfigError(config_error_message(err)) from None
+check_config(config)  # the rules a schema cannot state (points in the grid, multiples)
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/relax.smk"
+include: "workflow/rules/shear.smk"
+include: "workflow/rules/timestep_check.smk"
+include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/figures.smk"
+
+
+report: "workflow/report/workflow.rst"
+
+
+rule all:
+    input:
+        summary=SUMMARY,
+        timestep=TIMESTEP_TABLE,
+        figures=ALL_FIGURES,
+    default_target: True

@@ -1,0 +1,36 @@
+# The paper's campaign (Ellero, Espanol & Adams, PRE 82, 046702, 2010, Sec. IV) and the
+# default. Every key is described in workflow/schemas/config.schema.yaml.
+# Numbers in exponent form need a dot in YAML: 1.0e-5, not 1e-5.
+# Cost: 2 Mach x 12 eta0 x 2 time steps = 48 runs of 1.1e6 steps at N = 1024: about
+# 7.5 min each on one core, but about 35 min for the 10 runs in the kinetic regime
+# (Ma 3, eta0 <= 3e-4): roughly 5-6 hours on 2 cores.
+campaign: paper
+title: "Ellero, Espanol & Adams (2010): N = 32^2, kappa = 3, 1.1e6 steps"
+quick_look: false
+model:
+  n_side: 32
+  kappa: 3.0
+  gamma: 7.0
+seeds: [1]
+mach: [0.1, 3.0]
+eta0: [1.0e-5, 3.0e-5, 1.0e-4, 2.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0]
+relax:
+  eta0: 0.1
+  max_steps: 200000
+shear:
+  steps: 1100000        # > 1e6 after the start-up transient, as in the paper
+  sample_every: 100
+  accel_every: 1000
+timestep_check:
+  dt_factor: 0.5        # every point again at dt / 2 ("repeated with reduced time steps")
+  n_sigma: 2.0
+snapshots:
+  points:
+    - {mach: 3.0, eta0: 1.0e-4}
+    - {mach: 3.0, eta0: 2.0e-4}
+  count: 4
+figures:
+  pdf_mach: 3.0
+  pdf_eta0: [1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]
+  pdf_bins: 81
+  pdf_span: 10.0

@@ -1,0 +1,22 @@
+# Smoke test for CI: tiny system, 2 eta0 x 2 Mach, 2000 steps (1-3 minutes with compile).
+# Merged over config/config.yaml: snakemake --cores 2 --configfile config/smoke.yaml
+campaign: smoke
+title: "Smoke test: N = 16^2, 2000 steps (checks the plumbing, not the physics)"
+quick_look: true
+model:
+  n_side: 16
+mach: [0.1, 3.0]
+eta0: [1.0e-4, 1.0e-2]
+relax:
+  max_steps: 50000
+shear:
+  steps: 2000
+  sample_every: 20
+  accel_every: 100
+snapshots:
+  points:
+    - {mach: 3.0, eta0: 1.0e-4}
+    - {mach: 3.0, eta0: 1.0e-2}
+  count: 2
+figures:
+  pdf_eta0: [1.0e-4, 1.0e-2]

@@ -1,0 +1,188 @@
+"""The paper's figures from a campaign summary (matplotlib, Agg backend).
+
+fig1: Fig. 1 of Ellero, Espanol & Adams (2010): top, |eta_x| / eta0 against
+      eta0 for the kinetic, potential, dissipative and total viscosities and
+      the energy-balance one, one panel per Mach number (open markers: the
+      mean is negative); bottom, <rho> against eta0.
+fig2: Fig. 2: PDF of a_x / sigma at one Mach number for several eta0, with
+      the unit Gaussian, the paper's stretched exponential (beta 0.63, g 1.56)
+      and our fit of it to the smallest eta0.
+fig3: Fig. 3: kurtosis of a_x against 1 / eta0, per Mach number; Gaussian 3.
+fig4: Fig. 4: one snapshot per run (rows) of the peculiar velocity, the
+      acceleration and the density (columns), particles coloured by value.
+Points that failed the time-step check are circled in red and listed under
+the plot; nothing is dropped.
+"""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from . import analysis  # noqa: E402
+
+MARKERS = {"eta_kin": ("o", "C0", r"$\eta_{\rm kin}$"), "eta_pot": ("s", "C1", r"$\eta_{\rm pot}$"),
+           "eta_diss": ("^", "C2", r"$\eta_{\rm diss}$"), "eta_total": ("D", "k", r"$\eta$"),
+           "eta_energy": ("x", "C3", r"$\eta_{\rm energy}$")}
+
+
+def _title(fig, title: str, quick_look: bool) -> None:
+    text = title + ("  [QUICK LOOK: short runs, not the paper's statistics]" if quick_look else "")
+    fig.suptitle(text, fontsize=9, color="C3" if quick_look else "k")
+
+
+def _failed(summary: xr.Dataset, mach: float) -> list[float]:
+    if "timestep_ok" not in summary:
+        return []
+    ok = summary["timestep_ok"].sel(mach=mach)
+    return [float(e) for e, v in zip(ok["eta0"].values, ok.values) if v == 0]
+
+
+def _footnote(fig, summary: xr.Dataset) -> None:
+    parts = []
+    for mach in summary["mach"].values:
+        bad = _failed(summary, mach)
+        if bad:
+            parts.append(f"Ma={mach:g}: eta0 = " + ", ".join(f"{e:g}" for e in bad))
+    if parts:
+        fig.text(0.01, 0.005, "red circles: failed the time-step check ("
+                 + "; ".join(parts) + ")", fontsize=7, color="C3", va="bottom")
+
+
+def fig1(summary: xr.Dataset, title: str = "", quick_look: bool = False):
+    """|eta_x|/eta0 against eta0 (top) and <rho> against eta0 (bottom), per Mach number."""
+    machs = summary["mach"].values
+    fig, axes = plt.subplots(2, len(machs), figsize=(5 * len(machs), 7.5), squeeze=False,
+                             sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    eta0 = summary["eta0"].values
+    for j, mach in enumerate(machs):
+        top, bottom = axes[0, j], axes[1, j]
+        point = summary.sel(mach=mach)
+        for name, (marker, color, label) in MARKERS.items():
+            ratio = point[name].values / eta0
+            err = point[f"{name}_stderr"].values / eta0
+            size = np.abs(ratio)
+            top.errorbar(eta0, size, yerr=np.minimum(err, 0.999 * size), fmt="none",
+                         ecolor=color, elinewidth=0.8, capsize=2)
+            positive = ratio >= 0
+            top.plot(eta0[positive], size[positive], marker, color=color, ls="-", lw=0.6,
+                     label=label, mfc=color if marker != "x" else None)
+            if (~positive).any():
+                top.plot(eta0[~positive], size[~positive], marker, color=color, mfc="none",
+                         ls="none")
+        top.axhline(1.0, color="0.5", lw=0.8, ls="--")
+        for e in _failed(summary, mach):
+            top.plot([e], [abs(float(point["eta_total"].sel(eta0=e))) / e], "o", ms=14,
+                     mfc="none", mec="C3", mew=1.5)
+        top.set_xscale("log")
+        top.set_yscale("log")
+        top.set_title(f"Ma = {mach:g}")
+        top.set_ylabel(r"$|\eta_x| / \eta_0$")
+        if j == 0:
+            top.legend(fontsize=8, title="open: negative", title_fontsize=7)
+        bottom.errorbar(eta0, point["rho_mean"].values, yerr=point["rho_mean_stderr"].values,
+                        fmt="o-", color="k", ms=4, capsize=2)
+        bottom.set_xlabel(r"$\eta_0$")
+        bottom.set_ylabel(r"$\langle\rho\rangle$")
+    _title(fig, title, quick_look)
+    _footnote(fig, summary)
+    fig.tight_layout(rect=(0, 0.02, 1, 0.96))
+    return fig
+
+
+def fig2(summary: xr.Dataset, mach: float, eta0_values, title: str = "", quick_look: bool = False):
+    """PDFs of a_x / sigma at ``mach`` for ``eta0_values``; Gaussian, paper's form, our fit."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    point = summary.sel(mach=mach, method="nearest")
+    centers = summary["a_bin"].values
+    chosen = sorted(float(point["eta0"].sel(eta0=e, method="nearest")) for e in eta0_values)
+    for k, e in enumerate(chosen):
+        pdf = point["accel_pdf"].sel(eta0=e).values
+        err = point["accel_pdf_stderr"].sel(eta0=e).values
+        shown = pdf > 0
+        ax.errorbar(centers[shown], pdf[shown], yerr=np.minimum(err[shown], 0.999 * pdf[shown]),
+                    fmt="o", ms=3, color=f"C{k}", capsize=1.5, label=rf"$\eta_0$ = {e:g}")
+    a = np.linspace(centers[0], centers[-1], 400)
+    ax.plot(a, np.exp(-a**2 / 2) / np.sqrt(2 * np.pi), "k:", label=r"Gaussian, $\sigma = 1$")
+    ax.plot(a, analysis.stretched_exponential(a, analysis.PAPER_BETA, analysis.PAPER_G), "b-",
+            lw=1, label=rf"paper: $\beta$ = {analysis.PAPER_BETA}, $g$ = {analysis.PAPER_G}")
+    smallest = chosen[0]
+    try:
+        beta, beta_err, g, g_err = analysis.fit_stretched_exponential(
+            centers, point["accel_pdf"].sel(eta0=smallest).values,
+            point["accel_pdf_stderr"].sel(eta0=smallest).values)
+        ax.plot(a, analysis.stretched_exponential(a, beta, g), "C3--", lw=1,
+                label=rf"fit $\eta_0$ = {smallest:g}: $\beta$ = {beta:.2f}$\pm${beta_err:.2f}, "
+                      rf"$g$ = {g:.2f}$\pm${g_err:.2f}")
+    except (ValueError, RuntimeError) as err:  # too few or degenerate samples: say so
+        ax.text(0.02, 0.02, f"no fit: {err}", transform=ax.transAxes, fontsize=7, color="C3")
+    ax.set_yscale("log")
+    ax.set_ylim(bottom=1e-6)
+    ax.set_xlabel(r"$a_x / \sigma_{a_x}$")
+    ax.set_ylabel(r"$P(a_x / \sigma_{a_x})$")
+    ax.set_title(f"Ma = {float(point['mach']):g}", fontsize=10)
+    ax.legend(fontsize=7)
+    _title(fig, title, quick_look)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    return fig
+
+
+def fig3(summary: xr.Dataset, title: str = "", quick_look: bool = False):
+    """Kurtosis of a_x against 1 / eta0 per Mach number, Gaussian value 3 marked."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for k, mach in enumerate(summary["mach"].values):
+        point = summary.sel(mach=mach)
+        inverse = 1.0 / point["eta0"].values
+        ax.errorbar(inverse, point["accel_kurtosis"].values,
+                    yerr=point["accel_kurtosis_stderr"].values, fmt="o-", ms=4, capsize=2,
+                    color=f"C{k}", label=f"Ma = {mach:g}")
+        for e in _failed(summary, mach):
+            ax.plot([1 / e], [float(point["accel_kurtosis"].sel(eta0=e))], "o", ms=12,
+                    mfc="none", mec="C3", mew=1.5)
+    ax.axhline(3.0, color="0.4", ls="--", lw=0.8, label="Gaussian (3)")
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$1 / \eta_0$")
+    ax.set_ylabel(r"kurtosis $\langle a_x^4\rangle / \langle a_x^2\rangle^2$")
+    ax.legend(fontsize=8)
+    _title(fig, title, quick_look)
+    _footnote(fig, summary)
+    fig.tight_layout(rect=(0, 0.03, 1, 0.95))
+    return fig
+
+
+def fig4(series_list, title: str = "", quick_look: bool = False):
+    """Last snapshot of each series (rows): peculiar velocity, acceleration, density."""
+    fig, axes = plt.subplots(len(series_list), 3, figsize=(12, 3.8 * len(series_list)),
+                             squeeze=False)
+    for row, series in zip(axes, series_list):
+        if "snapshot_x" not in series:
+            raise ValueError(f"series of eta0 = {series.attrs.get('eta0')} has no snapshots")
+        last = {k: series[f"snapshot_{k}"].values[-1] for k in ("x", "y", "cx", "cy", "ax", "ay", "rho")}
+        when = float(series["snapshot_time"].values[-1])
+        label = f"Ma = {float(series.attrs['mach']):g}, $\\eta_0$ = {float(series.attrs['eta0']):g}, t = {when:.3g}"
+        speed = np.hypot(last["cx"], last["cy"])
+        accel = np.hypot(last["ax"], last["ay"])
+        panels = ((speed, r"$|\mathbf{c}|$ (peculiar velocity)", "viridis"),
+                  (accel, r"$|\mathbf{a}|$", "magma"), (last["rho"], r"$\rho$", "coolwarm"))
+        for ax, (value, name, cmap) in zip(row, panels):
+            dots = ax.scatter(last["x"], last["y"], c=value, s=6, cmap=cmap)
+            fig.colorbar(dots, ax=ax, label=name)
+            ax.set_aspect("equal")
+            ax.set_xlabel("$x$")
+            ax.set_ylabel("$y$")
+            ax.set_title(label, fontsize=8)
+        row[0].quiver(last["x"], last["y"], last["cx"], last["cy"], color="k", alpha=0.5,
+                      width=0.002)
+    _title(fig, title, quick_look)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    return fig
+
+
+def save(fig, paths) -> None:
+    """Write ``fig`` to every path (format from the suffix) and close it."""
+    for path in paths:
+        fig.savefig(path, dpi=150)
+    plt.close(fig)

@@ -1,0 +1,95 @@
+"""sph.campaign on synthetic series with known answers (no simulation needed)."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sph import campaign
+
+SHEAR_RATE = 1.0
+
+
+def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3.0, eta0=1e-3):
+    """A series whose P_xy parts have means -eta_x * shear_rate plus white noise; the
+    total carries an extra decaying transient of ``transient`` records."""
+    rng = np.random.default_rng(seed)
+    time = np.arange(1, n + 1) * 0.1
+    data = {}
+    for k, (name, eta) in enumerate(zip(("kin", "pot", "diss"), eta_parts)):
+        data[f"P_xy_{name}"] = ("time", -eta * SHEAR_RATE + 1e-3 * rng.standard_normal(n))
+    if transient:
+        data["P_xy_kin"][1][:] += 0.2 * np.exp(-np.arange(n) / transient)
+    data["dissipation"] = ("time", np.full(n, sum(eta_parts)))
+    data["rho_mean"] = ("time", 1.0 + 1e-3 * rng.standard_normal(n))
+    data["step"] = ("time", np.arange(1, n + 1) * 10)
+    samples = 200
+    data["accel_x"] = ("sample", rng.standard_normal(samples * 50))
+    data["sample_time"] = ("sample", np.repeat(np.linspace(time[0], time[-1], samples), 50))
+    attrs = {"sph_kind": "series", "shear_rate": SHEAR_RATE, "box_length": 1.0, "mach": mach,
+             "eta0": eta0, "dt_factor": dt_factor, "seed": 1, "dt": 1e-3 * dt_factor,
+             "n_side": 16, "n_particles": 256, "kappa": 3.0, "gamma": 7.0, "h": 0.1875,
+             "c_s": 1 / 3, "rho0": 1.0, "steps": 10 * n, "sample_every": 10, "accel_every": 10,
+             "git_commit": "abc", "code_sha256": "0" * 64, "config_sha256": "1" * 64}
+    return xr.Dataset(data, coords={"time": time}, attrs=attrs)
+
+
+def test_analyse_run_recovers_known_viscosities():
+    """Means of white-noise series (sd 1e-3, 4000 records): within 5 standard errors
+    (se about 1.6e-5); the Gaussian accelerations have kurtosis 3 within 0.2."""
+    point = campaign.analyse_run(fake_series((0.01, 0.02, 0.03)))
+    for name, eta in (("eta_kin", 0.01), ("eta_pot", 0.02), ("eta_diss", 0.03),
+                      ("eta_total", 0.06), ("eta_energy", 0.06)):
+        value = float(point[name].squeeze())
+        error = float(point[f"{name}_stderr"].squeeze())
+        assert abs(value - eta) <= 5 * max(error, 1e-12), (name, value, error)
+    assert abs(float(point["accel_kurtosis"].squeeze()) - 3.0) < 0.2
+    assert point["accel_pdf"].dims == ("mach", "eta0", "dt_factor", "seed", "a_bin")
+
+
+def test_transient_is_cut_and_recorded():
+    """A transient decaying over 200 records (amplitude 200 noise sd) is cut past ~3 decays."""
+    point = campaign.analyse_run(fake_series((0.01, 0.02, 0.03), transient=200))
+    cut = int(point["transient_cut_index"].squeeze())
+    assert cut >= 600
+    assert float(point["transient_cut_time"].squeeze()) == pytest.approx(cut * 0.1)
+    assert abs(float(point["eta_total"].squeeze()) - 0.06) < 5e-4
+
+
+def test_timestep_check_and_summary():
+    """Equal viscosities at both dt pass; a shift of 50 standard errors in eta_pot fails
+    and is named; the summary keeps both points and the verdicts."""
+    runs = []
+    for eta0, shift in ((1e-3, 0.0), (1e-2, 1e-3)):
+        for factor in (1.0, 0.5):
+            parts = (0.01, 0.02 + (shift if factor == 0.5 else 0.0), 0.03)
+            runs.append(campaign.analyse_run(fake_series(parts, seed=int(factor * 10) + int(eta0 * 1e4),
+                                                          dt_factor=factor, eta0=eta0)))
+    points = xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
+    check = campaign.timestep_check(points, dt_factor=0.5, n_sigma=3.0)
+    assert check["timestep_ok"].sel(mach=3.0, eta0=1e-3) == 1
+    assert check["timestep_ok"].sel(mach=3.0, eta0=1e-2) == 0
+    assert "eta_pot" in str(check["timestep_failed"].sel(mach=3.0, eta0=1e-2).values)
+    table = campaign.timestep_table(points, check)
+    assert table.count("\n") == 1 + 2 * 4 and "FAIL" in table
+    summary = campaign.summarize(points, check, {"campaign": "test"})
+    assert summary.attrs["sph_kind"] == "summary"
+    assert summary["eta_total"].dims == ("mach", "eta0")
+    assert json.loads(summary.attrs["config_json"]) == {"campaign": "test"}
+    assert summary["run_git_commit"].dims == ("mach", "eta0", "dt_factor", "seed")
+
+
+def test_config_messages_name_key_value_and_allowed():
+    """Schema errors in plain words, and the cross-key rules of check_config."""
+    jsonschema = pytest.importorskip("jsonschema")
+    schema = {"type": "object", "additionalProperties": False,
+              "properties": {"eta0": {"type": "array", "minItems": 1,
+                                      "items": {"type": "number", "exclusiveMinimum": 0}}}}
+    def message(config):
+        error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(schema).iter_errors(config))
+        return campaign.config_error_message(error)
+    assert message({"eta0": [0.1, 0.0]}) == "config error: eta0[1] = 0.0 is not allowed: it must be > 0"
+    assert "unknown key eta" in message({"eta": [1]})
+    assert "at least 1 entr" in message({"eta0": []})
+    assert "write 1.0e-5" in message({"eta0": ["1e-5"]})

@@ -1,0 +1,139 @@
+"""The Snakemake campaign workflow, end to end on config/smoke.yaml, and its config checks.
+
+The end-to-end test (marker ``workflow``, runs by default; skip it with
+``pytest -m "not workflow"``) copies the Snakefile, config/ and workflow/ into a
+temporary directory and runs ``snakemake --cores 2 --configfile config/smoke.yaml``
+there (1-3 minutes, numba compile included), then checks that every output exists,
+opens, and follows the data contract of DESIGN.md. The config tests check that a
+bad configuration is refused before any job starts, with a message naming the key.
+"""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+pytest.importorskip("snakemake")
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def workflow_copy(where: Path) -> Path:
+    for name in ("Snakefile", "config", "workflow"):
+        source = REPO / name
+        if source.is_dir():
+            shutil.copytree(source, where / name)
+        else:
+            shutil.copy(source, where / name)
+    return where
+
+
+def snakemake(where: Path, *args, timeout=900) -> subprocess.CompletedProcess:
+    return subprocess.run([*SNAKEMAKE, "--snakefile", str(where / "Snakefile"),
+                           "--directory", str(where), *args],
+                          capture_output=True, text=True, timeout=timeout, cwd=where)
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory) -> Path:
+    where = workflow_copy(tmp_path_factory.mktemp("smoke"))
+    run = snakemake(where, "--cores", "2", "--configfile", "config/smoke.yaml")
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-5000:]
+    return where
+
+
+@pytest.mark.workflow
+def test_smoke_summary_follows_the_contract(smoke):
+    """summary.nc: dims (mach, eta0) over the config's grid, every viscosity with its
+    standard error, density, kurtosis, transient cut, time-step verdict, per-run provenance."""
+    with xr.open_dataset(smoke / "results/smoke/summary.nc") as s:
+        assert s.attrs["sph_kind"] == "summary"
+        np.testing.assert_allclose(s["mach"], [0.1, 3.0])
+        np.testing.assert_allclose(s["eta0"], [1e-4, 1e-2])
+        for name in ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy"):
+            assert s[name].dims == ("mach", "eta0"), name
+            assert s[f"{name}_stderr"].dims == ("mach", "eta0"), name
+            assert np.all(np.isfinite(s[name])), name
+            assert np.all(s[f"{name}_stderr"] >= 0), name
+        for name in ("rho_mean", "accel_kurtosis", "timestep_ok", "transient_cut_time"):
+            assert s[name].dims == ("mach", "eta0"), name
+        assert set(np.unique(s["timestep_ok"])) <= {0, 1}
+        assert np.all(s["rho_mean"] > 0.5) and np.all(s["accel_kurtosis"] > 1)
+        # a plumbing check, not physics (2000 steps at N = 256): eta_diss tracks eta0
+        ratio = s["eta_diss"] / s["eta0"]
+        assert np.all((ratio > 0.5) & (ratio < 1.5)), ratio.values
+        total = s["eta_kin"] + s["eta_pot"] + s["eta_diss"]
+        np.testing.assert_allclose(s["eta_total"], total, rtol=1e-10)
+        for name in ("git_commit", "code_sha256", "config_sha256"):
+            run = s[f"run_{name}"]
+            assert run.dims == ("mach", "eta0", "dt_factor", "seed")
+            assert all(isinstance(v, str) and v for v in run.values.ravel()), name
+        assert all(len(v) == 64 for v in s["run_code_sha256"].values.ravel())
+        np.testing.assert_allclose(s["dt_factor"], [0.5, 1.0])
+        cut = s["run_transient_cut_index"].values
+        assert np.all((cut >= 0) & (cut < 100 // 2 + 1))  # 100 records; cut in the first half
+        for key in ("git_commit", "code_sha256", "config_sha256", "config_json", "history",
+                    "references", "Conventions", "input_0_sha256"):
+            assert key in s.attrs, key
+
+
+@pytest.mark.workflow
+def test_smoke_runs_points_and_checks_exist(smoke):
+    """Every run wrote a series with its provenance; the time-step table has a row per
+    point, seed and component; every rule left a log and a benchmark."""
+    results = smoke / "results/smoke"
+    series = sorted((results / "shear").rglob("*.nc"))
+    assert len(series) == 2 * 2 * 2  # mach x eta0 x dt factor, one seed
+    with xr.open_dataset(series[0]) as ds:
+        assert ds.attrs["sph_kind"] == "series" and "input_0_sha256" in ds.attrs
+    assert len(sorted((results / "points").rglob("*.nc"))) == 8
+    lines = (results / "timestep_check.csv").read_text().splitlines()
+    assert lines[0].startswith("mach,eta0,seed,component")
+    assert len(lines) == 1 + 2 * 2 * 4
+    assert all(line.endswith((",pass", ",FAIL")) for line in lines[1:])
+    assert len(list((results / "logs").rglob("*.log"))) >= 8 + 8 + 2 + 4
+    assert len(list((results / "benchmarks").rglob("*.tsv"))) >= 8 + 8 + 2 + 4
+
+
+@pytest.mark.workflow
+def test_smoke_figures_and_report(smoke):
+    """Figs. 1-4 as PNG and PDF, and the HTML report with its captions."""
+    reports = smoke / "reports/smoke"
+    for stem in ("fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis", "fig4_snapshots"):
+        assert (reports / f"{stem}.png").read_bytes()[:4] == b"\x89PNG", stem
+        assert (reports / f"{stem}.pdf").read_bytes()[:4] == b"%PDF", stem
+    run = snakemake(smoke, "--configfile", "config/smoke.yaml", "--report",
+                    str(smoke / "reports/report.html"))
+    assert run.returncode == 0, run.stderr[-3000:]
+    html = (smoke / "reports/report.html").read_text(errors="replace")
+    assert "Fig. 1" in html and "QUICK LOOK" in html
+
+
+BAD_CONFIGS = {
+    "unknown key": ("etta0: [0.1]\n", "etta0"),
+    "unknown nested key": ("model: {nside: 32}\n", "model.nside"),
+    "wrong type": ("model: {n_side: 3.5}\n", "model.n_side"),
+    "text for a number": ("eta0: [1e-5]\n", "eta0[0]"),
+    "eta0 <= 0": ("eta0: [0.1, -1.0e-3]\n", "eta0[1]"),
+    "empty grid": ("eta0: []\n", "eta0"),
+    "not in grid": ("figures: {pdf_eta0: [5.0e-5]}\n", "figures.pdf_eta0[0]"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CONFIGS))
+def test_bad_config_is_refused_before_any_job(tmp_path, case):
+    """A bad config stops Snakemake before any job, with a message naming the key and value."""
+    text, key = BAD_CONFIGS[case]
+    where = workflow_copy(tmp_path)
+    (where / "bad.yaml").write_text("campaign: smoke\n" + text)
+    run = snakemake(where, "--cores", "1", "--configfile", "config/smoke.yaml", "bad.yaml",
+                    timeout=120)
+    assert run.returncode != 0
+    message = run.stdout + run.stderr
+    assert "config error" in message and key in message, message[-2000:]
+    assert not (where / "results").exists()

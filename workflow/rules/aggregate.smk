@@ -1,0 +1,48 @@
+"""Stage 3: per-run analysis into small point files, then the campaign summary."""
+
+
+rule analyse:
+    """Transient cut (sph.analysis.equilibration_cut on the total P_xy), viscosities with
+    blocking errors, <rho>, kurtosis and PDF of a_x after the cut."""
+    input:
+        series=SERIES,
+    output:
+        point=POINT,
+    params:
+        code=CODE["analysis"],
+        bins=config["figures"]["pdf_bins"],
+        span=config["figures"]["pdf_span"],
+    log:
+        f"{LOGS}/analyse/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.log",
+    benchmark:
+        f"{BENCH}/analyse/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=shear_mem_mb,
+        runtime=10,
+    shell:
+        "sph analyse {input.series} --bins {params.bins} --span {params.span} "
+        "--out {output.point} > {log} 2>&1"
+
+
+rule summarize:
+    """All points (xarray.open_mfdataset) and the time-step verdicts -> summary (mach, eta0)."""
+    input:
+        points=ALL_POINTS,
+        check=TIMESTEP,
+    output:
+        summary=SUMMARY,
+    params:
+        code=CODE["analysis"],
+        config=json.dumps(config, sort_keys=True),
+    log:
+        f"{LOGS}/summarize.log",
+    benchmark:
+        f"{BENCH}/summarize.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    shell:
+        "sph summarize {input.points} --timestep {input.check} --config-json {params.config:q} "
+        "--out {output.summary} > {log} 2>&1"

@@ -1,0 +1,85 @@
+"""Helpers of the campaign workflow: paths, grid, resources. No rules here."""
+
+import json
+import math
+import os
+import shlex
+import sys
+
+from sph.campaign import format_value, stage_fingerprint
+
+CAMPAIGN = config["campaign"]
+RESULTS = f"results/{CAMPAIGN}"
+REPORTS = f"reports/{CAMPAIGN}"
+LOGS = f"{RESULTS}/logs"
+BENCH = f"{RESULTS}/benchmarks"
+
+N_PARTICLES = config["model"]["n_side"] ** 2
+DT_FACTORS = [1.0, config["timestep_check"]["dt_factor"]]
+# Code fingerprints per stage: an edit to the engine re-runs the simulations, an edit to
+# the analysis re-runs the analysis, an edit to the figure code only redraws.
+CODE = {stage: stage_fingerprint(stage) for stage in ("run", "analysis", "figures")}
+# Jobs find the `sph` of the Python environment that runs Snakemake, whatever the PATH.
+shell.prefix(f"set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.executable))}:$PATH; ")
+# Measured on one core: about 2.5e6 particle-steps/s, but about 5 times less in the
+# kinetic regime (Ma 3, eta0 <= 3e-4), where the neighbour list is rebuilt nearly every
+# step (40k steps at N = 1024, eta0 = 1e-5: 90 s with compile). Hence the margin of 6.
+PARTICLE_STEPS_PER_SECOND = 2.5e6
+
+
+wildcard_constraints:
+    mach=r"[0-9.e+-]+",
+    eta0=r"[0-9.e+-]+",
+    factor=r"[0-9.e+-]+",
+    seed=r"[0-9]+",
+
+
+def fmt(values):
+    """Canonical wildcard text of each grid value (1e-05, 0.0003, 3)."""
+    return [format_value(v) for v in values]
+
+
+MACHS, ETA0S, SEEDS, FACTORS = (fmt(config["mach"]), fmt(config["eta0"]),
+                                [str(s) for s in config["seeds"]], fmt(DT_FACTORS))
+SNAPSHOT_POINTS = [(format_value(p["mach"]), format_value(p["eta0"]))
+                   for p in config["snapshots"]["points"]]
+
+WARMUP = f"{RESULTS}/warmup/numba_cache.txt"
+STATE = f"{RESULTS}/relax/ma{{mach}}_seed{{seed}}.nc"
+SERIES = f"{RESULTS}/shear/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.nc"
+POINT = f"{RESULTS}/points/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.nc"
+ALL_POINTS = expand(POINT, mach=MACHS, eta0=ETA0S, factor=FACTORS, seed=SEEDS)
+TIMESTEP = f"{RESULTS}/timestep_check.nc"
+TIMESTEP_TABLE = f"{RESULTS}/timestep_check.csv"
+SUMMARY = f"{RESULTS}/summary.nc"
+SNAPSHOT_SERIES = [SERIES.format(mach=m, eta0=e, factor=format_value(1.0), seed=SEEDS[0])
+                   for m, e in SNAPSHOT_POINTS]
+FIGURES = ["fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis"]
+if SNAPSHOT_POINTS:
+    FIGURES.append("fig4_snapshots")
+ALL_FIGURES = expand(f"{REPORTS}/{{fig}}.{{ext}}", fig=FIGURES, ext=["png", "pdf"])
+
+FIGURE_STYLE = f"--title {shlex.quote(config['title'])}{' --quick-look' if config['quick_look'] else ''}"
+
+
+def snapshot_every(wildcards):
+    """Steps between snapshots: count per run, on the sample grid; 0 where none are wanted."""
+    if (wildcards.mach, wildcards.eta0) not in SNAPSHOT_POINTS or float(wildcards.factor) != 1.0:
+        return 0
+    shear = config["shear"]
+    every = shear["steps"] // config["snapshots"]["count"]
+    return max(shear["sample_every"], every // shear["sample_every"] * shear["sample_every"])
+
+
+def run_minutes(steps, margin=6.0):
+    """Runtime estimate [min] of a run of ``steps`` at N particles, with a margin and start-up."""
+    return math.ceil(margin * steps * N_PARTICLES / PARTICLE_STEPS_PER_SECOND / 60) + 2
+
+
+def shear_mem_mb(wildcards):
+    """Memory [MB]: interpreter and numba, plus the acceleration samples and snapshots."""
+    shear = config["shear"]
+    samples = shear["steps"] // shear["accel_every"] * N_PARTICLES * 12 * 3
+    every = snapshot_every(wildcards)
+    snaps = (shear["steps"] // every if every else 0) * N_PARTICLES * 7 * 8 * 3
+    return 600 + math.ceil((samples + snaps) / 1e6)

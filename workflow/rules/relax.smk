@@ -1,0 +1,56 @@
+"""Stage 1: warm the numba cache once, then relax a perturbed lattice per (mach, seed)."""
+
+
+rule warm_numba_cache:
+    """Compile (and cache) every numba kernel once before the fan-out: processes that
+    compile the same cached function at once can collide. The marker changes only when
+    the engine does (code param), and then every run is re-made anyway. (The runs must
+    not take it as ancient(): Snakemake then misses their own params changes in the
+    invocation that re-makes the marker.)"""
+    output:
+        marker=WARMUP,
+    params:
+        code=CODE["run"],
+        tmp=lambda wildcards, output: os.path.dirname(output.marker),
+    log:
+        f"{LOGS}/warm_numba_cache.log",
+    benchmark:
+        f"{BENCH}/warm_numba_cache.tsv"
+    threads: 1
+    resources:
+        mem_mb=600,
+        runtime=10,
+    shell:
+        "(export NUMBA_NUM_THREADS={threads}; "
+        "sph relax --mach 3 --n-side 8 --kappa 2.5 --out {params.tmp}/state.nc --quiet && "
+        "sph shear {params.tmp}/state.nc --eta0 0.01 --steps 20 --sample-every 10 "
+        "--accel-every 10 --snapshot-every 10 --out {params.tmp}/series.nc --quiet && "
+        "rm {params.tmp}/state.nc {params.tmp}/series.nc && "
+        "echo 'numba cache warm for code {params.code}' > {output.marker}) > {log} 2>&1"
+
+
+rule relax:
+    """Unsheared prerun: perturbed lattice -> calm, disordered state (criteria recorded
+    in the state file, see sph.simulate.relax)."""
+    input:
+        warm=WARMUP,
+    output:
+        state=STATE,
+    params:
+        code=CODE["run"],
+        model=config["model"],
+        relax=config["relax"],
+    log:
+        f"{LOGS}/relax/ma{{mach}}_seed{{seed}}.log",
+    benchmark:
+        f"{BENCH}/relax/ma{{mach}}_seed{{seed}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=600,
+        runtime=run_minutes(config["relax"]["max_steps"], margin=1.5),
+    shell:
+        "export NUMBA_NUM_THREADS={threads}; "
+        "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "
+        "--n-side {params.model[n_side]} --kappa {params.model[kappa]} "
+        "--gamma {params.model[gamma]} --relax-eta0 {params.relax[eta0]} "
+        "--max-steps {params.relax[max_steps]} --out {output.state} > {log} 2>&1"

@@ -1,0 +1,29 @@
+"""Stage 2: sheared production runs, one per (mach, eta0, dt factor, seed)."""
+
+
+rule shear:
+    """Lees-Edwards production run from a relaxed state; dt is the engine's default
+    (the paper's where it applies) times the dt factor."""
+    input:
+        warm=WARMUP,
+        state=STATE,
+    output:
+        series=SERIES,
+    params:
+        code=CODE["run"],
+        shear=config["shear"],
+        snapshot_every=snapshot_every,
+    log:
+        f"{LOGS}/shear/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.log",
+    benchmark:
+        f"{BENCH}/shear/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=shear_mem_mb,
+        runtime=run_minutes(config["shear"]["steps"]),
+    shell:
+        "export NUMBA_NUM_THREADS={threads}; "
+        "sph shear {input.state} --eta0 {wildcards.eta0} --dt-factor {wildcards.factor} "
+        "--steps {params.shear[steps]} --sample-every {params.shear[sample_every]} "
+        "--accel-every {params.shear[accel_every]} --snapshot-every {params.snapshot_every} "
+        "--out {output.series} > {log} 2>&1"

@@ -1,0 +1,24 @@
+"""Stage 3b: every point at dt against dt * dt_factor; failing points are flagged, never dropped."""
+
+
+rule timestep_check:
+    input:
+        points=ALL_POINTS,
+    output:
+        check=TIMESTEP,
+        table=report(TIMESTEP_TABLE, caption="../report/timestep_check.rst",
+                     category="Time-step check"),
+    params:
+        code=CODE["analysis"],
+        check=config["timestep_check"],
+    log:
+        f"{LOGS}/timestep_check.log",
+    benchmark:
+        f"{BENCH}/timestep_check.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "sph timestep-check {input.points} --dt-factor {params.check[dt_factor]} "
+        "--n-sigma {params.check[n_sigma]} --out {output.check} --csv {output.table} > {log} 2>&1"

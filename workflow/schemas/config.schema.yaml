@@ -1,0 +1,162 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Configuration of an SPH shear-viscosity campaign (Ellero, Espanol & Adams,
+  PRE 82, 046702, 2010). It says *what* to compute; how (cores, executor) is
+  given on the command line or in a profile. Numbers in exponent form need a
+  dot in YAML (1.0e-5, not 1e-5), or they are read as strings.
+type: object
+additionalProperties: false
+properties:
+  campaign:
+    description: name of the campaign; its outputs go to results/<campaign>/ and reports/<campaign>/
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    default: paper
+  title:
+    description: one-line label printed on every figure and in the report
+    type: string
+    default: "Ellero, Espanol & Adams (2010) campaign"
+  quick_look:
+    description: true for short runs; figures and captions then say they are a quick look, not the paper's statistics
+    type: boolean
+    default: false
+  model:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_side:
+        description: particles per side of the initial lattice, N = n_side^2 (paper 32)
+        type: integer
+        minimum: 4
+        default: 32
+      kappa:
+        description: kernel support over lattice spacing, h = kappa L / n_side (paper 3)
+        type: number
+        exclusiveMinimum: 1
+        default: 3.0
+      gamma:
+        description: exponent of the equation of state (Eq. 6; not given in the paper, 7 is usual)
+        type: number
+        minimum: 1
+        default: 7.0
+  seeds:
+    description: seeds of the initial perturbation; each seed is an independent replica of every point
+    type: array
+    items: {type: integer, minimum: 0}
+    minItems: 1
+    uniqueItems: true
+    default: [1]
+  mach:
+    description: Mach numbers Ma = shear_rate L / c_s (paper 0.1 and 3)
+    type: array
+    items: {type: number, exclusiveMinimum: 0}
+    minItems: 1
+    uniqueItems: true
+    default: [0.1, 3.0]
+  eta0:
+    description: input viscosities eta0 [mass/(length time)], each > 0 (paper 1e-5 to 1)
+    type: array
+    items: {type: number, exclusiveMinimum: 0}
+    minItems: 1
+    uniqueItems: true
+    default: [1.0e-5, 3.0e-5, 1.0e-4, 2.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0]
+  relax:
+    description: the unsheared prerun that turns the perturbed lattice into a calm disordered state
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      eta0:
+        description: viscosity of the relaxation
+        type: number
+        exclusiveMinimum: 0
+        default: 0.1
+      max_steps:
+        description: step cap; the prerun fails if not relaxed by then
+        type: integer
+        minimum: 1
+        default: 200000
+  shear:
+    description: the sheared production runs (dt is the engine's default, the paper's where it applies)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      steps:
+        description: time steps of each production run, transient included (paper > 1e6 after the transient)
+        type: integer
+        minimum: 1
+        default: 1100000
+      sample_every:
+        description: steps per record of the stress series (each record is the mean over its window)
+        type: integer
+        minimum: 1
+        default: 100
+      accel_every:
+        description: steps between samples of a_x of all particles (multiple of sample_every)
+        type: integer
+        minimum: 1
+        default: 1000
+  timestep_check:
+    description: every point is run again at dt times dt_factor; the viscosities must agree within n_sigma combined standard errors
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dt_factor:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.5
+      n_sigma:
+        description: pass if |eta(dt) - eta(dt factor)| <= n_sigma sqrt(se1^2 + se2^2) for every component
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+  snapshots:
+    description: field snapshots (Fig. 4) are recorded in the reference-dt runs of these points
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      points:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [mach, eta0]
+          properties:
+            mach: {type: number, exclusiveMinimum: 0}
+            eta0: {type: number, exclusiveMinimum: 0}
+        default: [{mach: 3.0, eta0: 1.0e-4}, {mach: 3.0, eta0: 2.0e-4}]
+      count:
+        description: snapshots per run, evenly spaced; the figure shows the last
+        type: integer
+        minimum: 1
+        default: 4
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      pdf_mach:
+        description: Mach number of the acceleration PDFs of Fig. 2 (paper 3)
+        type: number
+        exclusiveMinimum: 0
+        default: 3.0
+      pdf_eta0:
+        description: eta0 values of the PDFs of Fig. 2 (each in the eta0 grid); the fit is made to the smallest
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        default: [1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]
+      pdf_bins:
+        type: integer
+        minimum: 5
+        default: 81
+      pdf_span:
+        description: the PDF covers -span..span standard deviations
+        type: number
+        exclusiveMinimum: 0
+        default: 10.0
