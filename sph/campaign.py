@@ -244,6 +244,12 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     for name, result in values.items():
         data[name] = (RUN_DIMS, grid(result.mean))
         data[f"{name}_stderr"] = (RUN_DIMS, grid(result.stderr))
+    record_time = float(attrs["sample_every"]) * float(attrs["dt"])
+    data["tau_int_P_xy"] = (RUN_DIMS, grid(
+        analysis.integrated_autocorrelation_time(total[kept]) * record_time
+        if time.size - cut > 1 else float("nan")))
+    data["dt_within_run_limits"] = (RUN_DIMS, grid(int(attrs.get("dt_within_run_limits", -1)),
+                                                   np.int8))
     data["eta_total_plateau"] = (RUN_DIMS, grid(int(values["eta_total"].plateau), np.int8))
     data["eta_total_block_size"] = (RUN_DIMS, grid(values["eta_total"].block_size, np.int64))
     data["accel_kurtosis"] = (RUN_DIMS, grid(kurt))
@@ -285,6 +291,8 @@ _DESCRIPTIONS = {
     "rho_mean": "mean SPH density",
     "accel_kurtosis": "kurtosis <a^4>/<a^2>^2 of a_x about its mean (Gaussian 3)",
     "transient_cut_time": "time of the transient cut (end of the last discarded record)",
+    "tau_int_P_xy": "integrated autocorrelation time of the total P_xy after the cut [time]",
+    "dt_within_run_limits": "1 if dt stayed below the force and flow limits met in the run",
     "transient_cut_step": "step of the transient cut",
     "transient_cut_index": "index of the first record kept",
 }
@@ -410,6 +418,8 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
     out["accel_pdf"] = (ref["accel_pdf"] * weights).sum("seed") / total
     out["accel_pdf_stderr"] = np.sqrt(((ref["accel_pdf_stderr"] * weights) ** 2).sum("seed")) / total
     out = out.assign_coords(a_bin=points["a_bin"])
+    out["tau_int_P_xy"] = ref["tau_int_P_xy"].mean("seed")
+    out["dt_within_run_limits"] = points["dt_within_run_limits"].min(("seed", "dt_factor"))
     out["transient_cut_time"] = ref["transient_cut_time"].max("seed")
     out["transient_cut_step"] = ref["transient_cut_step"].max("seed")
     for name in ("timestep_ok", "timestep_max_z", "timestep_failed"):

@@ -59,11 +59,14 @@ class HealthLimits:
     """Bounds outside which a run is stopped with a diagnosis.
 
     density: particle densities allowed, in units of rho0;
-    min_separation: closest pair allowed, in lattice spacings.
+    min_separation: closest pair allowed, in lattice spacings; 0 (the default)
+    checks nothing. Close approaches are not a sign of trouble in this model:
+    the Lucy force vanishes as r -> 0 (w' ~ r), and in the kinetic regime at Ma 3
+    pairs pass within 4e-4 spacings of each other in runs that are otherwise sane.
     """
 
     density: tuple[float, float] = (0.2, 5.0)
-    min_separation: float = 1e-3
+    min_separation: float = 0.0
 
 
 def _positive_int(name, value, minimum=1):
@@ -95,7 +98,7 @@ def _diagnose(engine: Integrator, step: TimeStep, limits: HealthLimits,
         if (rho[i] < bound) if word == "below" else (rho[i] > bound):
             return (f"{where}: density of particle {engine.ids[i]} is {rho[i]:.3g} rho0, {word} "
                     f"the bound {bound:g} rho0; {cause}")
-    closest = engine.closest_pair()
+    closest = engine.closest_pair() if limits.min_separation > 0 else None
     if closest is not None and closest[0] < limits.min_separation * p.spacing:
         r, i, j = closest
         return (f"{where}: particles {engine.ids[i]} and {engine.ids[j]} are {r / p.spacing:.3g} "

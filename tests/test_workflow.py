@@ -137,3 +137,70 @@ def test_bad_config_is_refused_before_any_job(tmp_path, case):
     message = run.stdout + run.stderr
     assert "config error" in message and key in message, message[-2000:]
     assert not (where / "results").exists()
+
+
+def dry_run_jobs(where: Path, *configs: str) -> dict[str, int]:
+    """Jobs per rule that a dry run would execute (empty when nothing is to be done)."""
+    run = snakemake(where, "--dry-run", "--configfile", *configs, timeout=300)
+    assert run.returncode == 0, run.stderr[-3000:]
+    jobs, table = {}, False
+    for line in run.stdout.splitlines():
+        words = line.split()
+        if words[:2] == ["job", "count"]:
+            table = True
+        elif table and len(words) == 2 and words[1].isdigit() and words[0] != "total":
+            jobs[words[0]] = int(words[1])
+        elif table and words[:1] == ["total"]:
+            break
+    return jobs
+
+
+@pytest.mark.workflow
+def test_nothing_reruns_unless_it_changed(smoke):
+    """After a complete run nothing is re-run; a changed production length re-runs the
+    shear runs and what depends on them, but neither the prerun nor the warm-up."""
+    assert dry_run_jobs(smoke, "config/smoke.yaml") == {}
+    (smoke / "longer.yaml").write_text("shear: {steps: 2020}\n")
+    jobs = dry_run_jobs(smoke, "config/smoke.yaml", "longer.yaml")
+    assert jobs.get("shear") == 8 and jobs.get("summarize") == 1
+    assert "relax" not in jobs and "warm_numba_cache" not in jobs
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_killed_campaign_resumes_from_checkpoints(tmp_path):
+    """SIGTERM to Snakemake while shear runs are going: the runs save checkpoints and
+    stop; the same command again finishes the campaign, the interrupted runs resume
+    from their checkpoints (series attribute resumed = 1) and the runs that had
+    finished are not re-run (their files are untouched)."""
+    import signal
+    import time
+
+    where = workflow_copy(tmp_path)
+    (where / "long.yaml").write_text("shear: {steps: 60000, sample_every: 100, accel_every: 1000}\n"
+                                     "snapshots: {points: []}\n")
+    configs = ["--configfile", "config/smoke.yaml", "long.yaml"]
+    cmd = [*SNAKEMAKE, "--snakefile", str(where / "Snakefile"), "--directory", str(where),
+           "--cores", "2", *configs]
+    proc = subprocess.Popen(cmd, cwd=where, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    shear = where / "results/smoke/shear"
+    deadline = time.monotonic() + 600
+    while not (len(list(shear.rglob("*.nc"))) >= 1 and
+               len(list((where / "results/smoke/logs/shear").rglob("*.log"))) >= 3):
+        assert proc.poll() is None and time.monotonic() < deadline
+        time.sleep(0.2)
+    time.sleep(1.0)
+    finished = {p: p.stat().st_mtime_ns for p in shear.rglob("*.nc")}
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=300)
+    checkpoints = list(shear.rglob("*.checkpoint"))
+    assert checkpoints, "no run saved a checkpoint on SIGTERM"
+    run = snakemake(where, "--cores", "2", *configs)
+    assert run.returncode == 0, run.stderr[-3000:]
+    for path, mtime in finished.items():
+        assert path.stat().st_mtime_ns == mtime, f"{path} was re-run"
+    for ckpt in checkpoints:
+        series = Path(str(ckpt)[: -len(".checkpoint")])
+        with xr.open_dataset(series) as ds:
+            assert ds.attrs["resumed"] == 1 and ds.attrs["status"] == "complete"
+        assert not ckpt.exists()
