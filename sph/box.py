@@ -39,7 +39,16 @@ def separation(xi, yi, xj, yj, box_length, offset):
         dy += box_length
         dx += offset
         s = -1.0
-    dx -= box_length * math.floor(dx / box_length + 0.5)
+    # |dx| < 2L here (offset in [0, L)); compare-and-subtract is exact and, with
+    # predictable branches, faster than floor
+    if dx > half:
+        dx -= box_length
+        if dx > half:
+            dx -= box_length
+    elif dx < -half:
+        dx += box_length
+        if dx < -half:
+            dx += box_length
     return dx, dy, s
 
 
