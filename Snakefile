@@ -33,6 +33,7 @@ include: "workflow/rules/shear.smk"
 include: "workflow/rules/timestep_check.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/wave.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -43,4 +44,5 @@ rule all:
         summary=SUMMARY,
         timestep=TIMESTEP_TABLE,
         figures=ALL_FIGURES,
+        findings=FINDINGS,
     default_target: True

@@ -29,6 +29,11 @@ snapshots:
     - {mach: 3.0, eta0: 1.0e-4}
     - {mach: 3.0, eta0: 2.0e-4}
   count: 4
+wave:                   # validation beyond the paper: shear-wave decay, no shear
+  mach: [0.1, 3.0]
+  eta0: [1.0, 0.1, 1.0e-2, 1.0e-3, 1.0e-4]
+  decay_times: 1.5
+  max_steps: 40000
 figures:
   pdf_mach: 3.0
   pdf_eta0: [1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]

@@ -13,6 +13,9 @@ shear:
   steps: 200000
 snapshots:
   points: []
+wave:
+  mach: [0.1]
+  eta0: [0.1, 1.0e-2]
 figures:
   pdf_mach: 0.1
   pdf_eta0: [1.0e-3, 1.0e-2]

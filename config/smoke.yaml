@@ -18,5 +18,9 @@ snapshots:
     - {mach: 3.0, eta0: 1.0e-4}
     - {mach: 3.0, eta0: 1.0e-2}
   count: 2
+wave:
+  mach: [0.1]
+  eta0: [0.1, 1.0e-2]
+  max_steps: 2000
 figures:
   pdf_eta0: [1.0e-4, 1.0e-2]

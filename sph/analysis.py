@@ -13,11 +13,14 @@ them into numbers with honest uncertainties:
 * the acceleration statistics of Ellero, Espanol & Adams, Phys. Rev. E 82,
   046702 (2010): kurtosis, the unit-variance PDF and the stretched-exponential
   form used there (:func:`kurtosis`, :func:`scaled_pdf`,
-  :func:`stretched_exponential`, :func:`fit_stretched_exponential`).
+  :func:`stretched_exponential`, :func:`fit_stretched_exponential`);
+* the decay rate of a shear wave, with a check that it decays rather than
+  rings (:func:`fit_decay`).
 
 All functions take plain 1-D float numpy arrays and do no I/O.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -367,3 +370,51 @@ def fit_stretched_exponential(
     beta, g = parameters
     beta_err, g_err = np.sqrt(np.diag(covariance))
     return float(beta), float(beta_err), float(g), float(g_err)
+
+
+@dataclass(frozen=True)
+class DecayFit:
+    """Exponential decay a(t) = a0 exp(-rate t) fitted to a wave amplitude.
+
+    ``valid`` is False when the amplitude oscillates (changes sign while above
+    the noise) or is not exponential; ``reason`` says which. ``t_end`` is the
+    end of the fitted window.
+    """
+
+    rate: float
+    rate_stderr: float
+    valid: bool
+    oscillating: bool
+    t_end: float
+    reason: str
+
+
+def fit_decay(t: np.ndarray, a: np.ndarray, noise: float) -> DecayFit:
+    """Fit log a(t) by a straight line from t = 0 until a first falls below
+    max(a0 / 10, 3 noise); ``noise`` is the amplitude's noise level (e.g. the
+    rms of the out-of-phase projection). Flags a sign change above the noise
+    as oscillating and an R^2 below 0.99 of the log-linear fit as not exponential.
+    """
+    t = _as_series(t, "t")
+    a = _as_series(a, "a")
+    if t.shape != a.shape:
+        raise ValueError(f"t and a must have the same shape, got {t.shape} and {a.shape}")
+    a0 = a[0]
+    if a0 <= 0:
+        raise ValueError(f"a[0] = {a0!r} must be > 0 (the initial amplitude)")
+    floor = max(0.1 * a0, 3.0 * abs(noise))
+    below = np.flatnonzero(a < floor)
+    end = int(below[0]) if below.size else a.size
+    oscillating = bool(np.any(a[end:] < -3.0 * abs(noise)) and end < a.size)
+    window = slice(0, max(end, 2))
+    if end < 5:
+        return DecayFit(math.nan, math.nan, False, oscillating, float(t[end - 1] if end else t[0]),
+                        "decays below the noise within 5 samples")
+    tt, la = t[window], np.log(a[window])
+    slope, intercept = np.polyfit(tt, la, 1)
+    resid = la - (slope * tt + intercept)
+    r2 = 1.0 - resid.var() / la.var() if la.var() > 0 else 0.0
+    stderr = math.sqrt(resid.var() * tt.size / (tt.size - 2) / np.sum((tt - tt.mean()) ** 2))
+    reason = "oscillates (elastic response)" if oscillating else (
+        "not exponential (R^2 < 0.99)" if r2 < 0.99 else "")
+    return DecayFit(float(-slope), float(stderr), not reason, oscillating, float(tt[-1]), reason)

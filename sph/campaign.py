@@ -44,9 +44,9 @@ KURTOSIS_BLOCKS = 10
 
 # Modules each stage of a campaign depends on, for the code fingerprints that
 # make Snakemake re-run a stage when (and only when) its code changes.
-_NOT_ENGINE = {"analysis.py", "campaign.py", "figures.py"}
+_NOT_ENGINE = {"analysis.py", "campaign.py", "figures.py", "findings.py", "bench.py"}
 _STAGE_MODULES = {
-    "analysis": ("analysis.py", "campaign.py", "io.py", "provenance.py"),
+    "analysis": ("analysis.py", "campaign.py", "findings.py", "io.py", "provenance.py"),
     "figures": ("analysis.py", "figures.py", "io.py"),
 }
 
@@ -167,6 +167,10 @@ def check_config(config: dict) -> None:
                    gamma=float(config["model"]["gamma"]), mach=float(mach))
         except ParameterError as err:
             raise ConfigError(f"config error: model: {err}") from None
+    for i, mach in enumerate(config["wave"]["mach"]):
+        if not _in_grid(mach, config["mach"]):
+            raise ConfigError(f"config error: wave.mach[{i}] = {mach!r} is not allowed: it must "
+                              f"be one of mach {config['mach']} (the wave starts from its prerun)")
     figures = config["figures"]
     if not _in_grid(figures["pdf_mach"], config["mach"]):
         raise ConfigError(f"config error: figures.pdf_mach = {figures['pdf_mach']!r} is not "
@@ -441,3 +445,45 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
                  **provenance_attrs(config, inputs=inputs,
                                     what="Summary of an SPH shear-viscosity campaign")}
     return out
+
+
+# --------------------------------------------------------------------------- shear waves
+
+
+def wave_summary(waves: list[xr.Dataset], inputs=()) -> xr.Dataset:
+    """Decay fits of shear-wave runs over (mach, eta0): eta_eff = rho0 rate / k^2.
+
+    The noise level of each amplitude is the rms of its out-of-phase (cosine)
+    projection; :func:`sph.analysis.fit_decay` flags runs that ring or do not
+    decay exponentially, and their eta_eff is kept but marked invalid.
+    """
+    rows = []
+    for w in waves:
+        a = w.attrs
+        fit = analysis.fit_decay(w["time"].values, w["amplitude_sin"].values,
+                                 noise=float(np.std(w["amplitude_cos"].values)))
+        scale = float(a["rho0"]) / float(a["wave_number"]) ** 2
+        rows.append((float(a["mach"]), float(a["eta0"]), fit.rate * scale,
+                     fit.rate_stderr * scale, fit, str(a.get("code_sha256", "unknown"))))
+    machs = sorted({r[0] for r in rows})
+    eta0s = sorted({r[1] for r in rows})
+    shape = (len(machs), len(eta0s))
+    out = {name: np.full(shape, np.nan) for name in ("eta_eff", "eta_eff_stderr", "fit_t_end")}
+    flags = {name: np.zeros(shape, np.int8) for name in ("fit_valid", "oscillating")}
+    reason = np.full(shape, "not run", dtype=object)
+    for mach, eta0, eta, err, fit, _ in rows:
+        i, j = machs.index(mach), eta0s.index(eta0)
+        out["eta_eff"][i, j], out["eta_eff_stderr"][i, j] = eta, err
+        out["fit_t_end"][i, j] = fit.t_end
+        flags["fit_valid"][i, j], flags["oscillating"][i, j] = fit.valid, fit.oscillating
+        reason[i, j] = fit.reason or "valid"
+    dims = ("mach", "eta0")
+    ds = xr.Dataset({**{k: (dims, v) for k, v in out.items()},
+                     **{k: (dims, v) for k, v in flags.items()}, "fit_reason": (dims, reason)},
+                    coords={"mach": machs, "eta0": eta0s})
+    ds["eta_eff"].attrs = {"long_name": "viscosity from the shear-wave decay, rho0 rate / k^2",
+                           "units": "mass length-1 time-1"}
+    ds.attrs = {"sph_kind": "wave_summary",
+                **provenance_attrs({"waves": [str(p) for p in inputs]}, inputs=inputs,
+                                   what="Shear-wave decay fits")}
+    return ds

@@ -7,6 +7,7 @@ summary), ``sph figures``. Any file: ``sph info``.
 
 import argparse
 import json
+import os
 import sys
 
 from .checkpoint import Checkpointer, RunInterrupted
@@ -100,7 +101,8 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--out", required=True, help="summary file to write (netCDF)")
 
     f = sub.add_parser("figures", help="draw one of the paper's figures (PNG, PDF, ...)")
-    f.add_argument("figure", choices=["fig1", "fig2", "fig3", "fig4"])
+    f.add_argument("figure", choices=["fig1", "fig2", "fig3", "fig4", "wave"])
+    f.add_argument("--waves", help="wave summary (wave; with --summary for the stress viscosity)")
     f.add_argument("--summary", help="summary file (fig1, fig2, fig3)")
     f.add_argument("--series", nargs="*", default=[], help="series files with snapshots (fig4)")
     f.add_argument("--out", nargs="+", required=True, help="files to write; format from suffix")
@@ -109,6 +111,28 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("--pdf-mach", type=float, default=3.0, help="Mach number of fig2")
     f.add_argument("--pdf-eta0", type=float, nargs="+", default=[1e-5, 1e-4, 1e-3, 1e-2],
                    help="eta0 values of fig2 (the fit is to the smallest)")
+
+    w = sub.add_parser("wave", help="shear-wave decay in a periodic box from a state file",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    w.add_argument("state", help="state file written by 'sph relax'")
+    w.add_argument("--eta0", type=float, required=True,
+                   help="input shear viscosity eta0 [mass/(length time)]")
+    w.add_argument("--out", required=True, help="wave file to write (netCDF)")
+    w.add_argument("--amplitude", type=float, default=0.01, help="initial amplitude [c_s]")
+    w.add_argument("--decay-times", type=float, default=1.5,
+                   help="run length in decay times rho0 / (eta0 k^2)")
+    w.add_argument("--max-steps", type=int, default=40000, help="step cap")
+    w.add_argument("--sample-every", type=int, default=10, help="steps per amplitude record")
+    w.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+    ws = sub.add_parser("wave-summary", help="decay fits of wave files into one summary")
+    ws.add_argument("waves", nargs="+", help="wave files written by 'sph wave'")
+    ws.add_argument("--out", required=True, help="summary file to write (netCDF)")
+
+    fd = sub.add_parser("findings", help="the paper's findings checked against a summary (HTML)")
+    fd.add_argument("summary", help="summary file written by 'sph summarize'")
+    fd.add_argument("--title", default="The paper's findings, checked", help="page title")
+    fd.add_argument("--out", required=True, help="HTML file to write")
 
     i = sub.add_parser("info", help="print the parameters and provenance of a file")
     i.add_argument("file", help="state, series or summary file")
@@ -124,8 +148,10 @@ def _checkpoint_options(parser) -> None:
                        help="checkpoint file (default: OUT.checkpoint; removed when done)")
     group.add_argument("--checkpoint-every", type=int, default=0,
                        help="steps between checkpoints (0: by time only)")
-    group.add_argument("--checkpoint-minutes", type=float, default=10.0,
-                       help="minutes between checkpoints (0: by steps only)")
+    group.add_argument("--checkpoint-minutes", type=float,
+                       default=float(os.environ.get("SPH_CHECKPOINT_MINUTES", 10.0)),
+                       help="minutes between checkpoints (0: by steps only); default from "
+                       "the environment variable SPH_CHECKPOINT_MINUTES, else 10")
     group.add_argument("--no-checkpoint", action="store_true", help="no checkpoints, no resume")
 
 
@@ -199,7 +225,12 @@ def _figures(args) -> None:
     from . import figures
 
     style = {"title": args.title, "quick_look": args.quick_look}
-    if args.figure == "fig4":
+    if args.figure == "wave":
+        if not (args.waves and args.summary):
+            raise ParameterError("the wave figure needs --waves and --summary")
+        fig = figures.fig_wave(read_dataset(args.waves, kind="wave_summary"),
+                               read_dataset(args.summary, kind="summary"), **style)
+    elif args.figure == "fig4":
         if not args.series:
             raise ParameterError("fig4 needs --series files with snapshots")
         fig = figures.fig4([read_dataset(p, kind="series") for p in args.series], **style)
@@ -212,6 +243,33 @@ def _figures(args) -> None:
         else:
             fig = getattr(figures, args.figure)(summary, **style)
     figures.save(fig, args.out)
+
+
+def _wave(args) -> None:
+    from .wave import shear_wave
+
+    state = read_dataset(args.state, kind="state")
+    wave = shear_wave(state, state_params(state, eta0=args.eta0), amplitude=args.amplitude,
+                      decay_times=args.decay_times, max_steps=args.max_steps,
+                      sample_every=args.sample_every, progress=not args.quiet,
+                      inputs=[args.state])
+    write_dataset(wave, args.out)
+
+
+def _wave_summary(args) -> None:
+    from .campaign import wave_summary
+
+    write_dataset(wave_summary([read_dataset(p, kind="wave") for p in args.waves],
+                               inputs=args.waves), args.out)
+
+
+def _findings(args) -> None:
+    from pathlib import Path
+
+    from .findings import findings_html, paper_findings
+
+    summary = read_dataset(args.summary, kind="summary")
+    Path(args.out).write_text(findings_html(paper_findings(summary), args.title))
 
 
 def _info(args) -> None:
@@ -234,7 +292,8 @@ def main(argv=None) -> int:
     try:
         {"relax": _relax, "shear": _shear, "info": _info, "analyse": _analyse,
          "timestep-check": _timestep_check, "summarize": _summarize,
-         "figures": _figures}[args.command](args)
+         "figures": _figures, "wave": _wave, "wave-summary": _wave_summary,
+         "findings": _findings}[args.command](args)
     except (ParameterError, FileContractError) as err:
         print(f"sph {args.command}: error: {err}", file=sys.stderr)
         return 2

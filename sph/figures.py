@@ -181,6 +181,37 @@ def fig4(series_list, title: str = "", quick_look: bool = False):
     return fig
 
 
+def fig_wave(waves: xr.Dataset, summary: xr.Dataset, title: str = "", quick_look: bool = False):
+    """eta_eff / eta0 from the shear-wave decay against eta0, beside the stress's eta / eta0.
+
+    Filled markers: valid decay fits; open red markers: the amplitude rang or did not
+    decay exponentially (the fit is shown but not to be trusted).
+    """
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for k, mach in enumerate(waves["mach"].values):
+        w = waves.sel(mach=mach)
+        eta0 = w["eta0"].values
+        ratio, err = w["eta_eff"].values / eta0, w["eta_eff_stderr"].values / eta0
+        valid = w["fit_valid"].values.astype(bool)
+        ax.errorbar(eta0[valid], ratio[valid], yerr=err[valid], fmt="o", color=f"C{k}",
+                    capsize=2, label=f"shear wave, Ma = {mach:g}")
+        ax.plot(eta0[~valid], ratio[~valid], "o", mfc="none", mec="C3", ms=8,
+                label="wave fit invalid (rings or not exponential)" if (~valid).any() else None)
+        if mach in summary["mach"].values:
+            s = summary.sel(mach=mach)
+            ax.plot(s["eta0"].values, s["eta_total"].values / s["eta0"].values, "D-", ms=3,
+                    lw=0.8, color=f"C{k}", alpha=0.6, label=f"stress $\\eta/\\eta_0$, Ma = {mach:g}")
+    ax.axhline(1.0, color="0.5", ls="--", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\eta_0$")
+    ax.set_ylabel(r"$\eta_{\rm eff} / \eta_0$")
+    ax.legend(fontsize=7)
+    _title(fig, title, quick_look)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    return fig
+
+
 def save(fig, paths) -> None:
     """Write ``fig`` to every path (format from the suffix) and close it."""
     for path in paths:

@@ -104,7 +104,8 @@ def test_smoke_runs_points_and_checks_exist(smoke):
 def test_smoke_figures_and_report(smoke):
     """Figs. 1-4 as PNG and PDF, and the HTML report with its captions."""
     reports = smoke / "reports/smoke"
-    for stem in ("fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis", "fig4_snapshots"):
+    for stem in ("fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis", "fig4_snapshots",
+                 "fig_wave"):
         assert (reports / f"{stem}.png").read_bytes()[:4] == b"\x89PNG", stem
         assert (reports / f"{stem}.pdf").read_bytes()[:4] == b"%PDF", stem
     run = snakemake(smoke, "--configfile", "config/smoke.yaml", "--report",
@@ -112,6 +113,10 @@ def test_smoke_figures_and_report(smoke):
     assert run.returncode == 0, run.stderr[-3000:]
     html = (smoke / "reports/report.html").read_text(errors="replace")
     assert "Fig. 1" in html and "QUICK LOOK" in html
+    findings = (reports / "findings.html").read_text()
+    assert findings.count("<tr>") >= 10 and "eta_diss = eta0" in findings
+    with xr.open_dataset(smoke / "results/smoke/wave_summary.nc") as waves:
+        assert waves["eta_eff"].dims == ("mach", "eta0") and np.all(waves["eta_eff"] > 0)
 
 
 BAD_CONFIGS = {
@@ -169,32 +174,39 @@ def test_nothing_reruns_unless_it_changed(smoke):
 @pytest.mark.workflow
 @pytest.mark.slow
 def test_killed_campaign_resumes_from_checkpoints(tmp_path):
-    """SIGTERM to Snakemake while shear runs are going: the runs save checkpoints and
-    stop; the same command again finishes the campaign, the interrupted runs resume
-    from their checkpoints (series attribute resumed = 1) and the runs that had
-    finished are not re-run (their files are untouched)."""
+    """The whole campaign killed with SIGKILL (a crash: no process can save anything)
+    while shear runs are going: only their periodic checkpoints (here every 0.3 s)
+    survive. After ``snakemake --unlock`` the same command finishes the campaign: the
+    interrupted runs resume from their checkpoints (series attribute resumed = 1) and
+    the runs that had finished are not re-run (their files are untouched)."""
+    import os
     import signal
     import time
 
     where = workflow_copy(tmp_path)
-    (where / "long.yaml").write_text("shear: {steps: 60000, sample_every: 100, accel_every: 1000}\n"
+    (where / "long.yaml").write_text("shear: {steps: 100000, sample_every: 100, accel_every: 1000}\n"
                                      "snapshots: {points: []}\n")
     configs = ["--configfile", "config/smoke.yaml", "long.yaml"]
     cmd = [*SNAKEMAKE, "--snakefile", str(where / "Snakefile"), "--directory", str(where),
            "--cores", "2", *configs]
-    proc = subprocess.Popen(cmd, cwd=where, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    env = {**os.environ, "SPH_CHECKPOINT_MINUTES": "0.005"}
+    proc = subprocess.Popen(cmd, cwd=where, env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
     shear = where / "results/smoke/shear"
     deadline = time.monotonic() + 600
-    while not (len(list(shear.rglob("*.nc"))) >= 1 and
-               len(list((where / "results/smoke/logs/shear").rglob("*.log"))) >= 3):
+    # a finished run, and one under way that has saved a checkpoint (removed when done)
+    while not (any(shear.rglob("*.nc")) and any(shear.rglob("*.checkpoint"))):
         assert proc.poll() is None and time.monotonic() < deadline
         time.sleep(0.2)
     time.sleep(1.0)
     finished = {p: p.stat().st_mtime_ns for p in shear.rglob("*.nc")}
-    proc.send_signal(signal.SIGTERM)
-    proc.wait(timeout=300)
+    os.killpg(proc.pid, signal.SIGKILL)  # snakemake and every job
+    proc.wait(timeout=60)
     checkpoints = list(shear.rglob("*.checkpoint"))
-    assert checkpoints, "no run saved a checkpoint on SIGTERM"
+    assert checkpoints, "no interrupted run left a checkpoint"
+    finished = {p: m for p, m in finished.items() if p.exists()}  # kept as complete
+    assert finished
+    assert snakemake(where, "--unlock", *configs).returncode == 0
     run = snakemake(where, "--cores", "2", *configs)
     assert run.returncode == 0, run.stderr[-3000:]
     for path, mtime in finished.items():

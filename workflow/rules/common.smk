@@ -59,6 +59,14 @@ if SNAPSHOT_POINTS:
     FIGURES.append("fig4_snapshots")
 ALL_FIGURES = expand(f"{REPORTS}/{{fig}}.{{ext}}", fig=FIGURES, ext=["png", "pdf"])
 
+WAVE_MACHS, WAVE_ETA0S = fmt(config["wave"]["mach"]), fmt(config["wave"]["eta0"])
+WAVE = f"{RESULTS}/wave/ma{{mach}}/eta{{eta0}}.nc"
+WAVE_SUMMARY = f"{RESULTS}/wave_summary.nc"
+FINDINGS = f"{REPORTS}/findings.html"
+ALL_WAVES = expand(WAVE, mach=WAVE_MACHS, eta0=WAVE_ETA0S)
+if ALL_WAVES:
+    ALL_FIGURES += expand(f"{REPORTS}/fig_wave.{{ext}}", ext=["png", "pdf"])
+
 FIGURE_STYLE = f"--title {shlex.quote(config['title'])}{' --quick-look' if config['quick_look'] else ''}"
 
 

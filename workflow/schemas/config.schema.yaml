@@ -135,6 +135,32 @@ properties:
         type: integer
         minimum: 1
         default: 4
+  wave:
+    description: shear-wave decay in a periodic box (no shear), an independent measure of the viscosity a flow feels; an empty eta0 list runs none
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      mach:
+        description: Mach numbers of the wave runs (each in the grid's mach)
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [0.1]
+      eta0:
+        description: input viscosities of the wave runs
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1.0, 0.1, 1.0e-2, 1.0e-3]
+      decay_times:
+        description: run length in decay times rho0 / (eta0 k^2) of the input viscosity
+        type: number
+        exclusiveMinimum: 0
+        default: 1.5
+      max_steps:
+        description: step cap of a wave run (small eta0 decays slowly)
+        type: integer
+        minimum: 10
+        default: 40000
   figures:
     type: object
     additionalProperties: false

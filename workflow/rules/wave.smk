@@ -1,0 +1,93 @@
+"""Validation: shear-wave decay in a periodic box, and the paper's findings checked."""
+
+
+rule wave:
+    """A transverse wave v_x = A sin(2 pi y / L) on the relaxed state of the first seed,
+    left to decay without shear; the decay rate measures the viscosity the flow feels."""
+    input:
+        warm=WARMUP,
+        state=STATE.format(mach="{mach}", seed=SEEDS[0]),
+    output:
+        wave=WAVE,
+    params:
+        code=CODE["run"],
+        wave=config["wave"],
+    log:
+        f"{LOGS}/wave/ma{{mach}}/eta{{eta0}}.log",
+    benchmark:
+        f"{BENCH}/wave/ma{{mach}}/eta{{eta0}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=600,
+        runtime=run_minutes(config["wave"]["max_steps"]),
+    shell:
+        "export NUMBA_NUM_THREADS={threads}; "
+        "sph wave {input.state} --eta0 {wildcards.eta0} --decay-times {params.wave[decay_times]} "
+        "--max-steps {params.wave[max_steps]} --out {output.wave} --quiet > {log} 2>&1"
+
+
+rule wave_summary:
+    """Decay fits (sph.analysis.fit_decay) of every wave run: eta_eff over (mach, eta0)."""
+    input:
+        waves=ALL_WAVES,
+    output:
+        summary=WAVE_SUMMARY,
+    params:
+        code=CODE["analysis"],
+    log:
+        f"{LOGS}/wave_summary.log",
+    benchmark:
+        f"{BENCH}/wave_summary.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "sph wave-summary {input.waves} --out {output.summary} > {log} 2>&1"
+
+
+rule figure_wave:
+    input:
+        waves=WAVE_SUMMARY,
+        summary=SUMMARY,
+    output:
+        png=report(f"{REPORTS}/fig_wave.png", caption="../report/fig_wave.rst",
+                   category="Validation", labels={"figure": "shear wave"}),
+        pdf=f"{REPORTS}/fig_wave.pdf",
+    params:
+        code=CODE["figures"],
+        style=FIGURE_STYLE,
+    log:
+        f"{LOGS}/figures/fig_wave.log",
+    benchmark:
+        f"{BENCH}/figures/fig_wave.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "sph figures wave --waves {input.waves} --summary {input.summary} "
+        "--out {output.png} {output.pdf} {params.style} > {log} 2>&1"
+
+
+rule findings:
+    """The paper's stated findings (Sec. IV), each with our value and a verdict,
+    computed from the summary (sph.findings)."""
+    input:
+        summary=SUMMARY,
+    output:
+        html=report(FINDINGS, caption="../report/findings.rst", category="Validation",
+                    labels={"figure": "findings"}),
+    params:
+        code=CODE["analysis"],
+        title=config["title"],
+    log:
+        f"{LOGS}/findings.log",
+    benchmark:
+        f"{BENCH}/findings.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "sph findings {input.summary} --title {params.title:q} --out {output.html} > {log} 2>&1"
