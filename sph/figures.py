@@ -30,7 +30,7 @@ MARKERS = {"eta_kin": ("o", "C0", r"$\eta_{\rm kin}$"), "eta_pot": ("s", "C1", r
 
 
 def _title(fig, title: str, quick_look: bool) -> None:
-    text = title + ("  [QUICK LOOK: short runs, not the paper's statistics]" if quick_look else "")
+    text = title + ("\n[QUICK LOOK: short runs, not the paper's statistics]" if quick_look else "")
     fig.suptitle(text, fontsize=9, color="C3" if quick_look else "k")
 
 

@@ -176,7 +176,8 @@ def test_nothing_reruns_unless_it_changed(smoke):
 def test_killed_campaign_resumes_from_checkpoints(tmp_path):
     """The whole campaign killed with SIGKILL (a crash: no process can save anything)
     while shear runs are going: only their periodic checkpoints (here every 0.3 s)
-    survive. After ``snakemake --unlock`` the same command finishes the campaign: the
+    survive. After ``snakemake --unlock``, the same command with ``--rerun-incomplete``
+    (a job may have written its output just before the kill) finishes the campaign: the
     interrupted runs resume from their checkpoints (series attribute resumed = 1) and
     the runs that had finished are not re-run (their files are untouched)."""
     import os
@@ -198,8 +199,13 @@ def test_killed_campaign_resumes_from_checkpoints(tmp_path):
     while not (any(shear.rglob("*.nc")) and any(shear.rglob("*.checkpoint"))):
         assert proc.poll() is None and time.monotonic() < deadline
         time.sleep(0.2)
-    time.sleep(1.0)
-    finished = {p: p.stat().st_mtime_ns for p in shear.rglob("*.nc")}
+    # finished well before the kill, so Snakemake has recorded them as complete
+    def made_at(path):
+        with xr.open_dataset(path) as ds:
+            return ds.attrs["time_end"], ds.attrs["wall_seconds"]
+
+    finished = {p: made_at(p) for p in shear.rglob("*.nc")}
+    time.sleep(1.5)
     os.killpg(proc.pid, signal.SIGKILL)  # snakemake and every job
     proc.wait(timeout=60)
     checkpoints = list(shear.rglob("*.checkpoint"))
@@ -207,10 +213,10 @@ def test_killed_campaign_resumes_from_checkpoints(tmp_path):
     finished = {p: m for p, m in finished.items() if p.exists()}  # kept as complete
     assert finished
     assert snakemake(where, "--unlock", *configs).returncode == 0
-    run = snakemake(where, "--cores", "2", *configs)
+    run = snakemake(where, "--cores", "2", "--rerun-incomplete", *configs)
     assert run.returncode == 0, run.stderr[-3000:]
-    for path, mtime in finished.items():
-        assert path.stat().st_mtime_ns == mtime, f"{path} was re-run"
+    for path, when in finished.items():
+        assert made_at(path) == when, f"{path} was re-run"
     for ckpt in checkpoints:
         series = Path(str(ckpt)[: -len(".checkpoint")])
         with xr.open_dataset(series) as ds:
