@@ -21,9 +21,10 @@ DT_FACTORS = [1.0, config["timestep_check"]["dt_factor"]]
 CODE = {stage: stage_fingerprint(stage) for stage in ("run", "analysis", "figures")}
 # Jobs find the `sph` of the Python environment that runs Snakemake, whatever the PATH.
 shell.prefix(f"set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.executable))}:$PATH; ")
-# Measured on one core: about 2.5e6 particle-steps/s, but about 5 times less in the
-# kinetic regime (Ma 3, eta0 <= 3e-4), where the neighbour list is rebuilt nearly every
-# step (40k steps at N = 1024, eta0 = 1e-5: 90 s with compile). Hence the margin of 6.
+# Measured on one core: about 3e6 particle-steps/s (python -m sph.bench, N = 1024); about
+# 3 times less in the kinetic regime (Ma 3, eta0 <= 1e-4: a list rebuild nearly every step,
+# about 1 ms a step), and two jobs side by side ran at about half speed each on the
+# development machine. Hence the margin of 8 on 2.5e6.
 PARTICLE_STEPS_PER_SECOND = 2.5e6
 
 
@@ -79,7 +80,7 @@ def snapshot_every(wildcards):
     return max(shear["sample_every"], every // shear["sample_every"] * shear["sample_every"])
 
 
-def run_minutes(steps, margin=6.0):
+def run_minutes(steps, margin=8.0):
     """Runtime estimate [min] of a run of ``steps`` at N particles, with a margin and start-up."""
     return math.ceil(margin * steps * N_PARTICLES / PARTICLE_STEPS_PER_SECOND / 60) + 2
 
