@@ -41,7 +41,7 @@ rule summarize:
         f"{BENCH}/summarize.tsv"
     threads: 1
     resources:
-        mem_mb=2000,
+        mem_mb=2000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "sph summarize {input.points} --timestep {input.check} --config-json {params.config:q} "

@@ -26,6 +26,11 @@ shell.prefix(f"set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.e
 # about 1 ms a step), and two jobs side by side ran at about half speed each on the
 # development machine. Hence the margin of 8 on 2.5e6.
 PARTICLE_STEPS_PER_SECOND = 2.5e6
+# Memory of the Snakemake processes in a cluster job, on top of the rule's command: under
+# SLURM (profiles/slurm) the job runs Snakemake, which starts the rule through srun in a
+# second one; each holds about 150 MB of its own (230 MB RSS, measured) besides shared
+# libraries. Every rule's mem_mb includes this, so that a memory limit (cgroups) fits.
+IN_JOB_SNAKEMAKE_MB = 400
 
 
 wildcard_constraints:
@@ -91,4 +96,4 @@ def shear_mem_mb(wildcards):
     samples = shear["steps"] // shear["accel_every"] * N_PARTICLES * 12 * 3
     every = snapshot_every(wildcards)
     snaps = (shear["steps"] // every if every else 0) * N_PARTICLES * 7 * 8 * 3
-    return 600 + math.ceil((samples + snaps) / 1e6)
+    return IN_JOB_SNAKEMAKE_MB + 600 + math.ceil((samples + snaps) / 1e6)

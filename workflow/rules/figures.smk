@@ -17,7 +17,7 @@ rule figure_viscosity:
         f"{BENCH}/figures/fig1.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "sph figures fig1 --summary {input.summary} --out {output.png} {output.pdf} "
@@ -42,7 +42,7 @@ rule figure_accel_pdf:
         f"{BENCH}/figures/fig2.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "sph figures fig2 --summary {input.summary} --pdf-mach {params.mach} "
@@ -65,7 +65,7 @@ rule figure_kurtosis:
         f"{BENCH}/figures/fig3.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "sph figures fig3 --summary {input.summary} --out {output.png} {output.pdf} "
@@ -88,7 +88,7 @@ rule figure_snapshots:
         f"{BENCH}/figures/fig4.tsv"
     threads: 1
     resources:
-        mem_mb=2000,
+        mem_mb=2000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "sph figures fig4 --series {input.series} --out {output.png} {output.pdf} "

@@ -18,7 +18,7 @@ rule warm_numba_cache:
         f"{BENCH}/warm_numba_cache.tsv"
     threads: 1
     resources:
-        mem_mb=600,
+        mem_mb=600 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "(export NUMBA_NUM_THREADS={threads}; "
@@ -46,7 +46,7 @@ rule relax:
         f"{BENCH}/relax/ma{{mach}}_seed{{seed}}.tsv"
     threads: 1
     resources:
-        mem_mb=600,
+        mem_mb=600 + IN_JOB_SNAKEMAKE_MB,
         runtime=run_minutes(config["relax"]["max_steps"], margin=1.5),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "

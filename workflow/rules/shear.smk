@@ -20,6 +20,7 @@ rule shear:
     threads: 1
     resources:
         mem_mb=shear_mem_mb,
+        # the same number of steps at every dt factor (dt / 2 covers half the time)
         runtime=run_minutes(config["shear"]["steps"]),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "

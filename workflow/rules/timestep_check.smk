@@ -17,7 +17,7 @@ rule timestep_check:
         f"{BENCH}/timestep_check.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "sph timestep-check {input.points} --dt-factor {params.check[dt_factor]} "

@@ -18,8 +18,8 @@ rule wave:
         f"{BENCH}/wave/ma{{mach}}/eta{{eta0}}.tsv"
     threads: 1
     resources:
-        mem_mb=600,
-        runtime=run_minutes(config["wave"]["max_steps"]),
+        mem_mb=600 + IN_JOB_SNAKEMAKE_MB,
+        runtime=run_minutes(config["wave"]["max_steps"]),  # max_steps bounds the run
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph wave {input.state} --eta0 {wildcards.eta0} --decay-times {params.wave[decay_times]} "
@@ -40,7 +40,7 @@ rule wave_summary:
         f"{BENCH}/wave_summary.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "sph wave-summary {input.waves} --out {output.summary} > {log} 2>&1"
@@ -63,7 +63,7 @@ rule figure_wave:
         f"{BENCH}/figures/fig_wave.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "sph figures wave --waves {input.waves} --summary {input.summary} "
@@ -87,7 +87,7 @@ rule findings:
         f"{BENCH}/findings.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
         "sph findings {input.summary} --title {params.title:q} --out {output.html} > {log} 2>&1"
