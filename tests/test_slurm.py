@@ -1,0 +1,290 @@
+"""The smoke campaign on a real single-node SLURM cluster, through profiles/slurm.
+
+Marker ``slurm`` (runs by default; deselect with ``pytest -m "not slurm"``). The fixture
+starts munged, slurmctld and slurmd (Debian packages ``munge`` and ``slurm-wlm``) as
+child processes of the test, without systemd, each with its own key, socket, ports,
+slurm.conf and state in a temporary directory, so that nothing of the machine's own
+configuration is read or changed. It runs config/smoke.yaml with
+``snakemake --profile profiles/slurm`` (snakemake-executor-plugin-slurm), overriding only
+what a user edits (partition, account) and what this test cluster needs (no accounting
+database, so job states come from squeue), then checks the outputs with the local smoke
+run's own checks (tests/test_workflow.py), that every job went through SLURM, and that
+the jobs found the numba cache the ``warm_numba_cache`` job compiled. Afterwards it
+cancels the cluster's jobs and stops exactly the daemons it started (by their PIDs).
+
+Needs root (slurmd starts each job as its user) and the two packages; without them the
+test is skipped, except under CI (CI=true), where it fails: `.ci/run` installs them.
+About 3-5 minutes.
+"""
+
+import importlib.util
+import os
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from tests.test_workflow import REPO, workflow_copy
+# The local smoke run's checks of the outputs, reused as plain functions (the names
+# without test_ keep pytest from collecting them here a second time).
+from tests.test_workflow import test_smoke_figures_and_report as check_figures_and_report
+from tests.test_workflow import test_smoke_runs_points_and_checks_exist as check_runs_and_points
+from tests.test_workflow import test_smoke_summary_follows_the_contract as check_summary
+
+pytestmark = pytest.mark.slurm
+
+IN_CI = os.environ.get("CI", "").lower() == "true"
+DAEMONS = ("munged", "slurmctld", "slurmd")
+CLIENTS = ("sbatch", "srun", "squeue", "scontrol", "scancel", "sinfo")
+PARTITION = "sphtest"
+WORKFLOW_TIMEOUT = 900  # seconds; the smoke campaign took 6 minutes through SLURM on a busy 2-core machine
+
+
+def unavailable(reason: str):
+    """Skip, or fail under CI, where the SLURM test must run."""
+    if IN_CI:
+        pytest.fail(f"CI=true but {reason}", pytrace=False)
+    pytest.skip(reason)
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def wait_for(what: str, ready, procs: dict, timeout: float = 30.0):
+    """Poll ``ready()`` until it is true; fail early if a daemon died."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        for name, proc in procs.items():
+            if proc.poll() is not None:
+                raise RuntimeError(f"{name} exited with {proc.returncode} while waiting "
+                                   f"for {what}")
+        if ready():
+            return
+        time.sleep(0.5)
+    raise RuntimeError(f"timed out waiting for {what}")
+
+
+SLURM_CONF = """\
+# A one-node test cluster: written by tests/test_slurm.py, used only by its daemons.
+ClusterName=sphtest
+SlurmctldHost={host}(127.0.0.1)
+SlurmctldPort={ctld_port}
+SlurmdPort={slurmd_port}
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket={munge_socket}
+StateSaveLocation={root}/state
+SlurmdSpoolDir={root}/spool
+SlurmctldPidFile={root}/slurmctld.pid
+SlurmdPidFile={root}/slurmd.pid
+SlurmctldLogFile={root}/log/slurmctld.log
+SlurmdLogFile={root}/log/slurmd.log
+SlurmctldDebug=info
+SlurmdDebug=info
+# no cgroups in a container: track processes by parent, no task binding
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core_Memory
+DefMemPerCPU=1000
+# no slurmdbd: sacct cannot answer, so the plugin is told to ask squeue, which sees a
+# finished job for MinJobAge seconds (the plugin wants >= 3 x its first status delay;
+# an hour keeps every job of the run in scontrol for the checks)
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/none
+MinJobAge=3600
+SchedulerType=sched/backfill
+MpiDefault=none
+MailProg=/bin/true
+ReturnToService=2
+{node} NodeAddr=127.0.0.1 State=UNKNOWN
+PartitionName={partition} Nodes={host} Default=YES MaxTime=INFINITE State=UP
+"""
+
+
+@pytest.fixture(scope="module")
+def slurm_cluster(tmp_path_factory):
+    """A running one-node SLURM cluster; yields the environment its clients need."""
+    if os.geteuid() != 0:
+        unavailable("the SLURM test starts slurmd and needs root")
+    path = os.pathsep.join([os.environ.get("PATH", os.defpath), "/usr/sbin", "/sbin"])
+    missing = [name for name in (*DAEMONS, *CLIENTS, "munge")
+               if shutil.which(name, path=path) is None]
+    if missing:
+        unavailable(f"SLURM/munge not found ({', '.join(missing)}): "
+                    "apt-get install slurm-wlm munge")
+    if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
+        unavailable("snakemake-executor-plugin-slurm is not installed: pip install -e '.[slurm]'")
+
+    root = tmp_path_factory.mktemp("slurm")
+    for sub in ("munge", "state", "spool", "log"):
+        (root / sub).mkdir(mode=0o700)
+    key = root / "munge" / "munge.key"
+    with open(os.open(key, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600), "wb") as f:
+        f.write(os.urandom(1024))
+    munge_socket = root / "munge" / "munge.socket"
+
+    node = subprocess.run(["slurmd", "-C"], capture_output=True, text=True, check=True)
+    node_line = node.stdout.splitlines()[0]  # NodeName=... CPUs=... RealMemory=...
+    host = re.match(r"NodeName=(\S+)", node_line).group(1)
+    conf = root / "slurm.conf"
+    conf.write_text(SLURM_CONF.format(
+        host=host, root=root, munge_socket=munge_socket, node=node_line,
+        partition=PARTITION, ctld_port=free_port(), slurmd_port=free_port()))
+    env = {**os.environ, "SLURM_CONF": str(conf), "PATH": path}  # the daemons are in sbin
+    # Inside a job the plugin starts the rule with `srun`, from an environment without
+    # SLURM_* variables, SLURM_CONF too. A real cluster's srun finds slurm.conf in its
+    # default place (or configless from slurmd); this one's is in the temporary directory,
+    # so an srun first on the PATH (which jobs inherit) points at it.
+    (root / "bin").mkdir()
+    srun = root / "bin" / "srun"
+    real_srun = shutil.which("srun", path=path)
+    srun.write_text(f'#!/bin/sh\nSLURM_CONF={conf} exec {real_srun} "$@"\n')
+    srun.chmod(0o755)
+    env["PATH"] = f"{root / 'bin'}{os.pathsep}{env['PATH']}"
+
+    procs: dict[str, subprocess.Popen] = {}
+
+    def start(name, *args):
+        log = open(root / "log" / f"{name}.out", "wb")
+        procs[name] = subprocess.Popen([name, *args], env=env, stdin=subprocess.DEVNULL,
+                                       stdout=log, stderr=subprocess.STDOUT,
+                                       start_new_session=True)
+        log.close()
+
+    def client(*args, timeout=20):
+        return subprocess.run(args, env=env, capture_output=True, text=True, timeout=timeout)
+
+    try:
+        # -F: stay in the foreground (the PID is the daemon's); --force: run as root
+        start("munged", "-F", "--force", f"--socket={munge_socket}", f"--key-file={key}",
+              f"--pid-file={root}/munge/munged.pid", f"--log-file={root}/log/munged.log",
+              f"--seed-file={root}/munge/munged.seed")
+        wait_for("munged", lambda: munge_socket.exists(), procs)
+        start("slurmctld", "-D", "-c", "-f", str(conf))
+        wait_for("slurmctld", lambda: "UP" in client("scontrol", "ping").stdout, procs)
+        start("slurmd", "-D", "-f", str(conf))
+        wait_for("an idle node", lambda: client("sinfo", "-h", "-o", "%T").stdout.strip()
+                 in ("idle", "mixed", "allocated"), procs, timeout=60)
+        yield {"env": env, "root": root, "conf": conf}
+    except RuntimeError as err:
+        logs = "\n".join(f"--- {p.name}\n{p.read_text(errors='replace')[-2000:]}"
+                         for p in sorted((root / "log").iterdir()))
+        pytest.fail(f"test cluster did not start: {err}\n{logs}", pytrace=False)
+    finally:
+        if "slurmctld" in procs and procs["slurmctld"].poll() is None:
+            # jobs left by a failed run: cancel them through our own controller
+            ids = client("squeue", "-h", "-o", "%i").stdout.split()
+            if ids:
+                client("scancel", *ids)
+                deadline = time.monotonic() + 30
+                while client("squeue", "-h", "-t", "R,CG", "-o", "%i").stdout.strip() \
+                        and time.monotonic() < deadline:
+                    time.sleep(1)
+        for name in reversed(list(procs)):  # slurmd, slurmctld, munged
+            proc = procs[name]
+            if proc.poll() is None:
+                proc.terminate()
+                try:
+                    proc.wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    proc.kill()
+                    proc.wait(timeout=10)
+
+
+def profile_overrides() -> list[str]:
+    """profiles/slurm's default resources with the test cluster's partition and account."""
+    profile = yaml.safe_load((REPO / "profiles/slurm/config.yaml").read_text())
+    resources = {**profile["default-resources"], "slurm_partition": PARTITION,
+                 "slurm_account": "sphtest"}
+    return ["--default-resources", *(f"{k}={v}" for k, v in resources.items())]
+
+
+@pytest.fixture(scope="module")
+def slurm_smoke(slurm_cluster, tmp_path_factory):
+    """The smoke campaign run through profiles/slurm on the test cluster; its directory."""
+    where = workflow_copy(tmp_path_factory.mktemp("slurm_smoke"))
+    # A cold numba cache of its own (the engine puts it under $XDG_CACHE_HOME, which
+    # sbatch --export=ALL passes on), so the warm_numba_cache job really compiles.
+    cache = where / "xdg-cache"
+    env = {**slurm_cluster["env"], "XDG_CACHE_HOME": str(cache)}
+    env.pop("NUMBA_CACHE_DIR", None)
+    command = [
+        "timeout", "-k", "30", str(WORKFLOW_TIMEOUT),
+        sys.executable, "-m", "snakemake", "--snakefile", str(where / "Snakefile"),
+        "--directory", str(where), "--profile", str(REPO / "profiles/slurm"),
+        "--configfile", "config/smoke.yaml", *profile_overrides(),
+        # no accounting on the test cluster: job states from squeue (needs MinJobAge)
+        "--slurm-status-command", "squeue",
+        # first status check after 2 s, not 40 s: the smoke jobs take seconds
+        "--slurm-init-seconds-before-status-checks", "2",
+        "--slurm-keep-successful-logs",
+    ]
+    started = time.monotonic()
+    run = subprocess.run(command, env=env, cwd=where, capture_output=True, text=True,
+                         stdin=subprocess.DEVNULL)
+    (where / "snakemake.log").write_text(run.stdout + run.stderr)
+    elapsed = time.monotonic() - started
+    if run.returncode:
+        ctld = (slurm_cluster["root"] / "log/slurmctld.log").read_text(errors="replace")
+        pytest.fail(f"snakemake through SLURM exited {run.returncode} after {elapsed:.0f} s"
+                    f"{' (timeout)' if run.returncode in (124, 137) else ''}\n"
+                    f"{run.stderr[-6000:]}\n--- slurmctld.log\n{ctld[-3000:]}", pytrace=False)
+    print(f"smoke campaign through SLURM: {elapsed:.0f} s")
+    return {"where": where, "log": run.stdout + run.stderr, "cache": cache, **slurm_cluster}
+
+
+def test_slurm_smoke_outputs_follow_the_contract(slurm_smoke):
+    """The same outputs as the local smoke run: summary contract, runs, points, figures."""
+    where = slurm_smoke["where"]
+    check_summary(where)
+    check_runs_and_points(where)
+    check_figures_and_report(where)
+
+
+def test_slurm_every_job_went_through_slurm(slurm_smoke):
+    """Every job of the DAG was an sbatch job of this cluster that completed there, with
+    the rule's threads, memory and time limit; its log is under .snakemake/slurm_logs."""
+    log = slurm_smoke["log"]
+    submitted = dict(re.findall(r"Job (\d+) has been submitted with SLURM jobid (\d+)", log))
+    finished = re.search(r"(\d+) of (\d+) steps \(100%\) done", log)
+    assert finished, log[-3000:]
+    # every step but the target rule "all" (which runs no command) was a SLURM job
+    assert len(submitted) == int(finished.group(2)) - 1 >= 25, (len(submitted), finished)
+    ctld = (slurm_smoke["root"] / "log/slurmctld.log").read_text(errors="replace")
+    done = set(re.findall(r"_job_complete: JobId=(\d+) done", ctld))
+    assert set(submitted.values()) <= done, set(submitted.values()) - done
+    logs = {p.stem for p in (slurm_smoke["where"] / ".snakemake/slurm_logs").rglob("*.log")}
+    assert set(submitted.values()) <= logs
+    # the requests the rules declare reached SLURM (one shear job, via scontrol)
+    shear = next((slurm_smoke["where"] / ".snakemake/slurm_logs/rule_shear").rglob("*.log"))
+    job = subprocess.run(["scontrol", "show", "job", shear.stem], env=slurm_smoke["env"],
+                         capture_output=True, text=True, timeout=20).stdout
+    assert "JobState=COMPLETED" in job and f"Partition={PARTITION}" in job, job
+    assert re.search(r"NumCPUs=1\b", job) and re.search(r"TimeLimit=00:0[0-9]:00", job), job
+    mem = re.search(r"mem=(\d+)M", job)
+    assert mem and int(mem.group(1)) >= 1000, job  # the engine (600) + IN_JOB_SNAKEMAKE_MB
+
+
+def test_slurm_jobs_found_the_warm_numba_cache(slurm_smoke):
+    """The warm_numba_cache job compiled the kernels into the (shared) cache, and no job
+    after it had to compile again: every cache file is older than its marker."""
+    dirs = list((slurm_smoke["cache"] / "sph-viscosity").glob("numba-*"))
+    assert len(dirs) == 1, dirs
+    files = [p for p in dirs[0].rglob("*") if p.suffix in (".nbi", ".nbc")]
+    assert len(files) >= 10, files
+    marker = slurm_smoke["where"] / "results/smoke/warmup/numba_cache.txt"
+    late = [p for p in files if p.stat().st_mtime > marker.stat().st_mtime]
+    assert not late, f"written after the warm-up, by a later job: {late}"
