@@ -3,7 +3,8 @@
 # Numbers in exponent form need a dot in YAML: 1.0e-5, not 1e-5.
 # Cost: 2 Mach x 12 eta0 x 2 time steps = 48 runs of 1.1e6 steps at N = 1024: about
 # 7.5 min each on one core, but about 35 min for the 10 runs in the kinetic regime
-# (Ma 3, eta0 <= 3e-4): roughly 5-6 hours on 2 cores.
+# (Ma 3, eta0 <= 3e-4), and 6 more runs of the resolution study (kappa 2.5, 4, 5; their
+# cost grows as kappa^2): roughly 6-7 hours on 2 cores.
 campaign: paper
 title: "Ellero, Espanol & Adams (2010): N = 32^2, kappa = 3, 1.1e6 steps"
 quick_look: false
@@ -34,6 +35,10 @@ wave:                   # validation beyond the paper: shear-wave decay, no shea
   eta0: [1.0, 0.1, 1.0e-2, 1.0e-3, 1.0e-4]
   decay_times: 1.5
   max_steps: 40000
+resolution:             # beyond the paper: eta_pot against kappa = h / dx at fixed N
+  kappa: [2.5, 3.0, 4.0, 5.0]
+  mach: [0.1]
+  eta0: [0.1, 1.0e-2]
 figures:
   pdf_mach: 3.0
   pdf_eta0: [1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]

@@ -22,5 +22,9 @@ wave:
   mach: [0.1]
   eta0: [0.1, 1.0e-2]
   max_steps: 2000
+resolution:
+  kappa: [3.0, 4.0]
+  mach: [0.1]
+  eta0: [1.0e-2]
 figures:
   pdf_eta0: [1.0e-4, 1.0e-2]

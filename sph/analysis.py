@@ -15,9 +15,12 @@ them into numbers with honest uncertainties:
   form used there (:func:`kurtosis`, :func:`scaled_pdf`,
   :func:`stretched_exponential`, :func:`fit_stretched_exponential`);
 * the decay rate of a shear wave, with a check that it decays rather than
-  rings (:func:`fit_decay`).
+  rings (:func:`fit_decay`);
+* the mean velocity profile under shear against the imposed one
+  (:func:`velocity_profile`).
 
-All functions take plain 1-D float numpy arrays and do no I/O.
+All functions take plain float numpy arrays (1-D series; the profile records
+2-D) and do no I/O.
 """
 
 import math
@@ -418,3 +421,43 @@ def fit_decay(t: np.ndarray, a: np.ndarray, noise: float) -> DecayFit:
     reason = "oscillates (elastic response)" if oscillating else (
         "not exponential (R^2 < 0.99)" if r2 < 0.99 else "")
     return DecayFit(float(-slope), float(stderr), not reason, oscillating, float(tt[-1]), reason)
+
+
+@dataclass(frozen=True)
+class VelocityProfile:
+    """Time-mean deviation of <v_x>(y) from the imposed shear profile.
+
+    ``mean`` and ``stderr`` are per slab; ``shear_ratio`` is the slope of the
+    measured profile over the imposed shear rate (1 for a perfect flow), a
+    :class:`BlockAverage` of the per-record slopes; ``rms`` is the rms over
+    slabs of ``mean`` and ``rms_noise`` the rms of ``stderr``, the level that
+    noise alone gives; both are in units of the half velocity difference
+    V0 = shear_rate L / 2.
+    """
+
+    mean: np.ndarray
+    stderr: np.ndarray
+    shear_ratio: BlockAverage
+    rms: float
+    rms_noise: float
+
+
+def velocity_profile(deviation: np.ndarray, y: np.ndarray, shear_rate: float,
+                     box_length: float) -> VelocityProfile:
+    """Analyse records (rows) of the mean c_x = v_x - shear_rate (y - L/2) in slabs
+    centred at ``y``: the slope of each record's profile by least squares, and the
+    per-slab means, all with blocking errors over the records."""
+    deviation = np.asarray(deviation, dtype=float)
+    y = _as_series(y, "y")
+    if deviation.ndim != 2 or deviation.shape[1] != y.size or deviation.shape[0] == 0:
+        raise ValueError(f"deviation must have shape (records, {y.size}), got {deviation.shape}")
+    slabs = [block_average(column) for column in deviation.T]
+    centred = y - y.mean()
+    slopes = deviation @ centred / np.sum(centred**2)
+    v0 = 0.5 * shear_rate * box_length
+    mean = np.array([s.mean for s in slabs])
+    stderr = np.array([s.stderr for s in slabs])
+    return VelocityProfile(mean=mean, stderr=stderr,
+                           shear_ratio=block_average(1.0 + slopes / shear_rate),
+                           rms=float(np.sqrt(np.mean(mean**2))) / v0,
+                           rms_noise=float(np.sqrt(np.mean(stderr**2))) / v0)

@@ -7,7 +7,8 @@ Snakemake workflow do the file handling):
    dimensions (mach, eta0, dt_factor, seed) of length one: the viscosities
    eta_kin, eta_pot, eta_diss, eta_total (eta = -<P_xy>/shear_rate) and the
    energy-balance viscosity eta_energy = <D> / (shear_rate^2 L^2), each with a
-   blocking standard error; <rho>; the kurtosis and unit-variance PDF of a_x.
+   blocking standard error; <rho>; the kurtosis and unit-variance PDF of a_x;
+   the mean velocity profile <v_x>(y) against the imposed one.
    The start-up transient is cut first (criterion below) and the cut recorded.
 2. :func:`timestep_check`: the points at the reference dt against those at
    dt times ``dt_factor``: for every component,
@@ -161,12 +162,17 @@ def check_config(config: dict) -> None:
             if not _in_grid(point[key], grid):
                 raise ConfigError(f"config error: snapshots.points[{i}].{key} = {point[key]!r} is "
                                   f"not allowed: it must be one of the grid's {key} {grid}")
-    for mach in config["mach"]:
-        try:
-            Params(n_side=config["model"]["n_side"], kappa=float(config["model"]["kappa"]),
-                   gamma=float(config["model"]["gamma"]), mach=float(mach))
-        except ParameterError as err:
-            raise ConfigError(f"config error: model: {err}") from None
+    model = config["model"]
+    study = config["resolution"]
+    for key, kappas, machs in (("model", [model["kappa"]], config["mach"]),
+                               ("resolution", study["kappa"], study["mach"])):
+        for kappa in kappas:
+            for mach in machs:
+                try:
+                    Params(n_side=model["n_side"], kappa=float(kappa), gamma=float(model["gamma"]),
+                           mach=float(mach))
+                except ParameterError as err:
+                    raise ConfigError(f"config error: {key}: {err}") from None
     for i, mach in enumerate(config["wave"]["mach"]):
         if not _in_grid(mach, config["mach"]):
             raise ConfigError(f"config error: wave.mach[{i}] = {mach!r} is not allowed: it must "
@@ -228,6 +234,9 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     values["eta_energy"] = analysis.block_average(
         series["dissipation"].values[kept] / (shear_rate**2 * box_length**2))
     values["rho_mean"] = analysis.block_average(series["rho_mean"].values[kept])
+    profile = analysis.velocity_profile(series["vx_deviation"].values[kept],
+                                        series["y_slab"].values, shear_rate, box_length)
+    values["profile_shear_ratio"] = profile.shear_ratio
 
     accel = series["accel_x"].values.astype(float)
     accel_time = series["sample_time"].values
@@ -259,6 +268,12 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     data["accel_kurtosis"] = (RUN_DIMS, grid(kurt))
     data["accel_kurtosis_stderr"] = (RUN_DIMS, grid(kurt_err))
     data["accel_samples"] = (RUN_DIMS, grid(int(after.sum()), np.int64))
+    data["profile_rms_deviation"] = (RUN_DIMS, grid(profile.rms))
+    data["profile_rms_noise"] = (RUN_DIMS, grid(profile.rms_noise))
+    v0 = 0.5 * shear_rate * box_length
+    data["profile_deviation"] = ((*RUN_DIMS, "y_slab"), (profile.mean / v0).reshape(1, 1, 1, 1, -1))
+    data["profile_deviation_stderr"] = ((*RUN_DIMS, "y_slab"),
+                                        (profile.stderr / v0).reshape(1, 1, 1, 1, -1))
     data["accel_pdf"] = ((*RUN_DIMS, "a_bin"), pdf.reshape(1, 1, 1, 1, -1))
     data["accel_pdf_stderr"] = ((*RUN_DIMS, "a_bin"), pdf_err.reshape(1, 1, 1, 1, -1))
     data["transient_cut_index"] = (RUN_DIMS, grid(cut, np.int64))
@@ -274,7 +289,9 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     data["dt_source"] = (RUN_DIMS, grid(str(attrs.get("dt_source", "unknown")), object))
     coords = {"mach": [float(attrs["mach"])], "eta0": [float(attrs["eta0"])],
               "dt_factor": [float(attrs["dt_factor"])], "seed": [int(attrs["seed"])],
-              "a_bin": ("a_bin", centers, {"long_name": "a_x / sigma(a_x), bin centre"})}
+              "a_bin": ("a_bin", centers, {"long_name": "a_x / sigma(a_x), bin centre"}),
+              "y_slab": ("y_slab", series["y_slab"].values / box_length,
+                         {"long_name": "y / L of the slab centre"})}
     point = xr.Dataset(data, coords=coords)
     _describe(point)
     model = {k: attrs[k].item() if hasattr(attrs[k], "item") else attrs[k]
@@ -295,6 +312,12 @@ _DESCRIPTIONS = {
     "rho_mean": "mean SPH density",
     "accel_kurtosis": "kurtosis <a^4>/<a^2>^2 of a_x about its mean (Gaussian 3)",
     "transient_cut_time": "time of the transient cut (end of the last discarded record)",
+    "profile_shear_ratio": "slope of the mean profile <v_x>(y) over the imposed shear rate",
+    "profile_rms_deviation": "rms over slabs of <v_x>(y) - shear_rate (y - L/2), over V0 = "
+                             "shear_rate L / 2",
+    "profile_rms_noise": "rms over slabs of the standard error of the profile, over V0 "
+                         "(the rms deviation that noise alone gives)",
+    "profile_deviation": "<v_x>(y) - shear_rate (y - L/2) per slab, over V0 = shear_rate L / 2",
     "tau_int_P_xy": "integrated autocorrelation time of the total P_xy after the cut [time]",
     "dt_within_run_limits": "1 if dt stayed below the force and flow limits met in the run",
     "transient_cut_step": "step of the transient cut",
@@ -413,22 +436,26 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
     ref = points.sel(dt_factor=1.0).drop_vars("dt_factor")
     n_seeds = ref.sizes["seed"]
     out = xr.Dataset(coords={"mach": points["mach"].values, "eta0": points["eta0"].values})
-    for name in VISCOSITIES + ("rho_mean", "accel_kurtosis"):
+    for name in VISCOSITIES + ("rho_mean", "accel_kurtosis", "profile_shear_ratio",
+                               "profile_deviation"):
         out[name] = ref[name].mean("seed")
         out[f"{name}_stderr"] = np.sqrt((ref[f"{name}_stderr"] ** 2).sum("seed")) / n_seeds
+    for name in ("profile_rms_deviation", "profile_rms_noise"):
+        out[name] = ref[name].mean("seed")
     weights = ref["accel_samples"].astype(float)
     total = weights.sum("seed")
     out["accel_samples"] = ref["accel_samples"].sum("seed")
     out["accel_pdf"] = (ref["accel_pdf"] * weights).sum("seed") / total
     out["accel_pdf_stderr"] = np.sqrt(((ref["accel_pdf_stderr"] * weights) ** 2).sum("seed")) / total
-    out = out.assign_coords(a_bin=points["a_bin"])
+    out = out.assign_coords(a_bin=points["a_bin"], y_slab=points["y_slab"])
     out["tau_int_P_xy"] = ref["tau_int_P_xy"].mean("seed")
     out["dt_within_run_limits"] = points["dt_within_run_limits"].min(("seed", "dt_factor"))
     out["transient_cut_time"] = ref["transient_cut_time"].max("seed")
     out["transient_cut_step"] = ref["transient_cut_step"].max("seed")
     for name in ("timestep_ok", "timestep_max_z", "timestep_failed"):
         out[name] = check[name].reindex_like(out[["mach", "eta0"]])
-    run_vars = [v for v in points.data_vars if "a_bin" not in points[v].dims]
+    run_vars = [v for v in points.data_vars
+                if "a_bin" not in points[v].dims and "y_slab" not in points[v].dims]
     for name in run_vars:
         out[f"run_{name}"] = points[name]
     _describe(out)
@@ -444,6 +471,29 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
                  "timestep_n_sigma": check.attrs["n_sigma"], "seeds_combined": n_seeds,
                  **provenance_attrs(config, inputs=inputs,
                                     what="Summary of an SPH shear-viscosity campaign")}
+    return out
+
+
+# --------------------------------------------------------------------------- resolution
+
+
+def resolution_summary(points: list[xr.Dataset], config: dict, inputs=()) -> xr.Dataset:
+    """Points of runs at several kappa = h / dx (reference dt, one seed) over
+    (kappa, mach, eta0): the viscosities with their errors, <rho>, provenance."""
+    names = [n for v in VISCOSITIES + ("rho_mean",) for n in (v, f"{v}_stderr")]
+    names += list(PROVENANCE_VARIABLES)
+    rows = []
+    for p in points:
+        row = p[names].isel(dt_factor=0, seed=0, drop=True)
+        rows.append(row.expand_dims(kappa=[float(p.attrs["kappa"])]))
+    out = xr.combine_by_coords(rows, combine_attrs="drop")
+    _describe(out)
+    out["kappa"].attrs["long_name"] = "kernel support over particle spacing, h / dx"
+    out.attrs = {"sph_kind": "resolution_summary",
+                 **{k: points[0].attrs[k] for k in ("n_side", "n_particles", "gamma", "rho0",
+                                                    "box_length", "shear_rate", "steps")},
+                 **provenance_attrs(config, inputs=inputs,
+                                    what="Resolution study: viscosities against kappa")}
     return out
 
 

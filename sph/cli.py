@@ -2,7 +2,8 @@
 
 Runs: ``sph relax``, ``sph shear``. Campaign analysis: ``sph analyse`` (one
 series -> one point file), ``sph timestep-check``, ``sph summarize`` (points ->
-summary), ``sph figures``. Any file: ``sph info``.
+summary), ``sph resolution-summary`` (points at several kappa), ``sph figures``.
+Validation: ``sph wave``, ``sph wave-summary``, ``sph findings``. Any file: ``sph info``.
 """
 
 import argparse
@@ -101,9 +102,10 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--out", required=True, help="summary file to write (netCDF)")
 
     f = sub.add_parser("figures", help="draw one of the paper's figures (PNG, PDF, ...)")
-    f.add_argument("figure", choices=["fig1", "fig2", "fig3", "fig4", "wave"])
+    f.add_argument("figure", choices=["fig1", "fig2", "fig3", "fig4", "wave", "profile", "kappa"])
     f.add_argument("--waves", help="wave summary (wave; with --summary for the stress viscosity)")
-    f.add_argument("--summary", help="summary file (fig1, fig2, fig3)")
+    f.add_argument("--summary", help="summary file (fig1, fig2, fig3, profile)")
+    f.add_argument("--resolution", help="resolution summary (kappa)")
     f.add_argument("--series", nargs="*", default=[], help="series files with snapshots (fig4)")
     f.add_argument("--out", nargs="+", required=True, help="files to write; format from suffix")
     f.add_argument("--title", default="", help="label printed above the figure")
@@ -128,6 +130,13 @@ def _parser() -> argparse.ArgumentParser:
     ws = sub.add_parser("wave-summary", help="decay fits of wave files into one summary")
     ws.add_argument("waves", nargs="+", help="wave files written by 'sph wave'")
     ws.add_argument("--out", required=True, help="summary file to write (netCDF)")
+
+    rs = sub.add_parser("resolution-summary",
+                        help="points of runs at several kappa into one summary over kappa")
+    rs.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
+    rs.add_argument("--config-json", default="{}", help="the study's configuration (JSON), "
+                    "recorded in the provenance")
+    rs.add_argument("--out", required=True, help="summary file to write (netCDF)")
 
     fd = sub.add_parser("findings", help="the paper's findings checked against a summary (HTML)")
     fd.add_argument("summary", help="summary file written by 'sph summarize'")
@@ -230,6 +239,10 @@ def _figures(args) -> None:
             raise ParameterError("the wave figure needs --waves and --summary")
         fig = figures.fig_wave(read_dataset(args.waves, kind="wave_summary"),
                                read_dataset(args.summary, kind="summary"), **style)
+    elif args.figure == "kappa":
+        if not args.resolution:
+            raise ParameterError("the kappa figure needs --resolution")
+        fig = figures.fig_kappa(read_dataset(args.resolution, kind="resolution_summary"), **style)
     elif args.figure == "fig4":
         if not args.series:
             raise ParameterError("fig4 needs --series files with snapshots")
@@ -240,6 +253,8 @@ def _figures(args) -> None:
         summary = read_dataset(args.summary, kind="summary")
         if args.figure == "fig2":
             fig = figures.fig2(summary, args.pdf_mach, args.pdf_eta0, **style)
+        elif args.figure == "profile":
+            fig = figures.fig_profile(summary, **style)
         else:
             fig = getattr(figures, args.figure)(summary, **style)
     figures.save(fig, args.out)
@@ -261,6 +276,13 @@ def _wave_summary(args) -> None:
 
     write_dataset(wave_summary([read_dataset(p, kind="wave") for p in args.waves],
                                inputs=args.waves), args.out)
+
+
+def _resolution_summary(args) -> None:
+    from .campaign import resolution_summary
+
+    write_dataset(resolution_summary([read_dataset(p, kind="point") for p in args.points],
+                                     json.loads(args.config_json), inputs=args.points), args.out)
 
 
 def _findings(args) -> None:
@@ -293,6 +315,7 @@ def main(argv=None) -> int:
         {"relax": _relax, "shear": _shear, "info": _info, "analyse": _analyse,
          "timestep-check": _timestep_check, "summarize": _summarize,
          "figures": _figures, "wave": _wave, "wave-summary": _wave_summary,
+         "resolution-summary": _resolution_summary,
          "findings": _findings}[args.command](args)
     except (ParameterError, FileContractError) as err:
         print(f"sph {args.command}: error: {err}", file=sys.stderr)

@@ -10,6 +10,11 @@ fig2: Fig. 2: PDF of a_x / sigma at one Mach number for several eta0, with
 fig3: Fig. 3: kurtosis of a_x against 1 / eta0, per Mach number; Gaussian 3.
 fig4: Fig. 4: one snapshot per run (rows) of the peculiar velocity, the
       acceleration and the density (columns), particles coloured by value.
+fig_profile: the deviation of the mean velocity profile <v_x>(y) from the
+      imposed shear_rate (y - L/2), per Mach number, and its rms against eta0.
+fig_kappa: the resolution study, eta_pot / eta0 (and eta_diss, eta_kin)
+      against kappa.
+fig_wave: the shear-wave viscosity against eta0 beside the stress's.
 Points that failed the time-step check are circled in red and listed under
 the plot; nothing is dropped.
 """
@@ -209,6 +214,73 @@ def fig_wave(waves: xr.Dataset, summary: xr.Dataset, title: str = "", quick_look
     ax.legend(fontsize=7)
     _title(fig, title, quick_look)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
+    return fig
+
+
+def fig_profile(summary: xr.Dataset, title: str = "", quick_look: bool = False):
+    """Mean velocity profile under shear: the deviation <v_x>(y) - shear_rate (y - L/2)
+    per slab (one panel per Mach number, one line per eta0), and its rms against eta0
+    beside the rms that noise alone gives."""
+    machs = summary["mach"].values
+    fig, axes = plt.subplots(1, len(machs) + 1, figsize=(4.2 * (len(machs) + 1), 4))
+    y = summary["y_slab"].values
+    colours = plt.cm.viridis(np.linspace(0, 0.9, summary.sizes["eta0"]))
+    for ax, mach in zip(axes, machs):
+        for colour, eta0 in zip(colours, summary["eta0"].values):
+            point = summary.sel(mach=mach, eta0=eta0)
+            ax.errorbar(y, point["profile_deviation"].values,
+                        yerr=point["profile_deviation_stderr"].values, fmt=".-", ms=3, lw=0.8,
+                        capsize=1.5, color=colour, label=f"$\\eta_0$ = {eta0:g}")
+        ax.axhline(0.0, color="0.5", lw=0.8)
+        ax.set_xlabel("$y / L$")
+        ax.set_ylabel(r"$(\langle v_x\rangle - \dot\gamma (y - L/2)) / V_0$")
+        ax.set_title(f"Ma = {mach:g}", fontsize=9)
+    axes[0].legend(fontsize=6, ncol=2)
+    ax = axes[-1]
+    for k, mach in enumerate(machs):
+        point = summary.sel(mach=mach)
+        ax.plot(point["eta0"], point["profile_rms_deviation"], "o-", ms=4, color=f"C{k}",
+                label=f"rms deviation, Ma = {mach:g}")
+        ax.plot(point["eta0"], point["profile_rms_noise"], ":", color=f"C{k}",
+                label=f"noise level, Ma = {mach:g}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\eta_0$")
+    ax.set_ylabel(r"rms deviation / $V_0$")
+    ax.legend(fontsize=6)
+    _title(fig, title, quick_look)
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
+    return fig
+
+
+def fig_kappa(resolution: xr.Dataset, title: str = "", quick_look: bool = False):
+    """Resolution study: eta_pot / eta0 (and eta_diss, eta_kin) against kappa = h / dx,
+    one line per (Mach, eta0); the paper: eta_pot tends to zero as kappa grows."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    kappa = resolution["kappa"].values
+    k = 0
+    for mach in resolution["mach"].values:
+        for eta0 in resolution["eta0"].values:
+            point = resolution.sel(mach=mach, eta0=eta0)
+            if not np.isfinite(point["eta_pot"].values).any():
+                continue
+            label = f"Ma = {mach:g}, $\\eta_0$ = {eta0:g}"
+            axes[0].errorbar(kappa, point["eta_pot"] / eta0, yerr=point["eta_pot_stderr"] / eta0,
+                             fmt="s-", ms=4, capsize=2, color=f"C{k}", label=label)
+            for name, fmt in (("eta_diss", "^-"), ("eta_kin", "o:")):
+                axes[1].errorbar(kappa, point[name] / eta0, yerr=point[f"{name}_stderr"] / eta0,
+                                 fmt=fmt, ms=4, capsize=2, color=f"C{k}",
+                                 label=f"{MARKERS[name][2]}, {label}")
+            k += 1
+    axes[0].axhline(0.0, color="0.5", lw=0.8)
+    axes[0].set_ylabel(r"$\eta_{\rm pot} / \eta_0$")
+    axes[1].axhline(1.0, color="0.5", ls="--", lw=0.8)
+    axes[1].set_ylabel(r"$\eta_{\rm diss} / \eta_0$, $\eta_{\rm kin} / \eta_0$")
+    for ax in axes:
+        ax.set_xlabel(r"$\kappa = h / \Delta x$")
+        ax.legend(fontsize=6)
+    _title(fig, title, quick_look)
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
     return fig
 
 

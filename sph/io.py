@@ -22,7 +22,7 @@ class FileContractError(ValueError):
 REQUIRED = {
     "state": ("x", "y", "vx", "vy"),
     "series": ("P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy",
-               "dissipation", "accel_x"),
+               "dissipation", "accel_x", "vx_deviation"),
 }
 
 

@@ -40,6 +40,7 @@ SERIES_UNITS = {
     "dissipation": ("dissipation rate D = -sum v_ij . F_ij^diss", "mass length2 time-3"),
 }
 SNAPSHOT_FIELDS = ("x", "y", "cx", "cy", "ax", "ay", "rho")
+PROFILE_BINS = 16  # slabs in y of the mean velocity profile (64 particles each at N = 32^2)
 
 
 class RelaxationError(RuntimeError):
@@ -218,8 +219,10 @@ def state_params(state: xr.Dataset, **changes) -> Params:
 class _Recorder:
     """The records of a sheared run: window means, a_x samples, snapshots."""
 
-    def __init__(self, n_records: int, n_particles: int, saved: dict | None = None):
+    def __init__(self, n_records: int, n_particles: int, profile_bins: int,
+                 saved: dict | None = None):
         self.series = {name: np.full(n_records, np.nan) for name in SERIES_UNITS}
+        self.profile = np.full((n_records, profile_bins), np.nan)
         self.done = 0
         self.n_particles = n_particles
         self.accel, self.accel_time, self.snapshots, self.snapshot_time = [], [], [], []
@@ -228,6 +231,7 @@ class _Recorder:
         if saved is not None:
             for name in SERIES_UNITS:
                 self.series[name][:] = saved[f"record_{name}"]
+            self.profile[:] = saved["record_profile"]
             self.done = int(saved["records_done"])
             self.accel = list(saved["accel"])
             self.accel_time = list(saved["accel_time"])
@@ -243,20 +247,35 @@ class _Recorder:
 
     def save(self) -> dict:
         accel, accel_time, snapshots, snapshot_time = self._arrays()
-        return {**{f"record_{k}": v for k, v in self.series.items()}, "records_done": self.done,
+        return {**{f"record_{k}": v for k, v in self.series.items()},
+                "record_profile": self.profile, "records_done": self.done,
                 "accel": accel, "accel_time": accel_time, "snapshots": snapshots,
                 "snapshot_time": snapshot_time, "dt_force_min": self.dt_force_min,
                 "dt_flow_min": self.dt_flow_min}
 
-    def dataset(self, sample_every: int, dt: float) -> xr.Dataset:
+    def record_profile(self, y: np.ndarray, cx: np.ndarray, box_length: float) -> None:
+        """Mean peculiar c_x in each slab of y, now (the deviation from u = shear_rate y)."""
+        bins = self.profile.shape[1]
+        slab = np.minimum((y * (bins / box_length)).astype(np.int64), bins - 1)
+        self.profile[self.done] = (np.bincount(slab, cx, bins)
+                                   / np.maximum(np.bincount(slab, minlength=bins), 1))
+
+    def dataset(self, sample_every: int, dt: float, box_length: float) -> xr.Dataset:
         k = self.done
         times = (np.arange(k) + 1) * sample_every * dt
-        ds = xr.Dataset(coords={"time": ("time", times, {
-            "units": "time", "long_name": "end of the averaging window of sample_every steps"})})
+        bins = self.profile.shape[1]
+        ds = xr.Dataset(coords={
+            "time": ("time", times, {"units": "time",
+                                     "long_name": "end of the averaging window of sample_every steps"}),
+            "y_slab": ("y_slab", (np.arange(bins) + 0.5) * box_length / bins, {
+                "units": "length", "long_name": "centre of the slab in y"})})
         for name, (long_name, units) in SERIES_UNITS.items():
             ds[name] = ("time", self.series[name][:k], {"long_name": long_name, "units": units,
                                                         "cell_methods": "time: mean"})
         ds["step"] = ("time", (np.arange(k) + 1) * sample_every)
+        ds["vx_deviation"] = (("time", "y_slab"), self.profile[:k], {
+            "long_name": "mean of c_x = v_x - shear_rate (y - L/2) over the particles of a slab, "
+                         "at the end of each record window", "units": "length time-1"})
         accel, accel_time, snapshots, snapshot_time = self._arrays()
         ds["accel_x"] = ("sample", accel.ravel(), {
             "long_name": "x acceleration of every particle, every accel_every steps",
@@ -281,7 +300,9 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     The imposed profile u_x = shear_rate (y - L/2) is added to the state's
     velocities (after removing their mean). Every ``sample_every`` steps the
     means over those steps of P_xy_kin, P_xy_pot, P_xy_diss and the other
-    SERIES_UNITS observables are recorded; every ``accel_every`` steps (0: never)
+    SERIES_UNITS observables are recorded, and the mean peculiar velocity c_x in
+    PROFILE_BINS slabs of y (the deviation of <v_x>(y) from the imposed profile,
+    at the end of each window); every ``accel_every`` steps (0: never)
     a_x of all particles; every ``snapshot_every`` steps (0: never) the fields.
     ``inputs`` are paths whose sha256 goes into the provenance (the state file).
     With a ``checkpoint``, the run saves itself periodically and on SIGTERM or
@@ -323,11 +344,11 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     else:
         engine = Integrator.restore(params, params.eta0, params.shear_rate, saved)
         started, earlier_wall = saved["time_start"], saved["wall_seconds"]
-    rec = _Recorder(n_records, params.n_particles, saved)
+    rec = _Recorder(n_records, params.n_particles, PROFILE_BINS, saved)
     report = Progress(steps, f"shear eta0={params.eta0:g} Ma={params.mach:g}", enabled=progress)
 
     def finished(status: str, **extra) -> xr.Dataset:
-        ds = rec.dataset(sample_every, step.dt)
+        ds = rec.dataset(sample_every, step.dt, params.box_length)
         ds.attrs = {"sph_kind": "series", "status": status, **config,
                     "dt_limit_force_min": rec.dt_force_min, "dt_limit_flow_min": rec.dt_flow_min,
                     "dt_within_run_limits": int(step.dt <= min(rec.dt_force_min, rec.dt_flow_min)),
@@ -356,6 +377,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
                                       partial=finished("failed", failure=problem))
             for name in SERIES_UNITS:
                 rec.series[name][rec.done] = values[name]
+            rec.record_profile(engine.y, cx, params.box_length)
             rec.done += 1
             if accel_every and engine.steps % accel_every == 0:
                 rec.accel.append(engine.by_id(ax).astype(np.float32))

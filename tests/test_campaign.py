@@ -11,9 +11,14 @@ from sph import campaign
 SHEAR_RATE = 1.0
 
 
-def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3.0, eta0=1e-3):
+SLABS = (np.arange(16) + 0.5) / 16
+
+
+def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3.0, eta0=1e-3,
+                profile=lambda y: 0.0 * y):
     """A series whose P_xy parts have means -eta_x * shear_rate plus white noise; the
-    total carries an extra decaying transient of ``transient`` records."""
+    total carries an extra decaying transient of ``transient`` records. The velocity
+    deviation of each slab is ``profile(y)`` plus white noise of sd 1e-3."""
     rng = np.random.default_rng(seed)
     time = np.arange(1, n + 1) * 0.1
     data = {}
@@ -24,6 +29,8 @@ def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3
     data["dissipation"] = ("time", np.full(n, sum(eta_parts)))
     data["rho_mean"] = ("time", 1.0 + 1e-3 * rng.standard_normal(n))
     data["step"] = ("time", np.arange(1, n + 1) * 10)
+    data["vx_deviation"] = (("time", "y_slab"),
+                            profile(SLABS) + 1e-3 * rng.standard_normal((n, SLABS.size)))
     samples = 200
     data["accel_x"] = ("sample", rng.standard_normal(samples * 50))
     data["sample_time"] = ("sample", np.repeat(np.linspace(time[0], time[-1], samples), 50))
@@ -32,7 +39,7 @@ def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3
              "n_side": 16, "n_particles": 256, "kappa": 3.0, "gamma": 7.0, "h": 0.1875,
              "c_s": 1 / 3, "rho0": 1.0, "steps": 10 * n, "sample_every": 10, "accel_every": 10,
              "git_commit": "abc", "code_sha256": "0" * 64, "config_sha256": "1" * 64}
-    return xr.Dataset(data, coords={"time": time}, attrs=attrs)
+    return xr.Dataset(data, coords={"time": time, "y_slab": SLABS}, attrs=attrs)
 
 
 def test_analyse_run_recovers_known_viscosities():
@@ -46,6 +53,29 @@ def test_analyse_run_recovers_known_viscosities():
         assert abs(value - eta) <= 5 * max(error, 1e-12), (name, value, error)
     assert abs(float(point["accel_kurtosis"].squeeze()) - 3.0) < 0.2
     assert point["accel_pdf"].dims == ("mach", "eta0", "dt_factor", "seed", "a_bin")
+
+
+def test_velocity_profile_recovers_a_known_deviation():
+    """A bent profile, deviation 0.02 cos(2 pi y / L) plus a slope of 0.05 shear_rate
+    (white noise sd 1e-3 per slab and record, 4000 records: se about 1.6e-5): the shear
+    ratio is 1.05 within 5 standard errors, the rms deviation over V0 = 1/2 that of the
+    known profile within 1e-3, far above the noise level; a straight profile's rms is
+    at the noise level (within a factor 3)."""
+    def bent(y):
+        return 0.02 * np.cos(2 * np.pi * y) + 0.05 * (y - 0.5)  # the cosine has no slope
+
+    point = campaign.analyse_run(fake_series((0.01, 0.02, 0.03), profile=bent))
+    ratio, error = (float(point[n].squeeze()) for n in ("profile_shear_ratio",
+                                                        "profile_shear_ratio_stderr"))
+    assert abs(ratio - 1.05) <= 5 * error and error < 1e-3
+    expected = np.sqrt(np.mean(bent(SLABS) ** 2)) / 0.5
+    assert float(point["profile_rms_deviation"].squeeze()) == pytest.approx(expected, abs=1e-3)
+    assert float(point["profile_rms_noise"].squeeze()) < 1e-3
+    np.testing.assert_allclose(point["profile_deviation"].squeeze(), bent(SLABS) / 0.5, atol=1e-3)
+    straight = campaign.analyse_run(fake_series((0.01, 0.02, 0.03)))
+    rms, noise = (float(straight[n].squeeze()) for n in ("profile_rms_deviation",
+                                                         "profile_rms_noise"))
+    assert noise / 3 < rms < 3 * noise
 
 
 def test_transient_is_cut_and_recorded():

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import sph
-from sph.analysis import block_average, viscosity
+from sph.analysis import block_average, velocity_profile, viscosity
 from sph.box import streaming_velocity
 from sph.integrate import Integrator
 from sph.stress import observables
@@ -106,15 +106,22 @@ def test_lattice_quadrature_of_eta_diss():
     assert 0.97 < got < 1.0
 
 
+@pytest.fixture(scope="module")
+def viscous_run(relaxed_ma01):
+    """Ma 0.1, eta0 = 0.1, 10000 steps (about 9 momentum-diffusion times rho0 L^2 /
+    (4 pi^2 eta0)), a snapshot at the end."""
+    p = sph.state_params(relaxed_ma01, eta0=0.1)
+    return p, sph.shear(relaxed_ma01, p, steps=10_000, sample_every=50, accel_every=0,
+                        snapshot_every=10_000, progress=False)
+
+
 @pytest.mark.slow
-def test_short_sheared_run_eta_diss_and_energy_balance(relaxed_ma01):
+def test_short_sheared_run_eta_diss_and_energy_balance(viscous_run):
     """Ma 0.1, eta0 = 0.1, 10000 steps: eta_diss/eta0 = 1 within the 3% of the
     convention test, and the energy balance <D> = eta_total V shear_rate^2 holds
     within 3 standard errors plus 1% (kinetic-energy drift over a finite window
     and the O(dt) lag of the half-step velocity in D)."""
-    p = sph.state_params(relaxed_ma01, eta0=0.1)
-    series = sph.shear(relaxed_ma01, p, steps=10_000, sample_every=50, accel_every=0,
-                       progress=False)
+    p, series = viscous_run
     keep = slice(20, None)
     eta = {k: viscosity(series[f"P_xy_{k}"].values[keep], p.shear_rate) for k in
            ("kin", "pot", "diss")}
@@ -125,6 +132,23 @@ def test_short_sheared_run_eta_diss_and_energy_balance(relaxed_ma01):
     assert abs(diff.mean) < 3 * diff.stderr + 0.01 * total.mean()
     # the potential part is near 10% of eta0 at Ma 0.1 (paper, Sec. IV)
     assert 0.03 < eta["pot"].mean / p.eta0 < 0.3
+
+
+@pytest.mark.slow
+def test_viscous_flow_follows_the_imposed_profile(viscous_run):
+    """The recorded slab means are those of the particles (checked against the final
+    snapshot to round-off), and at eta0 = 0.1, many diffusion times after the start,
+    the mean profile is the imposed one: shear ratio 1 within 5 standard errors plus
+    1e-3, rms deviation within 3 times the noise level."""
+    p, series = viscous_run
+    last = series.isel(snapshot=-1)
+    slab = np.minimum((last.snapshot_y.values * 16 / p.box_length).astype(int), 15)
+    direct = [last.snapshot_cx.values[slab == k].mean() for k in range(16)]
+    np.testing.assert_allclose(series.vx_deviation.values[-1], direct, rtol=1e-12, atol=1e-14)
+    profile = velocity_profile(series.vx_deviation.values[20:], series.y_slab.values,
+                               p.shear_rate, p.box_length)
+    assert abs(profile.shear_ratio.mean - 1) < 5 * profile.shear_ratio.stderr + 1e-3
+    assert profile.rms < 3 * profile.rms_noise
 
 
 def test_same_seed_same_output_bit_for_bit():

@@ -60,8 +60,12 @@ def test_smoke_summary_follows_the_contract(smoke):
             assert s[f"{name}_stderr"].dims == ("mach", "eta0"), name
             assert np.all(np.isfinite(s[name])), name
             assert np.all(s[f"{name}_stderr"] >= 0), name
-        for name in ("rho_mean", "accel_kurtosis", "timestep_ok", "transient_cut_time"):
+        for name in ("rho_mean", "accel_kurtosis", "timestep_ok", "transient_cut_time",
+                     "profile_shear_ratio", "profile_rms_deviation", "profile_rms_noise"):
             assert s[name].dims == ("mach", "eta0"), name
+        assert s["profile_deviation"].dims == ("mach", "eta0", "y_slab")
+        # the imposed shear is followed within 2% even in 2000 steps at N = 256
+        assert np.all(np.abs(s["profile_shear_ratio"] - 1) < 0.02), s["profile_shear_ratio"].values
         assert set(np.unique(s["timestep_ok"])) <= {0, 1}
         assert np.all(s["rho_mean"] > 0.5) and np.all(s["accel_kurtosis"] > 1)
         # a plumbing check, not physics (2000 steps at N = 256): eta_diss tracks eta0
@@ -88,10 +92,12 @@ def test_smoke_runs_points_and_checks_exist(smoke):
     point, seed and component; every rule left a log and a benchmark."""
     results = smoke / "results/smoke"
     series = sorted((results / "shear").rglob("*.nc"))
-    assert len(series) == 2 * 2 * 2  # mach x eta0 x dt factor, one seed
+    # mach x eta0 x dt factor at one seed, and the resolution study's run at kappa 4
+    assert len(series) == 2 * 2 * 2 + 1
     with xr.open_dataset(series[0]) as ds:
         assert ds.attrs["sph_kind"] == "series" and "input_0_sha256" in ds.attrs
-    assert len(sorted((results / "points").rglob("*.nc"))) == 8
+        assert ds["vx_deviation"].dims == ("time", "y_slab")
+    assert len(sorted((results / "points").rglob("*.nc"))) == 9
     lines = (results / "timestep_check.csv").read_text().splitlines()
     assert lines[0].startswith("mach,eta0,seed,component")
     assert len(lines) == 1 + 2 * 2 * 4
@@ -102,10 +108,11 @@ def test_smoke_runs_points_and_checks_exist(smoke):
 
 @pytest.mark.workflow
 def test_smoke_figures_and_report(smoke):
-    """Figs. 1-4 as PNG and PDF, and the HTML report with its captions."""
+    """Figs. 1-4 and the validation figures as PNG and PDF, and the HTML report with its
+    captions."""
     reports = smoke / "reports/smoke"
     for stem in ("fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis", "fig4_snapshots",
-                 "fig_wave"):
+                 "fig_wave", "fig_profile", "fig_kappa"):
         assert (reports / f"{stem}.png").read_bytes()[:4] == b"\x89PNG", stem
         assert (reports / f"{stem}.pdf").read_bytes()[:4] == b"%PDF", stem
     run = snakemake(smoke, "--configfile", "config/smoke.yaml", "--report",
@@ -117,6 +124,10 @@ def test_smoke_figures_and_report(smoke):
     assert findings.count("<tr>") >= 10 and "eta_diss = eta0" in findings
     with xr.open_dataset(smoke / "results/smoke/wave_summary.nc") as waves:
         assert waves["eta_eff"].dims == ("mach", "eta0") and np.all(waves["eta_eff"] > 0)
+    with xr.open_dataset(smoke / "results/smoke/resolution_summary.nc") as study:
+        np.testing.assert_allclose(study["kappa"], [3.0, 4.0])
+        assert study["eta_pot"].dims == ("kappa", "mach", "eta0")
+        assert np.all(np.isfinite(study["eta_pot"])) and np.all(study["eta_pot_stderr"] > 0)
 
 
 BAD_CONFIGS = {
@@ -167,7 +178,7 @@ def test_nothing_reruns_unless_it_changed(smoke):
     assert dry_run_jobs(smoke, "config/smoke.yaml") == {}
     (smoke / "longer.yaml").write_text("shear: {steps: 2020}\n")
     jobs = dry_run_jobs(smoke, "config/smoke.yaml", "longer.yaml")
-    assert jobs.get("shear") == 8 and jobs.get("summarize") == 1
+    assert jobs.get("shear") == 9 and jobs.get("summarize") == 1
     assert "relax" not in jobs and "warm_numba_cache" not in jobs
 
 
@@ -186,7 +197,7 @@ def test_killed_campaign_resumes_from_checkpoints(tmp_path):
 
     where = workflow_copy(tmp_path)
     (where / "long.yaml").write_text("shear: {steps: 100000, sample_every: 100, accel_every: 1000}\n"
-                                     "snapshots: {points: []}\n")
+                                     "snapshots: {points: []}\nresolution: {kappa: []}\n")
     configs = ["--configfile", "config/smoke.yaml", "long.yaml"]
     cmd = [*SNAKEMAKE, "--snakefile", str(where / "Snakefile"), "--directory", str(where),
            "--cores", "2", *configs]
@@ -195,18 +206,29 @@ def test_killed_campaign_resumes_from_checkpoints(tmp_path):
                             stderr=subprocess.DEVNULL, start_new_session=True)
     shear = where / "results/smoke/shear"
     deadline = time.monotonic() + 600
-    # a finished run, and one under way that has saved a checkpoint (removed when done)
-    while not (any(shear.rglob("*.nc")) and any(shear.rglob("*.checkpoint"))):
+    # Kill when a run finished over 1.5 s ago (so Snakemake has recorded it as complete)
+    # and a run under way saved its first checkpoint less than 3 s ago: such a run has
+    # most of its ~10 s still to go, so its checkpoint (removed when done) is there at
+    # the kill. Runs started together finish together, hence the age test.
+    first_seen = {}
+    while True:
         assert proc.poll() is None and time.monotonic() < deadline
-        time.sleep(0.2)
-    # finished well before the kill, so Snakemake has recorded them as complete
+        now = time.monotonic()
+        for path in [*shear.rglob("*.checkpoint"), *shear.rglob("*.nc")]:
+            first_seen.setdefault(path, now)
+        old = [p for p, t in first_seen.items() if p.suffix == ".nc" and now - t > 1.5]
+        young = [p for p, t in first_seen.items()
+                 if p.suffix == ".checkpoint" and now - t < 3.0 and p.exists()]
+        if old and young:
+            break
+        time.sleep(0.1)
+    os.killpg(proc.pid, signal.SIGKILL)  # snakemake and every job
+
     def made_at(path):
         with xr.open_dataset(path) as ds:
             return ds.attrs["time_end"], ds.attrs["wall_seconds"]
 
-    finished = {p: made_at(p) for p in shear.rglob("*.nc")}
-    time.sleep(1.5)
-    os.killpg(proc.pid, signal.SIGKILL)  # snakemake and every job
+    finished = {p: made_at(p) for p in old}
     proc.wait(timeout=60)
     checkpoints = list(shear.rglob("*.checkpoint"))
     assert checkpoints, "no interrupted run left a checkpoint"

@@ -13,9 +13,9 @@ rule analyse:
         bins=config["figures"]["pdf_bins"],
         span=config["figures"]["pdf_span"],
     log:
-        f"{LOGS}/analyse/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.log",
+        f"{LOGS}/analyse/{RUN}.log",
     benchmark:
-        f"{BENCH}/analyse/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.tsv"
+        f"{BENCH}/analyse/{RUN}.tsv"
     threads: 1
     resources:
         mem_mb=shear_mem_mb,

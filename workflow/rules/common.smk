@@ -15,6 +15,7 @@ LOGS = f"{RESULTS}/logs"
 BENCH = f"{RESULTS}/benchmarks"
 
 N_PARTICLES = config["model"]["n_side"] ** 2
+KAPPA = format_value(config["model"]["kappa"])
 DT_FACTORS = [1.0, config["timestep_check"]["dt_factor"]]
 # Code fingerprints per stage: an edit to the engine re-runs the simulations, an edit to
 # the analysis re-runs the analysis, an edit to the figure code only redraws.
@@ -24,11 +25,13 @@ shell.prefix(f"set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.e
 # Measured on one core: about 3e6 particle-steps/s (python -m sph.bench, N = 1024); about
 # 3 times less in the kinetic regime (Ma 3, eta0 <= 1e-4: a list rebuild nearly every step,
 # about 1 ms a step), and two jobs side by side ran at about half speed each on the
-# development machine. Hence the margin of 8 on 2.5e6.
+# development machine. Hence the margin of 8 on 2.5e6. The cost grows with the number of
+# neighbours, as kappa^2 (measured at kappa = 3).
 PARTICLE_STEPS_PER_SECOND = 2.5e6
 
 
 wildcard_constraints:
+    kappa=r"[0-9.e+-]+",
     mach=r"[0-9.e+-]+",
     eta0=r"[0-9.e+-]+",
     factor=r"[0-9.e+-]+",
@@ -46,16 +49,17 @@ SNAPSHOT_POINTS = [(format_value(p["mach"]), format_value(p["eta0"]))
                    for p in config["snapshots"]["points"]]
 
 WARMUP = f"{RESULTS}/warmup/numba_cache.txt"
-STATE = f"{RESULTS}/relax/ma{{mach}}_seed{{seed}}.nc"
-SERIES = f"{RESULTS}/shear/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.nc"
-POINT = f"{RESULTS}/points/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.nc"
-ALL_POINTS = expand(POINT, mach=MACHS, eta0=ETA0S, factor=FACTORS, seed=SEEDS)
+STATE = f"{RESULTS}/relax/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.nc"
+RUN = "kappa{kappa}/ma{mach}/eta{eta0}/dt{factor}_seed{seed}"
+SERIES = f"{RESULTS}/shear/{RUN}.nc"
+POINT = f"{RESULTS}/points/{RUN}.nc"
+ALL_POINTS = expand(POINT, kappa=KAPPA, mach=MACHS, eta0=ETA0S, factor=FACTORS, seed=SEEDS)
 TIMESTEP = f"{RESULTS}/timestep_check.nc"
 TIMESTEP_TABLE = f"{RESULTS}/timestep_check.csv"
 SUMMARY = f"{RESULTS}/summary.nc"
-SNAPSHOT_SERIES = [SERIES.format(mach=m, eta0=e, factor=format_value(1.0), seed=SEEDS[0])
-                   for m, e in SNAPSHOT_POINTS]
-FIGURES = ["fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis"]
+SNAPSHOT_SERIES = [SERIES.format(kappa=KAPPA, mach=m, eta0=e, factor=format_value(1.0),
+                                 seed=SEEDS[0]) for m, e in SNAPSHOT_POINTS]
+FIGURES = ["fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis", "fig_profile"]
 if SNAPSHOT_POINTS:
     FIGURES.append("fig4_snapshots")
 ALL_FIGURES = expand(f"{REPORTS}/{{fig}}.{{ext}}", fig=FIGURES, ext=["png", "pdf"])
@@ -68,21 +72,31 @@ ALL_WAVES = expand(WAVE, mach=WAVE_MACHS, eta0=WAVE_ETA0S)
 if ALL_WAVES:
     ALL_FIGURES += expand(f"{REPORTS}/fig_wave.{{ext}}", ext=["png", "pdf"])
 
+STUDY = config["resolution"]
+RESOLUTION_POINTS = expand(POINT, kappa=fmt(STUDY["kappa"]), mach=fmt(STUDY["mach"]),
+                           eta0=fmt(STUDY["eta0"]), factor=format_value(1.0), seed=SEEDS[0])
+RESOLUTION = f"{RESULTS}/resolution_summary.nc"
+if STUDY["kappa"]:
+    ALL_FIGURES += expand(f"{REPORTS}/fig_kappa.{{ext}}", ext=["png", "pdf"])
+
 FIGURE_STYLE = f"--title {shlex.quote(config['title'])}{' --quick-look' if config['quick_look'] else ''}"
 
 
 def snapshot_every(wildcards):
     """Steps between snapshots: count per run, on the sample grid; 0 where none are wanted."""
-    if (wildcards.mach, wildcards.eta0) not in SNAPSHOT_POINTS or float(wildcards.factor) != 1.0:
+    if ((wildcards.mach, wildcards.eta0) not in SNAPSHOT_POINTS or wildcards.kappa != KAPPA
+            or float(wildcards.factor) != 1.0):
         return 0
     shear = config["shear"]
     every = shear["steps"] // config["snapshots"]["count"]
     return max(shear["sample_every"], every // shear["sample_every"] * shear["sample_every"])
 
 
-def run_minutes(steps, margin=8.0):
-    """Runtime estimate [min] of a run of ``steps`` at N particles, with a margin and start-up."""
-    return math.ceil(margin * steps * N_PARTICLES / PARTICLE_STEPS_PER_SECOND / 60) + 2
+def run_minutes(steps, margin=8.0, kappa=3.0):
+    """Runtime estimate [min] of a run of ``steps`` at N particles and ``kappa``, with a
+    margin and start-up."""
+    cost = steps * N_PARTICLES * max(1.0, (float(kappa) / 3.0) ** 2)
+    return math.ceil(margin * cost / PARTICLE_STEPS_PER_SECOND / 60) + 2
 
 
 def shear_mem_mb(wildcards):

@@ -93,3 +93,26 @@ rule figure_snapshots:
     shell:
         "sph figures fig4 --series {input.series} --out {output.png} {output.pdf} "
         "{params.style} > {log} 2>&1"
+
+
+rule figure_profile:
+    input:
+        summary=SUMMARY,
+    output:
+        png=report(f"{REPORTS}/fig_profile.png", caption="../report/fig_profile.rst",
+                   category="Validation", labels={"figure": "velocity profile"}),
+        pdf=f"{REPORTS}/fig_profile.pdf",
+    params:
+        code=CODE["figures"],
+        style=FIGURE_STYLE,
+    log:
+        f"{LOGS}/figures/fig_profile.log",
+    benchmark:
+        f"{BENCH}/figures/fig_profile.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "sph figures profile --summary {input.summary} --out {output.png} {output.pdf} "
+        "{params.style} > {log} 2>&1"

@@ -1,4 +1,4 @@
-"""Stage 1: warm the numba cache once, then relax a perturbed lattice per (mach, seed)."""
+"""Stage 1: warm the numba cache once, then relax a perturbed lattice per (kappa, mach, seed)."""
 
 
 rule warm_numba_cache:
@@ -41,16 +41,17 @@ rule relax:
         model=config["model"],
         relax=config["relax"],
     log:
-        f"{LOGS}/relax/ma{{mach}}_seed{{seed}}.log",
+        f"{LOGS}/relax/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.log",
     benchmark:
-        f"{BENCH}/relax/ma{{mach}}_seed{{seed}}.tsv"
+        f"{BENCH}/relax/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.tsv"
     threads: 1
     resources:
         mem_mb=600,
-        runtime=run_minutes(config["relax"]["max_steps"], margin=1.5),
+        runtime=lambda wildcards: run_minutes(config["relax"]["max_steps"], margin=1.5,
+                                              kappa=wildcards.kappa),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "
-        "--n-side {params.model[n_side]} --kappa {params.model[kappa]} "
+        "--n-side {params.model[n_side]} --kappa {wildcards.kappa} "
         "--gamma {params.model[gamma]} --relax-eta0 {params.relax[eta0]} "
         "--max-steps {params.relax[max_steps]} --out {output.state} > {log} 2>&1"

@@ -1,4 +1,4 @@
-"""Stage 2: sheared production runs, one per (mach, eta0, dt factor, seed)."""
+"""Stage 2: sheared production runs, one per (kappa, mach, eta0, dt factor, seed)."""
 
 
 rule shear:
@@ -14,13 +14,13 @@ rule shear:
         shear=config["shear"],
         snapshot_every=snapshot_every,
     log:
-        f"{LOGS}/shear/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.log",
+        f"{LOGS}/shear/{RUN}.log",
     benchmark:
-        f"{BENCH}/shear/ma{{mach}}/eta{{eta0}}/dt{{factor}}_seed{{seed}}.tsv"
+        f"{BENCH}/shear/{RUN}.tsv"
     threads: 1
     resources:
         mem_mb=shear_mem_mb,
-        runtime=run_minutes(config["shear"]["steps"]),
+        runtime=lambda wildcards: run_minutes(config["shear"]["steps"], kappa=wildcards.kappa),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph shear {input.state} --eta0 {wildcards.eta0} --dt-factor {wildcards.factor} "

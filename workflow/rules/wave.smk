@@ -6,7 +6,7 @@ rule wave:
     left to decay without shear; the decay rate measures the viscosity the flow feels."""
     input:
         warm=WARMUP,
-        state=STATE.format(mach="{mach}", seed=SEEDS[0]),
+        state=STATE.format(kappa=KAPPA, mach="{mach}", seed=SEEDS[0]),
     output:
         wave=WAVE,
     params:

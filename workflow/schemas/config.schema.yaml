@@ -161,6 +161,27 @@ properties:
         type: integer
         minimum: 10
         default: 40000
+  resolution:
+    description: resolution study, the potential viscosity against kappa = h / dx at fixed N (the paper - eta_pot tends to zero as kappa grows); runs at the reference dt and the first seed, shear.steps each; an empty kappa list runs none
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      kappa:
+        description: kernel supports over lattice spacing (model.kappa's runs are the main grid's)
+        type: array
+        items: {type: number, exclusiveMinimum: 1}
+        default: []
+      mach:
+        description: Mach numbers of the study
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [0.1]
+      eta0:
+        description: input viscosities of the study
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [0.1]
   figures:
     type: object
     additionalProperties: false

@@ -1,0 +1,46 @@
+"""Resolution study: the runs again at other kappa = h / dx (reference dt, first seed),
+summarised over kappa; the runs at model.kappa are the main grid's own."""
+
+
+rule resolution_summary:
+    input:
+        points=RESOLUTION_POINTS,
+    output:
+        summary=RESOLUTION,
+    params:
+        code=CODE["analysis"],
+        config=json.dumps(config, sort_keys=True),
+    log:
+        f"{LOGS}/resolution_summary.log",
+    benchmark:
+        f"{BENCH}/resolution_summary.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "sph resolution-summary {input.points} --config-json {params.config:q} "
+        "--out {output.summary} > {log} 2>&1"
+
+
+rule figure_kappa:
+    input:
+        resolution=RESOLUTION,
+    output:
+        png=report(f"{REPORTS}/fig_kappa.png", caption="../report/fig_kappa.rst",
+                   category="Validation", labels={"figure": "resolution"}),
+        pdf=f"{REPORTS}/fig_kappa.pdf",
+    params:
+        code=CODE["figures"],
+        style=FIGURE_STYLE,
+    log:
+        f"{LOGS}/figures/fig_kappa.log",
+    benchmark:
+        f"{BENCH}/figures/fig_kappa.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "sph figures kappa --resolution {input.resolution} --out {output.png} {output.pdf} "
+        "{params.style} > {log} 2>&1"
