@@ -140,6 +140,7 @@ def _parser() -> argparse.ArgumentParser:
 
     fd = sub.add_parser("findings", help="the paper's findings checked against a summary (HTML)")
     fd.add_argument("summary", help="summary file written by 'sph summarize'")
+    fd.add_argument("--resolution", help="resolution summary (the claims about kappa)")
     fd.add_argument("--title", default="The paper's findings, checked", help="page title")
     fd.add_argument("--out", required=True, help="HTML file to write")
 
@@ -288,10 +289,12 @@ def _resolution_summary(args) -> None:
 def _findings(args) -> None:
     from pathlib import Path
 
-    from .findings import findings_html, paper_findings
+    from .findings import findings_html, paper_findings, resolution_findings
 
-    summary = read_dataset(args.summary, kind="summary")
-    Path(args.out).write_text(findings_html(paper_findings(summary), args.title))
+    findings = paper_findings(read_dataset(args.summary, kind="summary"))
+    if args.resolution:
+        findings += resolution_findings(read_dataset(args.resolution, kind="resolution_summary"))
+    Path(args.out).write_text(findings_html(findings, args.title))
 
 
 def _info(args) -> None:

@@ -39,6 +39,15 @@ def _title(fig, title: str, quick_look: bool) -> None:
     fig.suptitle(text, fontsize=9, color="C3" if quick_look else "k")
 
 
+def _against_eta0(ax, ylabel: str, legend_size: float) -> None:
+    """Log-log axes of a quantity against eta0, with a legend."""
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\eta_0$")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=legend_size)
+
+
 def _failed(summary: xr.Dataset, mach: float) -> list[float]:
     if "timestep_ok" not in summary:
         return []
@@ -207,11 +216,7 @@ def fig_wave(waves: xr.Dataset, summary: xr.Dataset, title: str = "", quick_look
             ax.plot(s["eta0"].values, s["eta_total"].values / s["eta0"].values, "D-", ms=3,
                     lw=0.8, color=f"C{k}", alpha=0.6, label=f"stress $\\eta/\\eta_0$, Ma = {mach:g}")
     ax.axhline(1.0, color="0.5", ls="--", lw=0.8)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel(r"$\eta_0$")
-    ax.set_ylabel(r"$\eta_{\rm eff} / \eta_0$")
-    ax.legend(fontsize=7)
+    _against_eta0(ax, r"$\eta_{\rm eff} / \eta_0$", legend_size=7)
     _title(fig, title, quick_look)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
     return fig
@@ -243,11 +248,7 @@ def fig_profile(summary: xr.Dataset, title: str = "", quick_look: bool = False):
                 label=f"rms deviation, Ma = {mach:g}")
         ax.plot(point["eta0"], point["profile_rms_noise"], ":", color=f"C{k}",
                 label=f"noise level, Ma = {mach:g}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel(r"$\eta_0$")
-    ax.set_ylabel(r"rms deviation / $V_0$")
-    ax.legend(fontsize=6)
+    _against_eta0(ax, r"rms deviation / $V_0$", legend_size=6)
     _title(fig, title, quick_look)
     fig.tight_layout(rect=(0, 0, 1, 0.92))
     return fig

@@ -1,4 +1,5 @@
-"""The paper's stated findings (Sec. IV), each checked against a campaign summary.
+"""The paper's stated findings (Sec. IV), each checked against a campaign summary
+(and, for the claims about the kernel support, against a resolution study).
 
 Every value here is computed from the summary; nothing is typed in but the
 paper's claims and the tolerances that turn a number into a verdict. A verdict
@@ -115,6 +116,35 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
                            f"kurtosis > 3.3 at eta0 = {', '.join(f'{e:g}' for e in eta0[above]) or 'none'};"
                            f" eta_kin > eta0 at {', '.join(f'{e:g}' for e in eta0[kinetic]) or 'none'}",
                            "agrees" if ok else "disagrees"))
+    return out
+
+
+def resolution_findings(resolution: xr.Dataset) -> list[Finding]:
+    """The paper's resolution claims against a resolution study (dims kappa, mach, eta0):
+    eta_pot tends to zero as h grows, eta_diss does not depend on the resolution."""
+    out = []
+    kappa = resolution["kappa"].values
+    for mach in resolution["mach"].values:
+        for eta0 in resolution["eta0"].values:
+            s = resolution.sel(mach=mach, eta0=eta0)
+            where = f"Ma {mach:g}, eta0 = {eta0:g}"
+            pot, pot_err = s["eta_pot"].values / eta0, s["eta_pot_stderr"].values / eta0
+            # decreasing: every step down in kappa order within 2 sigma, and the largest
+            # kappa below the smallest by more than 2 combined standard errors
+            steps_down = np.all(np.diff(pot) <= 2 * np.hypot(pot_err[1:], pot_err[:-1]))
+            drop = pot[0] - pot[-1] > 2 * np.hypot(pot_err[0], pot_err[-1])
+            out.append(Finding(f"{where}: eta_pot tends to zero as kappa = h/dx grows",
+                               "eta_pot/eta0 = " + ", ".join(
+                                   f"{v:.3f} +- {e:.3f} (kappa {k:g})"
+                                   for k, v, e in zip(kappa, pot, pot_err)),
+                               "agrees (decreases)" if steps_down and drop else "disagrees"))
+            diss, diss_err = s["eta_diss"].values / eta0, s["eta_diss_stderr"].values / eta0
+            spread = diss.max() - diss.min()
+            ok = spread <= 0.05 + 2 * np.hypot(diss_err[diss.argmax()], diss_err[diss.argmin()])
+            out.append(Finding(f"{where}: eta_diss independent of the resolution",
+                               f"eta_diss/eta0 in [{diss.min():.3f}, {diss.max():.3f}] over "
+                               f"kappa {kappa.min():g} to {kappa.max():g}",
+                               "agrees (within 5% + 2 sigma)" if ok else "disagrees"))
     return out
 
 

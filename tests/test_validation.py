@@ -6,7 +6,7 @@ import xarray as xr
 
 import sph
 from sph.analysis import fit_decay
-from sph.findings import findings_html, paper_findings
+from sph.findings import findings_html, paper_findings, resolution_findings
 from sph.wave import shear_wave
 
 
@@ -76,3 +76,21 @@ def test_findings_are_computed_not_typed():
     assert any("1000 eta0" in c for c in wrong) and any("kurtosis" in c for c in wrong)
     table = findings_html(good, "Findings")
     assert table.count("<tr>") == len(good) + 1 and "disagrees" not in table
+
+
+def _resolution(pot, diss):
+    kappa = np.array([2.5, 3.0, 4.0, 5.0])
+    ds = xr.Dataset(coords={"kappa": kappa, "mach": [0.1], "eta0": [0.1]})
+    for name, ratio in (("eta_pot", pot), ("eta_diss", diss)):
+        ds[name] = (("kappa", "mach", "eta0"), 0.1 * np.asarray(ratio).reshape(-1, 1, 1))
+        ds[f"{name}_stderr"] = (("kappa", "mach", "eta0"), np.full((4, 1, 1), 0.1 * 0.005))
+    return ds
+
+
+def test_resolution_findings_follow_the_study():
+    """eta_pot/eta0 falling 0.2 -> 0.05 with kappa (errors 0.005) and eta_diss flat
+    agree with the paper; a flat eta_pot, or eta_diss moving by 10%, disagree."""
+    good = resolution_findings(_resolution([0.2, 0.12, 0.08, 0.05], [0.98, 0.98, 0.99, 0.99]))
+    assert [f.verdict.startswith("agrees") for f in good] == [True, True], good
+    bad = resolution_findings(_resolution([0.12, 0.12, 0.125, 0.12], [0.9, 0.95, 0.98, 1.0]))
+    assert [f.verdict.startswith("disagrees") for f in bad] == [True, True], bad

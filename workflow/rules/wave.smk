@@ -75,12 +75,15 @@ rule findings:
     computed from the summary (sph.findings)."""
     input:
         summary=SUMMARY,
+        resolution=[RESOLUTION] if STUDY["kappa"] else [],
     output:
         html=report(FINDINGS, caption="../report/findings.rst", category="Validation",
                     labels={"figure": "findings"}),
     params:
         code=CODE["analysis"],
         title=config["title"],
+        resolution=lambda wildcards, input: (f"--resolution {input.resolution[0]}"
+                                             if input.resolution else ""),
     log:
         f"{LOGS}/findings.log",
     benchmark:
@@ -90,4 +93,5 @@ rule findings:
         mem_mb=1000,
         runtime=10,
     shell:
-        "sph findings {input.summary} --title {params.title:q} --out {output.html} > {log} 2>&1"
+        "sph findings {input.summary} --title {params.title:q} --out {output.html} "
+        "{params.resolution} > {log} 2>&1"
