@@ -6,7 +6,7 @@ rule wave:
     left to decay without shear; the decay rate measures the viscosity the flow feels."""
     input:
         warm=WARMUP,
-        state=STATE.format(mach="{mach}", seed=SEEDS[0]),
+        state=STATE.format(kappa=KAPPA, mach="{mach}", seed=SEEDS[0]),
     output:
         wave=WAVE,
     params:
@@ -19,7 +19,7 @@ rule wave:
     threads: 1
     resources:
         mem_mb=600 + IN_JOB_SNAKEMAKE_MB,
-        runtime=run_minutes(config["wave"]["max_steps"]),  # max_steps bounds the run
+        runtime=run_minutes(config["wave"]["max_steps"], kappa=KAPPA),  # max_steps bounds it
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph wave {input.state} --eta0 {wildcards.eta0} --decay-times {params.wave[decay_times]} "
@@ -75,12 +75,15 @@ rule findings:
     computed from the summary (sph.findings)."""
     input:
         summary=SUMMARY,
+        resolution=[RESOLUTION] if STUDY["kappa"] else [],
     output:
         html=report(FINDINGS, caption="../report/findings.rst", category="Validation",
                     labels={"figure": "findings"}),
     params:
         code=CODE["analysis"],
         title=config["title"],
+        resolution=lambda wildcards, input: (f"--resolution {input.resolution[0]}"
+                                             if input.resolution else ""),
     log:
         f"{LOGS}/findings.log",
     benchmark:
@@ -90,4 +93,5 @@ rule findings:
         mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
         runtime=10,
     shell:
-        "sph findings {input.summary} --title {params.title:q} --out {output.html} > {log} 2>&1"
+        "sph findings {input.summary} --title {params.title:q} --out {output.html} "
+        "{params.resolution} > {log} 2>&1"
