@@ -14,7 +14,7 @@ cancels the cluster's jobs and stops exactly the daemons it started (by their PI
 
 Needs root (slurmd starts each job as its user) and the two packages; without them the
 test is skipped, except under CI (CI=true), where it fails: `.ci/run` installs them.
-About 3-5 minutes.
+About 5-10 minutes on 2 cores.
 """
 
 import importlib.util
@@ -43,7 +43,9 @@ IN_CI = os.environ.get("CI", "").lower() == "true"
 DAEMONS = ("munged", "slurmctld", "slurmd")
 CLIENTS = ("sbatch", "srun", "squeue", "scontrol", "scancel", "sinfo")
 PARTITION = "sphtest"
-WORKFLOW_TIMEOUT = 900  # seconds; the smoke campaign took 6 minutes through SLURM on a busy 2-core machine
+# seconds: the smoke campaign (36 jobs, each with about 10-20 s of Snakemake start-up in
+# the job) took 6 to 10 minutes through SLURM on a 2-core machine running other work
+WORKFLOW_TIMEOUT = 1500
 
 
 def unavailable(reason: str):
