@@ -30,12 +30,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from tests.test_workflow import REPO, workflow_copy
-# The local smoke run's checks of the outputs, reused as plain functions (the names
-# without test_ keep pytest from collecting them here a second time).
-from tests.test_workflow import test_smoke_figures_and_report as check_figures_and_report
-from tests.test_workflow import test_smoke_runs_points_and_checks_exist as check_runs_and_points
-from tests.test_workflow import test_smoke_summary_follows_the_contract as check_summary
+# the local smoke run's checks of the outputs
+from tests.test_workflow import (REPO, check_figures_and_report, check_runs_and_points,
+                                 check_summary, workflow_copy)
 
 pytestmark = pytest.mark.slurm
 

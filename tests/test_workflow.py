@@ -47,11 +47,10 @@ def smoke(tmp_path_factory) -> Path:
     return where
 
 
-@pytest.mark.workflow
-def test_smoke_summary_follows_the_contract(smoke):
+def check_summary(where: Path) -> None:
     """summary.nc: dims (mach, eta0) over the config's grid, every viscosity with its
     standard error, density, kurtosis, transient cut, time-step verdict, per-run provenance."""
-    with xr.open_dataset(smoke / "results/smoke/summary.nc") as s:
+    with xr.open_dataset(where / "results/smoke/summary.nc") as s:
         assert s.attrs["sph_kind"] == "summary"
         np.testing.assert_allclose(s["mach"], [0.1, 3.0])
         np.testing.assert_allclose(s["eta0"], [1e-4, 1e-2])
@@ -87,10 +86,14 @@ def test_smoke_summary_follows_the_contract(smoke):
 
 
 @pytest.mark.workflow
-def test_smoke_runs_points_and_checks_exist(smoke):
+def test_smoke_summary_follows_the_contract(smoke):
+    check_summary(smoke)
+
+
+def check_runs_and_points(where: Path) -> None:
     """Every run wrote a series with its provenance; the time-step table has a row per
     point, seed and component; every rule left a log and a benchmark."""
-    results = smoke / "results/smoke"
+    results = where / "results/smoke"
     series = sorted((results / "shear").rglob("*.nc"))
     # mach x eta0 x dt factor at one seed, and the resolution study's run at kappa 4
     assert len(series) == 2 * 2 * 2 + 1
@@ -107,27 +110,37 @@ def test_smoke_runs_points_and_checks_exist(smoke):
 
 
 @pytest.mark.workflow
-def test_smoke_figures_and_report(smoke):
+def test_smoke_runs_points_and_checks_exist(smoke):
+    check_runs_and_points(smoke)
+
+
+def check_figures_and_report(where: Path) -> None:
     """Figs. 1-4 and the validation figures as PNG and PDF, and the HTML report with its
     captions."""
-    reports = smoke / "reports/smoke"
+    reports = where / "reports/smoke"
     for stem in ("fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis", "fig4_snapshots",
                  "fig_wave", "fig_profile", "fig_kappa"):
         assert (reports / f"{stem}.png").read_bytes()[:4] == b"\x89PNG", stem
         assert (reports / f"{stem}.pdf").read_bytes()[:4] == b"%PDF", stem
-    run = snakemake(smoke, "--configfile", "config/smoke.yaml", "--report",
-                    str(smoke / "reports/report.html"))
+    run = snakemake(where, "--configfile", "config/smoke.yaml", "--report",
+                    str(where / "reports/report.html"))
     assert run.returncode == 0, run.stderr[-3000:]
-    html = (smoke / "reports/report.html").read_text(errors="replace")
+    html = (where / "reports/report.html").read_text(errors="replace")
     assert "Fig. 1" in html and "QUICK LOOK" in html
     findings = (reports / "findings.html").read_text()
     assert findings.count("<tr>") >= 10 and "eta_diss = eta0" in findings
-    with xr.open_dataset(smoke / "results/smoke/wave_summary.nc") as waves:
+    assert "eta_pot tends to zero as kappa" in findings  # the resolution claims too
+    with xr.open_dataset(where / "results/smoke/wave_summary.nc") as waves:
         assert waves["eta_eff"].dims == ("mach", "eta0") and np.all(waves["eta_eff"] > 0)
-    with xr.open_dataset(smoke / "results/smoke/resolution_summary.nc") as study:
+    with xr.open_dataset(where / "results/smoke/resolution_summary.nc") as study:
         np.testing.assert_allclose(study["kappa"], [3.0, 4.0])
         assert study["eta_pot"].dims == ("kappa", "mach", "eta0")
         assert np.all(np.isfinite(study["eta_pot"])) and np.all(study["eta_pot_stderr"] > 0)
+
+
+@pytest.mark.workflow
+def test_smoke_figures_and_report(smoke):
+    check_figures_and_report(smoke)
 
 
 BAD_CONFIGS = {
