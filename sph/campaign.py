@@ -321,6 +321,8 @@ _DESCRIPTIONS = {
     "tau_int_P_xy": "integrated autocorrelation time of the total P_xy after the cut [time]",
     "dt_within_run_limits": "1 if dt stayed below the force and flow limits met in the run",
     "transient_cut_step": "step of the transient cut",
+    "eta_total_plateau": "1 if blocking found a plateau for eta_total (else its error is a "
+                         "lower bound: the run is too short for its correlation time)",
     "transient_cut_index": "index of the first record kept",
 }
 
@@ -481,7 +483,7 @@ def resolution_summary(points: list[xr.Dataset], config: dict, inputs=()) -> xr.
     """Points of runs at several kappa = h / dx (reference dt, one seed) over
     (kappa, mach, eta0): the viscosities with their errors, <rho>, provenance."""
     names = [n for v in VISCOSITIES + ("rho_mean",) for n in (v, f"{v}_stderr")]
-    names += list(PROVENANCE_VARIABLES)
+    names += ["eta_total_plateau", "tau_int_P_xy", *PROVENANCE_VARIABLES]
     rows = []
     for p in points:
         row = p[names].isel(dt_factor=0, seed=0, drop=True)

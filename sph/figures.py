@@ -256,10 +256,11 @@ def fig_profile(summary: xr.Dataset, title: str = "", quick_look: bool = False):
 
 def fig_kappa(resolution: xr.Dataset, title: str = "", quick_look: bool = False):
     """Resolution study: eta_pot / eta0 (and eta_diss, eta_kin) against kappa = h / dx,
-    one line per (Mach, eta0); the paper: eta_pot tends to zero as kappa grows."""
+    one line per (Mach, eta0); the paper: eta_pot tends to zero as kappa grows. Runs
+    whose blocking found no plateau are circled in red (their errors are lower bounds)."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
     kappa = resolution["kappa"].values
-    k = 0
+    k, flagged = 0, False
     for mach in resolution["mach"].values:
         for eta0 in resolution["eta0"].values:
             point = resolution.sel(mach=mach, eta0=eta0)
@@ -268,6 +269,12 @@ def fig_kappa(resolution: xr.Dataset, title: str = "", quick_look: bool = False)
             label = f"Ma = {mach:g}, $\\eta_0$ = {eta0:g}"
             axes[0].errorbar(kappa, point["eta_pot"] / eta0, yerr=point["eta_pot_stderr"] / eta0,
                              fmt="s-", ms=4, capsize=2, color=f"C{k}", label=label)
+            short = point["eta_total_plateau"].values == 0
+            axes[0].plot(kappa[short], (point["eta_pot"] / eta0).values[short], "o", ms=11,
+                         mfc="none", mec="C3", mew=1.5,
+                         label=None if flagged or not short.any() else
+                         "no blocking plateau (run too short, error a lower bound)")
+            flagged = flagged or bool(short.any())
             for name, fmt in (("eta_diss", "^-"), ("eta_kin", "o:")):
                 axes[1].errorbar(kappa, point[name] / eta0, yerr=point[f"{name}_stderr"] / eta0,
                                  fmt=fmt, ms=4, capsize=2, color=f"C{k}",

@@ -133,10 +133,13 @@ def resolution_findings(resolution: xr.Dataset) -> list[Finding]:
             # kappa below the smallest by more than 2 combined standard errors
             steps_down = np.all(np.diff(pot) <= 2 * np.hypot(pot_err[1:], pot_err[:-1]))
             drop = pot[0] - pot[-1] > 2 * np.hypot(pot_err[0], pot_err[-1])
+            short = kappa[s["eta_total_plateau"].values == 0]
+            caveat = (f" (no blocking plateau at kappa {', '.join(f'{k:g}' for k in short)}: "
+                      "errors are lower bounds)" if short.size else "")
             out.append(Finding(f"{where}: eta_pot tends to zero as kappa = h/dx grows",
                                "eta_pot/eta0 = " + ", ".join(
                                    f"{v:.3f} +- {e:.3f} (kappa {k:g})"
-                                   for k, v, e in zip(kappa, pot, pot_err)),
+                                   for k, v, e in zip(kappa, pot, pot_err)) + caveat,
                                "agrees (decreases)" if steps_down and drop else "disagrees"))
             diss, diss_err = s["eta_diss"].values / eta0, s["eta_diss_stderr"].values / eta0
             spread = diss.max() - diss.min()

@@ -84,13 +84,16 @@ def _resolution(pot, diss):
     for name, ratio in (("eta_pot", pot), ("eta_diss", diss)):
         ds[name] = (("kappa", "mach", "eta0"), 0.1 * np.asarray(ratio).reshape(-1, 1, 1))
         ds[f"{name}_stderr"] = (("kappa", "mach", "eta0"), np.full((4, 1, 1), 0.1 * 0.005))
+    ds["eta_total_plateau"] = (("kappa", "mach", "eta0"), np.array([0, 1, 1, 1]).reshape(-1, 1, 1))
     return ds
 
 
 def test_resolution_findings_follow_the_study():
     """eta_pot/eta0 falling 0.2 -> 0.05 with kappa (errors 0.005) and eta_diss flat
-    agree with the paper; a flat eta_pot, or eta_diss moving by 10%, disagree."""
+    agree with the paper; a flat eta_pot, or eta_diss moving by 10%, disagree; a run
+    without a blocking plateau is named."""
     good = resolution_findings(_resolution([0.2, 0.12, 0.08, 0.05], [0.98, 0.98, 0.99, 0.99]))
     assert [f.verdict.startswith("agrees") for f in good] == [True, True], good
+    assert "no blocking plateau at kappa 2.5" in good[0].ours
     bad = resolution_findings(_resolution([0.12, 0.12, 0.125, 0.12], [0.9, 0.95, 0.98, 1.0]))
     assert [f.verdict.startswith("disagrees") for f in bad] == [True, True], bad
