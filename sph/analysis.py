@@ -427,12 +427,11 @@ def fit_decay(t: np.ndarray, a: np.ndarray, noise: float) -> DecayFit:
 class VelocityProfile:
     """Time-mean deviation of <v_x>(y) from the imposed shear profile.
 
-    ``mean`` and ``stderr`` are per slab; ``shear_ratio`` is the slope of the
-    measured profile over the imposed shear rate (1 for a perfect flow), a
-    :class:`BlockAverage` of the per-record slopes; ``rms`` is the rms over
-    slabs of ``mean`` and ``rms_noise`` the rms of ``stderr``, the level that
-    noise alone gives; both are in units of the half velocity difference
-    V0 = shear_rate L / 2.
+    ``mean`` and ``stderr`` are per slab; ``rms`` is the rms over slabs of
+    ``mean`` and ``rms_noise`` the rms of ``stderr``, the level that noise alone
+    gives; all four in units of the half velocity difference V0 = shear_rate L / 2.
+    ``shear_ratio`` is the slope of the measured profile over the imposed shear
+    rate (1 for a perfect flow), a :class:`BlockAverage` of the per-record slopes.
     """
 
     mean: np.ndarray
@@ -455,9 +454,9 @@ def velocity_profile(deviation: np.ndarray, y: np.ndarray, shear_rate: float,
     centred = y - y.mean()
     slopes = deviation @ centred / np.sum(centred**2)
     v0 = 0.5 * shear_rate * box_length
-    mean = np.array([s.mean for s in slabs])
-    stderr = np.array([s.stderr for s in slabs])
+    mean = np.array([s.mean for s in slabs]) / v0
+    stderr = np.array([s.stderr for s in slabs]) / v0
     return VelocityProfile(mean=mean, stderr=stderr,
                            shear_ratio=block_average(1.0 + slopes / shear_rate),
-                           rms=float(np.sqrt(np.mean(mean**2))) / v0,
-                           rms_noise=float(np.sqrt(np.mean(stderr**2))) / v0)
+                           rms=float(np.sqrt(np.mean(mean**2))),
+                           rms_noise=float(np.sqrt(np.mean(stderr**2))))

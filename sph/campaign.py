@@ -270,10 +270,9 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     data["accel_samples"] = (RUN_DIMS, grid(int(after.sum()), np.int64))
     data["profile_rms_deviation"] = (RUN_DIMS, grid(profile.rms))
     data["profile_rms_noise"] = (RUN_DIMS, grid(profile.rms_noise))
-    v0 = 0.5 * shear_rate * box_length
-    data["profile_deviation"] = ((*RUN_DIMS, "y_slab"), (profile.mean / v0).reshape(1, 1, 1, 1, -1))
+    data["profile_deviation"] = ((*RUN_DIMS, "y_slab"), profile.mean.reshape(1, 1, 1, 1, -1))
     data["profile_deviation_stderr"] = ((*RUN_DIMS, "y_slab"),
-                                        (profile.stderr / v0).reshape(1, 1, 1, 1, -1))
+                                        profile.stderr.reshape(1, 1, 1, 1, -1))
     data["accel_pdf"] = ((*RUN_DIMS, "a_bin"), pdf.reshape(1, 1, 1, 1, -1))
     data["accel_pdf_stderr"] = ((*RUN_DIMS, "a_bin"), pdf_err.reshape(1, 1, 1, 1, -1))
     data["transient_cut_index"] = (RUN_DIMS, grid(cut, np.int64))

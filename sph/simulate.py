@@ -254,7 +254,8 @@ class _Recorder:
                 "dt_flow_min": self.dt_flow_min}
 
     def record_profile(self, y: np.ndarray, cx: np.ndarray, box_length: float) -> None:
-        """Mean peculiar c_x in each slab of y, now (the deviation from u = shear_rate y)."""
+        """Mean peculiar c_x in each slab of y, now: the deviation of <v_x>(y) from the
+        imposed shear_rate (y - L/2)."""
         bins = self.profile.shape[1]
         slab = np.minimum((y * (bins / box_length)).astype(np.int64), bins - 1)
         self.profile[self.done] = (np.bincount(slab, cx, bins)
