@@ -212,6 +212,11 @@ def _kurtosis_with_error(samples: np.ndarray, times: np.ndarray) -> tuple[float,
 def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Dataset:
     """Viscosities, density and acceleration statistics of one sheared run.
 
+    A run that blew up (``status`` failed: the partial series that ``sph shear
+    --on-failure record`` keeps) is analysed over what it recorded and marked
+    ``run_failed`` = 1 with its diagnosis in ``failure``; the summary, the
+    figures and the findings then mark the point failed instead of using it.
+
     The transient is cut by :func:`sph.analysis.equilibration_cut` on the
     total P_xy; records from the cut on, and acceleration samples taken after
     the end of the last discarded record window, are used. Standard errors
@@ -286,6 +291,9 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
         data[name] = (RUN_DIMS, grid(str(attrs.get(name, "unknown")), object))
     data["git_dirty"] = (RUN_DIMS, grid(int(attrs.get("git_dirty", -1)), np.int8))
     data["dt_source"] = (RUN_DIMS, grid(str(attrs.get("dt_source", "unknown")), object))
+    failed = attrs.get("status") == "failed"
+    data["run_failed"] = (RUN_DIMS, grid(int(failed), np.int8))
+    data["failure"] = (RUN_DIMS, grid(str(attrs.get("failure", "")) if failed else "", object))
     coords = {"mach": [float(attrs["mach"])], "eta0": [float(attrs["eta0"])],
               "dt_factor": [float(attrs["dt_factor"])], "seed": [int(attrs["seed"])],
               "a_bin": ("a_bin", centers, {"long_name": "a_x / sigma(a_x), bin centre"}),
@@ -323,6 +331,9 @@ _DESCRIPTIONS = {
     "eta_total_plateau": "1 if blocking found a plateau for eta_total (else its error is a "
                          "lower bound: the run is too short for its correlation time)",
     "transient_cut_index": "index of the first record kept",
+    "run_failed": "1 if the run blew up (its values come from the records before the failure)",
+    "failed": "1 if a run at the reference dt blew up: its values are not to be used",
+    "failure": "diagnosis of the blow-up (empty: none)",
 }
 
 
@@ -378,6 +389,8 @@ def timestep_check(points: xr.Dataset, dt_factor: float, n_sigma: float) -> xr.D
         combined = np.sqrt(ref[f"{name}_stderr"] ** 2 + small[f"{name}_stderr"] ** 2)
         z[name] = xr.where(combined > 0, diff / combined, xr.where(diff == 0, 0.0, np.inf))
         z[name] = z[name].where(np.isfinite(combined), np.inf)
+        if "run_failed" in ref:  # a run that blew up compares with nothing
+            z[name] = z[name].where((ref["run_failed"] == 0) & (small["run_failed"] == 0), np.inf)
     stacked = xr.concat([z[n] for n in CHECKED], dim="component").assign_coords(component=list(CHECKED))
     worst = stacked.max("component").max("seed")
     ok = (stacked <= n_sigma).all("component").all("seed")
@@ -455,6 +468,7 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
     out["transient_cut_step"] = ref["transient_cut_step"].max("seed")
     for name in ("timestep_ok", "timestep_max_z", "timestep_failed"):
         out[name] = check[name].reindex_like(out[["mach", "eta0"]])
+    out["failed"] = ref["run_failed"].max("seed")
     run_vars = [v for v in points.data_vars
                 if "a_bin" not in points[v].dims and "y_slab" not in points[v].dims]
     for name in run_vars:
@@ -482,7 +496,7 @@ def resolution_summary(points: list[xr.Dataset], config: dict, inputs=()) -> xr.
     """Points of runs at several kappa = h / dx (reference dt, one seed) over
     (kappa, mach, eta0): the viscosities with their errors, <rho>, provenance."""
     names = [n for v in VISCOSITIES + ("rho_mean",) for n in (v, f"{v}_stderr")]
-    names += ["eta_total_plateau", "tau_int_P_xy", *PROVENANCE_VARIABLES]
+    names += ["eta_total_plateau", "tau_int_P_xy", "run_failed", *PROVENANCE_VARIABLES]
     rows = []
     for p in points:
         row = p[names].isel(dt_factor=0, seed=0, drop=True)

@@ -74,6 +74,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="steps between field snapshots (0: none)")
     s.add_argument("--skin", type=float, default=None, help="Verlet skin [fraction of h]; "
                    "default: the state's")
+    s.add_argument("--on-failure", choices=["stop", "record"], default="stop",
+                   help="a run that blows up: 'stop' exits 1 and keeps the partial series in "
+                   "OUT.failed.nc; 'record' writes it to OUT, marked status = failed, and exits "
+                   "0, so that a campaign goes on and marks the point failed")
     s.add_argument("--quiet", action="store_true", help="no progress on stderr")
     _checkpoint_options(s)
 
@@ -193,10 +197,20 @@ def _shear(args) -> None:
     if args.skin is not None:
         changes["skin"] = args.skin
     params = state_params(state, **changes)
-    series = shear(state, params, steps=args.steps, sample_every=args.sample_every,
-                   accel_every=args.accel_every, snapshot_every=args.snapshot_every,
-                   dt_factor=args.dt_factor, progress=not args.quiet, inputs=[args.state],
-                   checkpoint=(checkpoint := _checkpointer(args)))
+    checkpoint = _checkpointer(args)
+    try:
+        series = shear(state, params, steps=args.steps, sample_every=args.sample_every,
+                       accel_every=args.accel_every, snapshot_every=args.snapshot_every,
+                       dt_factor=args.dt_factor, progress=not args.quiet, inputs=[args.state],
+                       checkpoint=checkpoint)
+    except SimulationError as err:
+        if args.on_failure != "record" or err.partial is None:
+            raise
+        write_dataset(err.partial, args.out)
+        checkpoint.remove()
+        print(f"sph shear: failed: {err}\nsph shear: the partial series, marked "
+              f"status = failed, is in {args.out}", file=sys.stderr)
+        return
     write_dataset(series, args.out)
     checkpoint.remove()
 

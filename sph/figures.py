@@ -16,7 +16,8 @@ fig_kappa: the resolution study, eta_pot / eta0 (and eta_diss, eta_kin)
       against kappa.
 fig_wave: the shear-wave viscosity against eta0 beside the stress's.
 Points that failed the time-step check are circled in red and listed under
-the plot; nothing is dropped.
+the plot; points whose run blew up (``failed`` in the summary) are not drawn
+and are listed under the plot in grey, with a grey line at their eta0.
 """
 
 import matplotlib
@@ -55,19 +56,46 @@ def _failed(summary: xr.Dataset, mach: float) -> list[float]:
     return [float(e) for e, v in zip(ok["eta0"].values, ok.values) if v == 0]
 
 
+def _blown_up(summary: xr.Dataset, mach: float) -> list[float]:
+    """eta0 of the points at ``mach`` whose run at the reference dt blew up."""
+    if "failed" not in summary:
+        return []
+    bad = summary["failed"].sel(mach=mach)
+    return [float(e) for e, v in zip(bad["eta0"].values, bad.values) if v == 1]
+
+
+def _usable(summary: xr.Dataset) -> xr.Dataset:
+    """The summary with every value of a blown-up point set to NaN (not drawn)."""
+    if "failed" not in summary:
+        return summary
+    keep = summary["failed"] == 0
+    return xr.Dataset({name: (var.where(keep) if var.dtype.kind == "f" and "mach" in var.dims
+                              and "eta0" in var.dims else var)
+                       for name, var in summary.data_vars.items()}, attrs=summary.attrs)
+
+
+def _mark_blown_up(ax, summary: xr.Dataset, mach: float, inverse: bool = False) -> None:
+    for e in _blown_up(summary, mach):
+        ax.axvline(1 / e if inverse else e, color="0.6", lw=1, ls=":")
+
+
 def _footnote(fig, summary: xr.Dataset) -> None:
-    parts = []
-    for mach in summary["mach"].values:
-        bad = _failed(summary, mach)
-        if bad:
-            parts.append(f"Ma={mach:g}: eta0 = " + ", ".join(f"{e:g}" for e in bad))
-    if parts:
-        fig.text(0.01, 0.005, "red circles: failed the time-step check ("
-                 + "; ".join(parts) + ")", fontsize=7, color="C3", va="bottom")
+    for check, what, colour, height in (
+            (_failed, "red circles: failed the time-step check", "C3", 0.005),
+            (_blown_up, "not drawn (grey lines): the run blew up", "0.4", 0.02)):
+        parts = []
+        for mach in summary["mach"].values:
+            bad = check(summary, mach)
+            if bad:
+                parts.append(f"Ma={mach:g}: eta0 = " + ", ".join(f"{e:g}" for e in bad))
+        if parts:
+            fig.text(0.01, height, f"{what} (" + "; ".join(parts) + ")", fontsize=7,
+                     color=colour, va="bottom")
 
 
 def fig1(summary: xr.Dataset, title: str = "", quick_look: bool = False):
     """|eta_x|/eta0 against eta0 (top) and <rho> against eta0 (bottom), per Mach number."""
+    marks, summary = summary, _usable(summary)
     machs = summary["mach"].values
     fig, axes = plt.subplots(2, len(machs), figsize=(5 * len(machs), 7.5), squeeze=False,
                              sharex=True, gridspec_kw={"height_ratios": [2, 1]})
@@ -88,6 +116,8 @@ def fig1(summary: xr.Dataset, title: str = "", quick_look: bool = False):
                 top.plot(eta0[~positive], size[~positive], marker, color=color, mfc="none",
                          ls="none")
         top.axhline(1.0, color="0.5", lw=0.8, ls="--")
+        for ax in (top, bottom):
+            _mark_blown_up(ax, marks, mach)
         for e in _failed(summary, mach):
             top.plot([e], [abs(float(point["eta_total"].sel(eta0=e))) / e], "o", ms=14,
                      mfc="none", mec="C3", mew=1.5)
@@ -102,14 +132,15 @@ def fig1(summary: xr.Dataset, title: str = "", quick_look: bool = False):
         bottom.set_xlabel(r"$\eta_0$")
         bottom.set_ylabel(r"$\langle\rho\rangle$")
     _title(fig, title, quick_look)
-    _footnote(fig, summary)
-    fig.tight_layout(rect=(0, 0.02, 1, 0.96))
+    _footnote(fig, marks)
+    fig.tight_layout(rect=(0, 0.035, 1, 0.96))
     return fig
 
 
 def fig2(summary: xr.Dataset, mach: float, eta0_values, title: str = "", quick_look: bool = False):
     """PDFs of a_x / sigma at ``mach`` for ``eta0_values``; Gaussian, paper's form, our fit."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
+    marks, summary = summary, _usable(summary)
     point = summary.sel(mach=mach, method="nearest")
     centers = summary["a_bin"].values
     chosen = sorted(float(point["eta0"].sel(eta0=e, method="nearest")) for e in eta0_values)
@@ -140,14 +171,17 @@ def fig2(summary: xr.Dataset, mach: float, eta0_values, title: str = "", quick_l
     ax.set_title(f"Ma = {float(point['mach']):g}", fontsize=10)
     ax.legend(fontsize=7)
     _title(fig, title, quick_look)
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    _footnote(fig, marks)
+    fig.tight_layout(rect=(0, 0.035, 1, 0.95))
     return fig
 
 
 def fig3(summary: xr.Dataset, title: str = "", quick_look: bool = False):
     """Kurtosis of a_x against 1 / eta0 per Mach number, Gaussian value 3 marked."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
+    marks, summary = summary, _usable(summary)
     for k, mach in enumerate(summary["mach"].values):
+        _mark_blown_up(ax, marks, mach, inverse=True)
         point = summary.sel(mach=mach)
         inverse = 1.0 / point["eta0"].values
         ax.errorbar(inverse, point["accel_kurtosis"].values,
@@ -162,8 +196,8 @@ def fig3(summary: xr.Dataset, title: str = "", quick_look: bool = False):
     ax.set_ylabel(r"kurtosis $\langle a_x^4\rangle / \langle a_x^2\rangle^2$")
     ax.legend(fontsize=8)
     _title(fig, title, quick_look)
-    _footnote(fig, summary)
-    fig.tight_layout(rect=(0, 0.03, 1, 0.95))
+    _footnote(fig, marks)
+    fig.tight_layout(rect=(0, 0.045, 1, 0.95))
     return fig
 
 
@@ -172,6 +206,13 @@ def fig4(series_list, title: str = "", quick_look: bool = False):
     fig, axes = plt.subplots(len(series_list), 3, figsize=(12, 3.8 * len(series_list)),
                              squeeze=False)
     for row, series in zip(axes, series_list):
+        if "snapshot_x" not in series and series.attrs.get("status") == "failed":
+            row[1].text(0.5, 0.5, f"Ma = {float(series.attrs['mach']):g}, eta0 = "
+                        f"{float(series.attrs['eta0']):g}: the run blew up before its first "
+                        "snapshot", ha="center", va="center", fontsize=8, wrap=True)
+            for ax in row:
+                ax.set_axis_off()
+            continue
         if "snapshot_x" not in series:
             raise ValueError(f"series of eta0 = {series.attrs.get('eta0')} has no snapshots")
         last = {k: series[f"snapshot_{k}"].values[-1] for k in ("x", "y", "cx", "cy", "ax", "ay", "rho")}
@@ -212,7 +253,7 @@ def fig_wave(waves: xr.Dataset, summary: xr.Dataset, title: str = "", quick_look
         ax.plot(eta0[~valid], ratio[~valid], "o", mfc="none", mec="C3", ms=8,
                 label="wave fit invalid (rings or not exponential)" if (~valid).any() else None)
         if mach in summary["mach"].values:
-            s = summary.sel(mach=mach)
+            s = _usable(summary).sel(mach=mach)
             ax.plot(s["eta0"].values, s["eta_total"].values / s["eta0"].values, "D-", ms=3,
                     lw=0.8, color=f"C{k}", alpha=0.6, label=f"stress $\\eta/\\eta_0$, Ma = {mach:g}")
     ax.axhline(1.0, color="0.5", ls="--", lw=0.8)
@@ -226,6 +267,7 @@ def fig_profile(summary: xr.Dataset, title: str = "", quick_look: bool = False):
     """Mean velocity profile under shear: the deviation <v_x>(y) - shear_rate (y - L/2)
     per slab (one panel per Mach number, one line per eta0), and its rms against eta0
     beside the rms that noise alone gives."""
+    marks, summary = summary, _usable(summary)
     machs = summary["mach"].values
     fig, axes = plt.subplots(1, len(machs) + 1, figsize=(4.2 * (len(machs) + 1), 4))
     y = summary["y_slab"].values
@@ -248,9 +290,12 @@ def fig_profile(summary: xr.Dataset, title: str = "", quick_look: bool = False):
                 label=f"rms deviation, Ma = {mach:g}")
         ax.plot(point["eta0"], point["profile_rms_noise"], ":", color=f"C{k}",
                 label=f"noise level, Ma = {mach:g}")
+    for mach in machs:
+        _mark_blown_up(ax, marks, mach)
     _against_eta0(ax, r"rms deviation / $V_0$", legend_size=6)
     _title(fig, title, quick_look)
-    fig.tight_layout(rect=(0, 0, 1, 0.92))
+    _footnote(fig, marks)
+    fig.tight_layout(rect=(0, 0.05, 1, 0.92))
     return fig
 
 

@@ -3,8 +3,8 @@
 
 Every value here is computed from the summary; nothing is typed in but the
 paper's claims and the tolerances that turn a number into a verdict. A verdict
-is "agrees", "disagrees", or "not in this grid" when the summary lacks the
-points a claim needs.
+is "agrees", "disagrees", "not in this grid" when the summary lacks the
+points a claim needs, or "undecided" when a point it needs blew up.
 """
 
 from dataclasses import dataclass
@@ -35,6 +35,17 @@ def _crossing(eta0, ratio):
     return None
 
 
+def _decided(summary, mach, used, verdict: str) -> str:
+    """``verdict``, or "undecided" if a run at one of the ``used`` eta0 (a mask) blew up."""
+    if "failed" not in summary:
+        return verdict
+    failed = summary["failed"].sel(mach=mach).values == 1
+    bad = summary["eta0"].values[failed & np.asarray(used, dtype=bool)]
+    if bad.size == 0:
+        return verdict
+    return "undecided (the run blew up at eta0 = " + ", ".join(f"{e:g}" for e in bad) + ")"
+
+
 def _near(machs, value):
     close = [m for m in machs if np.isclose(m, value)]
     return close[0] if close else None
@@ -53,7 +64,8 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
         out.append(Finding(f"Ma {mach:g}: eta_diss = eta0 over the whole range",
                            f"eta_diss/eta0 in [{r.min():.3f}, {r.max():.3f}]; furthest at "
                            f"eta0 = {eta0[worst]:g}: {r[worst]:.3f} +- {e[worst]:.3f}",
-                           "agrees" if ok else "disagrees (beyond 5% + 2 sigma)"))
+                           _decided(summary, mach, np.ones_like(r, bool),
+                                    "agrees" if ok else "disagrees (beyond 5% + 2 sigma)")))
     # 2. |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]
     big = (eta0 >= 1e-2 - 1e-12) & (eta0 <= 1 + 1e-12)
     for mach in machs:
@@ -65,14 +77,16 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
         worst = np.abs(r[big]).max()
         out.append(Finding(f"Ma {mach:g}: |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]",
                            f"max |eta_kin|/eta0 = {worst:.2g}",
-                           "agrees" if np.all(np.abs(r[big]) - 2 * e[big] < 1e-3) else "disagrees"))
+                           _decided(summary, mach, big, "agrees" if np.all(
+                               np.abs(r[big]) - 2 * e[big] < 1e-3) else "disagrees")))
     # 3. eta_pot about 10% of eta0 at Ma 0.1 for large eta0 (read: 5% to 20%)
     low = _near(machs, 0.1)
     if low is not None and big.any():
         r, e = _ratio(summary, "eta_pot", low)
         out.append(Finding("Ma 0.1: eta_pot about 10% of eta0 for eta0 in [1e-2, 1]",
                            f"eta_pot/eta0 from {r[big].min():.3f} to {r[big].max():.3f}",
-                           "agrees" if np.all((r[big] > 0.05) & (r[big] < 0.2)) else "disagrees"))
+                           _decided(summary, low, big, "agrees" if np.all(
+                               (r[big] > 0.05) & (r[big] < 0.2)) else "disagrees")))
     # 4. eta_pot/eta0 crosses 1 near 1e-3 (Ma 0.1) and 2e-4 (Ma 3): within a factor 3
     for mach, paper in ((0.1, 1e-3), (3.0, 2e-4)):
         m = _near(machs, mach)
@@ -83,7 +97,8 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
         ok = cross is not None and paper / 3 <= cross <= paper * 3
         out.append(Finding(f"Ma {mach:g}: eta_pot/eta0 crosses 1 at eta0 near {paper:g}",
                            f"crosses at eta0 = {cross:.2g}" if cross else "does not cross 1",
-                           "agrees (within a factor 3)" if ok else "disagrees"))
+                           _decided(summary, m, np.ones_like(r, bool),
+                                    "agrees (within a factor 3)" if ok else "disagrees")))
     # 5. eta_kin > 1000 eta0 near eta0 = 1e-4 at Ma 3
     high = _near(machs, 3.0)
     if high is not None and np.any(np.isclose(eta0, 1e-4)):
@@ -91,7 +106,8 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
         i = int(np.flatnonzero(np.isclose(eta0, 1e-4))[0])
         out.append(Finding("Ma 3: eta_kin more than 1000 eta0 at eta0 = 1e-4",
                            f"eta_kin/eta0 = {r[i]:.3g} +- {e[i]:.2g}",
-                           "agrees" if r[i] - 2 * e[i] > 1000 else "disagrees"))
+                           _decided(summary, high, np.arange(r.size) == i,
+                                    "agrees" if r[i] - 2 * e[i] > 1000 else "disagrees")))
     # 6. density transition at Ma 3 (and none at Ma 0.1): <rho> at the smallest eta0
     #    against eta0 = 1e-2, compared with 10 standard errors
     for mach in machs:
@@ -104,7 +120,8 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
         out.append(Finding(f"Ma {mach:g}: " + ("a transition in <rho> at small eta0" if expected
                                                else "no transition in <rho>"),
                            f"<rho>({eta0[i0]:g}) - <rho>({eta0[i1]:g}) = {jump:.4f}",
-                           "agrees" if seen == expected else "disagrees"))
+                           _decided(summary, mach, np.isin(np.arange(eta0.size), [i0, i1]),
+                                    "agrees" if seen == expected else "disagrees")))
     # 7. kurtosis above 3 only in the kinetic regime (eta_kin > eta0)
     for mach in machs:
         s = summary.sel(mach=mach)
@@ -115,7 +132,8 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
         out.append(Finding(f"Ma {mach:g}: kurtosis above 3 only where eta_kin > eta0",
                            f"kurtosis > 3.3 at eta0 = {', '.join(f'{e:g}' for e in eta0[above]) or 'none'};"
                            f" eta_kin > eta0 at {', '.join(f'{e:g}' for e in eta0[kinetic]) or 'none'}",
-                           "agrees" if ok else "disagrees"))
+                           _decided(summary, mach, np.ones_like(above, bool),
+                                    "agrees" if ok else "disagrees")))
     return out
 
 
@@ -136,29 +154,39 @@ def resolution_findings(resolution: xr.Dataset) -> list[Finding]:
             short = kappa[s["eta_total_plateau"].values == 0]
             caveat = (f" (no blocking plateau at kappa {', '.join(f'{k:g}' for k in short)}: "
                       "errors are lower bounds)" if short.size else "")
+            blown = kappa[s["run_failed"].values == 1] if "run_failed" in s else kappa[:0]
+
+            def decided(verdict, blown=blown):
+                return verdict if blown.size == 0 else (
+                    "undecided (the run blew up at kappa = "
+                    + ", ".join(f"{k:g}" for k in blown) + ")")
             out.append(Finding(f"{where}: eta_pot tends to zero as kappa = h/dx grows",
                                "eta_pot/eta0 = " + ", ".join(
                                    f"{v:.3f} +- {e:.3f} (kappa {k:g})"
                                    for k, v, e in zip(kappa, pot, pot_err)) + caveat,
-                               "agrees (decreases)" if steps_down and drop else "disagrees"))
+                               decided("agrees (decreases)" if steps_down and drop
+                                       else "disagrees")))
             diss, diss_err = s["eta_diss"].values / eta0, s["eta_diss_stderr"].values / eta0
             spread = diss.max() - diss.min()
             ok = spread <= 0.05 + 2 * np.hypot(diss_err[diss.argmax()], diss_err[diss.argmin()])
             out.append(Finding(f"{where}: eta_diss independent of the resolution",
                                f"eta_diss/eta0 in [{diss.min():.3f}, {diss.max():.3f}] over "
                                f"kappa {kappa.min():g} to {kappa.max():g}",
-                               "agrees (within 5% + 2 sigma)" if ok else "disagrees"))
+                               decided("agrees (within 5% + 2 sigma)" if ok else "disagrees")))
     return out
 
 
 def findings_html(findings: list[Finding], title: str) -> str:
     """A self-contained HTML table, for the report."""
     from html import escape
+    def css(verdict: str) -> str:
+        return next((c for word, c in (("agrees", "ok"), ("undecided", "undecided"),
+                                       ("not in", "undecided")) if verdict.startswith(word)), "bad")
+
     rows = "".join(f"<tr><td>{escape(x.claim)}</td><td>{escape(x.ours)}</td>"
-                   f"<td class='{'ok' if x.verdict.startswith('agrees') else 'bad'}'>"
-                   f"{escape(x.verdict)}</td></tr>" for x in findings)
+                   f"<td class='{css(x.verdict)}'>{escape(x.verdict)}</td></tr>" for x in findings)
     return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>" + escape(title) +
             "</title><style>td,th{border:1px solid #999;padding:4px}table{border-collapse:"
-            "collapse}.ok{color:#070}.bad{color:#b00}</style></head><body><h2>" + escape(title) +
+            "collapse}.ok{color:#070}.bad{color:#b00}.undecided{color:#a60}</style></head><body><h2>" + escape(title) +
             "</h2><table><tr><th>claim (paper, Sec. IV)</th><th>ours (this campaign)</th>"
             "<th>verdict</th></tr>" + rows + "</table></body></html>\n")

@@ -123,3 +123,41 @@ def test_config_messages_name_key_value_and_allowed():
     assert "unknown key eta" in message({"eta": [1]})
     assert "at least 1 entr" in message({"eta0": []})
     assert "write 1.0e-5" in message({"eta0": ["1e-5"]})
+
+
+def test_a_blown_up_run_is_marked_failed_and_the_rest_is_drawn(tmp_path):
+    """A run that blew up (status failed, the partial series of ``sph shear --on-failure
+    record``) gives a point marked run_failed; its time-step check fails, the summary
+    marks it failed, its findings are undecided while the others are decided, and the
+    figures are drawn."""
+    from sph import figures
+    from sph.findings import paper_findings
+
+    runs = []
+    for eta0 in (1e-3, 1e-2):
+        for factor in (1.0, 0.5):
+            series = fake_series((0.01, 0.02, 0.03), seed=int(eta0 * 1e4 + factor * 10),
+                                 dt_factor=factor, eta0=eta0)
+            if eta0 == 1e-2 and factor == 1.0:
+                series = series.isel(time=slice(0, 300))
+                series.attrs.update(status="failed", failure="at step 3000: density below 0.2")
+            runs.append(campaign.analyse_run(series))
+    assert int(runs[2]["run_failed"].squeeze()) == 1 and int(runs[0]["run_failed"].squeeze()) == 0
+    assert "density" in str(runs[2]["failure"].squeeze().values)
+    points = xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
+    check = campaign.timestep_check(points, dt_factor=0.5, n_sigma=3.0)
+    assert check["timestep_ok"].sel(mach=3.0, eta0=1e-2) == 0
+    assert check["timestep_ok"].sel(mach=3.0, eta0=1e-3) == 1
+    summary = campaign.summarize(points, check, {})
+    assert summary["failed"].sel(mach=3.0, eta0=1e-2) == 1
+    assert summary["failed"].sel(mach=3.0, eta0=1e-3) == 0
+    verdicts = {f.claim: f.verdict for f in paper_findings(summary)}
+    assert verdicts["Ma 3: eta_diss = eta0 over the whole range"].startswith("undecided")
+    assert "eta0 = 0.01)" in verdicts["Ma 3: eta_diss = eta0 over the whole range"]
+    assert verdicts["Ma 3: |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]"].startswith("undecided")
+    healthy = campaign.summarize(points.where(points["eta0"] < 5e-3, drop=True),
+                                 check.sel(eta0=[1e-3]), {})
+    assert not any(f.verdict.startswith("undecided") for f in paper_findings(healthy))
+    for fig in (figures.fig1(summary), figures.fig3(summary), figures.fig_profile(summary),
+                figures.fig2(summary, 3.0, [1e-3, 1e-2])):
+        figures.save(fig, [tmp_path / "f.png"])

@@ -165,6 +165,33 @@ def test_diagnosis_names_nan_particle_and_keeps_partial_series(state_file, tmp_p
     assert not out.exists()
 
 
+def test_on_failure_record_writes_the_partial_series_as_the_output(state_file, tmp_path,
+                                                                  capsys, monkeypatch):
+    """With --on-failure record (what the campaign uses) a run that blows up writes its
+    partial series to OUT, marked status = failed with the diagnosis, leaves no
+    checkpoint and exits 0, so that the campaign goes on and marks the point."""
+    from sph.integrate import Integrator
+    original = Integrator.advance
+    calls = {"n": 0}
+
+    def poisoned(self, n_steps, dt):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            self.vx[5] = np.nan
+        return original(self, n_steps, dt)
+
+    monkeypatch.setattr(Integrator, "advance", poisoned)
+    out = tmp_path / "s.nc"
+    assert main(["shear", str(state_file), "--eta0", "1e-3", "--steps", "500",
+                 "--sample-every", "50", "--checkpoint-every", "50", "--on-failure", "record",
+                 "--out", str(out), "--quiet"]) == 0
+    assert "marked status = failed" in capsys.readouterr().err
+    failed = sph.read_dataset(out, kind="series")
+    assert failed.attrs["status"] == "failed" and "of particle" in failed.attrs["failure"]
+    assert failed.sizes["time"] == 2
+    assert not (tmp_path / "s.nc.checkpoint").exists()
+
+
 def test_truncated_or_corrupt_files_are_refused(state_file, tmp_path):
     data = state_file.read_bytes()
     truncated = tmp_path / "truncated.nc"

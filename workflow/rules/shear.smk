@@ -27,4 +27,5 @@ rule shear:
         "sph shear {input.state} --eta0 {wildcards.eta0} --dt-factor {wildcards.factor} "
         "--steps {params.shear[steps]} --sample-every {params.shear[sample_every]} "
         "--accel-every {params.shear[accel_every]} --snapshot-every {params.snapshot_every} "
+        "--on-failure record "
         "--out {output.series} > {log} 2>&1"
