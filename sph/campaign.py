@@ -326,7 +326,8 @@ _DESCRIPTIONS = {
                          "(the rms deviation that noise alone gives)",
     "profile_deviation": "<v_x>(y) - shear_rate (y - L/2) per slab, over V0 = shear_rate L / 2",
     "tau_int_P_xy": "integrated autocorrelation time of the total P_xy after the cut [time]",
-    "dt_within_run_limits": "1 if dt stayed below the force and flow limits met in the run",
+    "dt_within_run_limits": "1 if dt stayed below the force, flow and friction limits met in "
+                            "the run",
     "transient_cut_step": "step of the transient cut",
     "eta_total_plateau": "1 if blocking found a plateau for eta_total (else its error is a "
                          "lower bound: the run is too short for its correlation time)",

@@ -296,6 +296,28 @@ class Integrator:
         i = int(np.searchsorted(compact_first, k, side="right")) - 1
         return float(compact_geo[2, k]), i, int(compact_j[k])
 
+    def friction_rate(self) -> float:
+        """Largest friction rate max_i sum_j k_ij [1/time] at the last force evaluation.
+
+        k_ij = 3 eta0 |w'_ij| / (r_ij m d_i d_j) is the largest rate at which the pair's
+        Eq. (5) force relaxes its relative velocity (the eigenvalue 9 of 4 e e + 5 I,
+        times eta0 m |w'| / (3 rho_i rho_j r)). By Gershgorin the friction matrix has no
+        eigenvalue above 2 max_i sum_j k_ij, so an explicit step is stable for the
+        friction while dt <= 1 / this rate. On a lattice it is about 30 eta0 / h^2;
+        particles in thinned regions (small d_i) raise it.
+        """
+        compact_first, compact_j, compact_geo = self.lists[2], self.lists[3], self.lists[4]
+        n_compact = int(compact_first[-1])
+        n = self.params.n_particles
+        if n_compact == 0:
+            return 0.0
+        i = np.repeat(np.arange(n), np.diff(compact_first.astype(np.int64)))
+        j = compact_j[:n_compact]
+        omq = 1.0 - compact_geo[2, :n_compact] / self.h
+        rate = (36.0 * self.eta0 * self.w0 / (self.h * self.h * self.params.mass)
+                * omq * omq / (self.d[i] * self.d[j]))
+        return float((np.bincount(i, rate, n) + np.bincount(j, rate, n)).max())
+
     def by_id(self, values: np.ndarray) -> np.ndarray:
         """``values`` (in storage order) reordered by particle label."""
         out = np.empty_like(values)

@@ -25,7 +25,7 @@ from .params import ParameterError, Params
 from .progress import Progress
 from .provenance import now, provenance_attrs
 from .stress import observables
-from .timestep import TimeStep, choose_time_step, flow_limit, force_limit
+from .timestep import TimeStep, choose_time_step, flow_limit, force_limit, friction_limit
 
 SERIES_UNITS = {
     "P_xy_kin": ("kinetic part of P_xy, m sum c_x c_y / V", "mass time-2"),
@@ -228,6 +228,7 @@ class _Recorder:
         self.accel, self.accel_time, self.snapshots, self.snapshot_time = [], [], [], []
         self.dt_force_min = math.inf
         self.dt_flow_min = math.inf
+        self.dt_friction_min = math.inf
         if saved is not None:
             for name in SERIES_UNITS:
                 self.series[name][:] = saved[f"record_{name}"]
@@ -239,6 +240,7 @@ class _Recorder:
             self.snapshot_time = list(saved["snapshot_time"])
             self.dt_force_min = float(saved["dt_force_min"])
             self.dt_flow_min = float(saved["dt_flow_min"])
+            self.dt_friction_min = float(saved.get("dt_friction_min", math.inf))
 
     def _arrays(self):
         n, f = self.n_particles, len(SNAPSHOT_FIELDS)
@@ -251,7 +253,7 @@ class _Recorder:
                 "record_profile": self.profile, "records_done": self.done,
                 "accel": accel, "accel_time": accel_time, "snapshots": snapshots,
                 "snapshot_time": snapshot_time, "dt_force_min": self.dt_force_min,
-                "dt_flow_min": self.dt_flow_min}
+                "dt_flow_min": self.dt_flow_min, "dt_friction_min": self.dt_friction_min}
 
     def record_profile(self, y: np.ndarray, cx: np.ndarray, box_length: float) -> None:
         """Mean peculiar c_x in each slab of y, now: the deviation of <v_x>(y) from the
@@ -352,7 +354,9 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
         ds = rec.dataset(sample_every, step.dt, params.box_length)
         ds.attrs = {"sph_kind": "series", "status": status, **config,
                     "dt_limit_force_min": rec.dt_force_min, "dt_limit_flow_min": rec.dt_flow_min,
-                    "dt_within_run_limits": int(step.dt <= min(rec.dt_force_min, rec.dt_flow_min)),
+                    "dt_limit_friction_min": rec.dt_friction_min,
+                    "dt_within_run_limits": int(step.dt <= min(rec.dt_force_min, rec.dt_flow_min,
+                                                               rec.dt_friction_min)),
                     "neighbour_rebuilds": engine.rebuilds, "resumed": int(saved is not None),
                     "state_config_sha256": state.attrs.get("config_sha256", "unknown"),
                     "state_git_commit": state.attrs.get("git_commit", "unknown"), **extra,
@@ -371,6 +375,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
             rec.dt_force_min = min(rec.dt_force_min, force_limit(params.h, a_max))
             rec.dt_flow_min = min(rec.dt_flow_min,
                                   flow_limit(params.h, float(np.sqrt(cx**2 + cy**2).max())))
+            rec.dt_friction_min = min(rec.dt_friction_min, friction_limit(engine.friction_rate()))
             problem = _diagnose(engine, step, limits, rec.dt_force_min)
             if problem or not all(math.isfinite(v) for v in values.values()):
                 problem = problem or f"at step {engine.steps}: non-finite stress {values}"

@@ -10,8 +10,13 @@ Limits, with h the kernel support:
   this model: the paper's Ma 3 step violates it for eta0 above about 0.13);
 - force:   dt <= 0.25 sqrt(h / |a|max), and
 - flow:    dt <= 0.125 h / |c|max (the peculiar velocity: in the kinetic regime
-  it can exceed c_s), both known only at run time: the runs record the
-  smallest values met (``dt_limit_force_min``, ``dt_limit_flow_min``).
+  it can exceed c_s), and
+- friction: dt <= 1 / max_i sum_j k_ij, the Gershgorin bound of the friction
+  matrix of Eq. (5) on the actual configuration
+  (:meth:`sph.integrate.Integrator.friction_rate`; about 0.033 rho0 h^2 / eta0
+  on a lattice, smaller where particles thin out), all three known only at run
+  time: the runs record the smallest values met (``dt_limit_force_min``,
+  ``dt_limit_flow_min``, ``dt_limit_friction_min``).
 A dt above the sound or viscous limit is replaced by the limit, and the
 attributes say so and why.
 """
@@ -55,6 +60,13 @@ def flow_limit(h: float, max_speed: float) -> float:
     if not math.isfinite(max_speed):
         return 0.0
     return SOUND_LIMIT * h / max_speed if max_speed > 0 else math.inf
+
+
+def friction_limit(rate: float) -> float:
+    """dt <= 1 / rate for the largest friction rate [1/time]; infinite without friction."""
+    if not math.isfinite(rate):
+        return 0.0
+    return 1.0 / rate if rate > 0 else math.inf
 
 
 def choose_time_step(params: Params, eta0: float | None = None, factor: float = 1.0) -> TimeStep:

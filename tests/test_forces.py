@@ -44,3 +44,35 @@ def test_pair_forces_conserve_momentum_exactly():
                         shear_rate=p.shear_rate, time=0.4)
     scale = np.abs(engine.fx).sum()
     assert abs(engine.fx.sum()) < 1e-12 * scale and abs(engine.fy.sum()) < 1e-12 * scale
+
+
+def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix():
+    """The friction force of Eq. (5) is linear in the velocities, a_diss = -A v. Built
+    column by column from the all-images reference (random sheared configuration,
+    N = 12^2), A's 2x2 blocks A_ij (i != j) have spectral norms k_ij whose largest row
+    sum max_i sum_j k_ij is the engine's friction_rate (to 1e-9 relative: sums in
+    another order), and no eigenvalue of A exceeds twice it (Gershgorin), so
+    dt <= 1 / friction_rate keeps an explicit friction step stable."""
+    p = sph.Params(n_side=12, mach=3.0, eta0=0.3)
+    x, y, vx, vy = random_configuration(p, seed=3)
+    engine = Integrator(p, x, y, vx, vy, eta0=p.eta0, shear_rate=p.shear_rate, time=0.37)
+    n = p.n_particles
+    zero = np.zeros(n)
+
+    def acceleration(vx, vy):
+        f = reference.forces(p, engine.x, engine.y, vx, vy, p.eta0, 0.0, engine.offset)
+        return np.concatenate([f["fx"], f["fy"]]) / p.mass
+
+    still = acceleration(zero, zero)
+    matrix = np.empty((2 * n, 2 * n))
+    for k in range(2 * n):
+        v = np.zeros(2 * n)
+        v[k] = 1.0
+        matrix[:, k] = still - acceleration(v[:n], v[n:])
+    blocks = matrix.reshape(2, n, 2, n).transpose(1, 3, 0, 2)  # [i, j] -> 2x2 block
+    norms = np.linalg.norm(blocks, ord=2, axis=(2, 3))
+    np.fill_diagonal(norms, 0.0)
+    rate = engine.friction_rate()
+    assert rate == pytest.approx(norms.sum(axis=1).max(), rel=1e-9)
+    assert np.linalg.eigvalsh(0.5 * (matrix + matrix.T)).max() <= 2 * rate
+    np.testing.assert_allclose(matrix, matrix.T, atol=1e-9 * np.abs(matrix).max())
