@@ -12,7 +12,8 @@ workflow/schemas/config.schema.yaml before any job starts.
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
-from sph.campaign import ConfigError, check_config, config_error_message
+from sph.campaign.config import check_config, config_error_message
+from sph.errors import ConfigError
 
 min_version("9.0")
 

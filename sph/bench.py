@@ -21,11 +21,11 @@ import numpy as np
 
 def measure(n_side: int, repeats: int, particle_steps: float) -> dict:
     """One size, in this process."""
-    from .box import streaming_velocity
-    from .integrate import Integrator
-    from .lattice import perturbed_lattice
-    from .params import Params
-    from .timestep import choose_time_step
+    from .engine.box import streaming_velocity
+    from .engine.integrate import Integrator
+    from .engine.timestep import choose_time_step
+    from .run.lattice import perturbed_lattice
+    from .run.params import Params
 
     p = Params(n_side=n_side, mach=0.1, eta0=0.1)
     dt = choose_time_step(p).dt

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 import sph
-from sph.integrate import Integrator
-from sph.lattice import square_lattice
+from sph.engine.integrate import Integrator
+from sph.run.lattice import square_lattice
 
 
 @pytest.fixture(scope="session")

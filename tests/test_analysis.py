@@ -1,4 +1,4 @@
-"""Tests of sph.analysis against processes with known statistics.
+"""Tests of sph.analysis.statistics against processes with known statistics.
 
 Correlated data come from an AR(1) process x_t = phi x_{t-1} + e_t, whose
 variance sigma_x^2 = 1 / (1 - phi^2), integrated autocorrelation time
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from scipy.signal import lfilter
 
-from sph.analysis import (
+from sph.analysis.statistics import (
     PAPER_BETA,
     PAPER_G,
     BlockAverage,

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import sph
-from sph.box import separation, wrap
-from sph.stress import observables
+from sph.engine.box import separation, wrap
+from sph.engine.stress import observables
 
 from .conftest import affine_lattice
 from .reference import pair_geometry

@@ -1,4 +1,4 @@
-"""sph.campaign on synthetic series with known answers (no simulation needed)."""
+"""The analysis of runs and the campaign steps on synthetic series with known answers (no simulation needed)."""
 
 import json
 
@@ -6,7 +6,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sph import campaign
+from sph.analysis.point import analyse_run
+from sph.campaign.config import config_error_message
+from sph.campaign.summary import summarize
+from sph.campaign.timestep_check import timestep_check, timestep_table
 
 SHEAR_RATE = 1.0
 
@@ -45,7 +48,7 @@ def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3
 def test_analyse_run_recovers_known_viscosities():
     """Means of white-noise series (sd 1e-3, 4000 records): within 5 standard errors
     (se about 1.6e-5); the Gaussian accelerations have kurtosis 3 within 0.2."""
-    point = campaign.analyse_run(fake_series((0.01, 0.02, 0.03)))
+    point = analyse_run(fake_series((0.01, 0.02, 0.03)))
     for name, eta in (("eta_kin", 0.01), ("eta_pot", 0.02), ("eta_diss", 0.03),
                       ("eta_total", 0.06), ("eta_energy", 0.06)):
         value = float(point[name].squeeze())
@@ -64,7 +67,7 @@ def test_velocity_profile_recovers_a_known_deviation():
     def bent(y):
         return 0.02 * np.cos(2 * np.pi * y) + 0.05 * (y - 0.5)  # the cosine has no slope
 
-    point = campaign.analyse_run(fake_series((0.01, 0.02, 0.03), profile=bent))
+    point = analyse_run(fake_series((0.01, 0.02, 0.03), profile=bent))
     ratio, error = (float(point[n].squeeze()) for n in ("profile_shear_ratio",
                                                         "profile_shear_ratio_stderr"))
     assert abs(ratio - 1.05) <= 5 * error and error < 1e-3
@@ -72,7 +75,7 @@ def test_velocity_profile_recovers_a_known_deviation():
     assert float(point["profile_rms_deviation"].squeeze()) == pytest.approx(expected, abs=1e-3)
     assert float(point["profile_rms_noise"].squeeze()) < 1e-3
     np.testing.assert_allclose(point["profile_deviation"].squeeze(), bent(SLABS) / 0.5, atol=1e-3)
-    straight = campaign.analyse_run(fake_series((0.01, 0.02, 0.03)))
+    straight = analyse_run(fake_series((0.01, 0.02, 0.03)))
     rms, noise = (float(straight[n].squeeze()) for n in ("profile_rms_deviation",
                                                          "profile_rms_noise"))
     assert noise / 3 < rms < 3 * noise
@@ -80,7 +83,7 @@ def test_velocity_profile_recovers_a_known_deviation():
 
 def test_transient_is_cut_and_recorded():
     """A transient decaying over 200 records (amplitude 200 noise sd) is cut past ~3 decays."""
-    point = campaign.analyse_run(fake_series((0.01, 0.02, 0.03), transient=200))
+    point = analyse_run(fake_series((0.01, 0.02, 0.03), transient=200))
     cut = int(point["transient_cut_index"].squeeze())
     assert cut >= 600
     assert float(point["transient_cut_time"].squeeze()) == pytest.approx(cut * 0.1)
@@ -94,16 +97,16 @@ def test_timestep_check_and_summary():
     for eta0, shift in ((1e-3, 0.0), (1e-2, 1e-3)):
         for factor in (1.0, 0.5):
             parts = (0.01, 0.02 + (shift if factor == 0.5 else 0.0), 0.03)
-            runs.append(campaign.analyse_run(fake_series(parts, seed=int(factor * 10) + int(eta0 * 1e4),
+            runs.append(analyse_run(fake_series(parts, seed=int(factor * 10) + int(eta0 * 1e4),
                                                           dt_factor=factor, eta0=eta0)))
     points = xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
-    check = campaign.timestep_check(points, dt_factor=0.5, n_sigma=3.0)
+    check = timestep_check(points, dt_factor=0.5, n_sigma=3.0)
     assert check["timestep_ok"].sel(mach=3.0, eta0=1e-3) == 1
     assert check["timestep_ok"].sel(mach=3.0, eta0=1e-2) == 0
     assert "eta_pot" in str(check["timestep_failed"].sel(mach=3.0, eta0=1e-2).values)
-    table = campaign.timestep_table(points, check)
+    table = timestep_table(points, check)
     assert table.count("\n") == 1 + 2 * 4 and "FAIL" in table
-    summary = campaign.summarize(points, check, {"campaign": "test"})
+    summary = summarize(points, check, {"campaign": "test"})
     assert summary.attrs["sph_kind"] == "summary"
     assert summary["eta_total"].dims == ("mach", "eta0")
     assert json.loads(summary.attrs["config_json"]) == {"campaign": "test"}
@@ -118,7 +121,7 @@ def test_config_messages_name_key_value_and_allowed():
                                       "items": {"type": "number", "exclusiveMinimum": 0}}}}
     def message(config):
         error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(schema).iter_errors(config))
-        return campaign.config_error_message(error)
+        return config_error_message(error)
     assert message({"eta0": [0.1, 0.0]}) == "config error: eta0[1] = 0.0 is not allowed: it must be > 0"
     assert "unknown key eta" in message({"eta": [1]})
     assert "at least 1 entr" in message({"eta0": []})
@@ -130,8 +133,8 @@ def test_a_blown_up_run_is_marked_failed_and_the_rest_is_drawn(tmp_path):
     record``) gives a point marked run_failed; its time-step check fails, the summary
     marks it failed, its findings are undecided while the others are decided, and the
     figures are drawn."""
-    from sph import figures
-    from sph.findings import paper_findings
+    from sph.campaign import figures
+    from sph.analysis.findings import paper_findings
 
     runs = []
     for eta0 in (1e-3, 1e-2):
@@ -141,21 +144,21 @@ def test_a_blown_up_run_is_marked_failed_and_the_rest_is_drawn(tmp_path):
             if eta0 == 1e-2 and factor == 1.0:
                 series = series.isel(time=slice(0, 300))
                 series.attrs.update(status="failed", failure="at step 3000: density below 0.2")
-            runs.append(campaign.analyse_run(series))
+            runs.append(analyse_run(series))
     assert int(runs[2]["run_failed"].squeeze()) == 1 and int(runs[0]["run_failed"].squeeze()) == 0
     assert "density" in str(runs[2]["failure"].squeeze().values)
     points = xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
-    check = campaign.timestep_check(points, dt_factor=0.5, n_sigma=3.0)
+    check = timestep_check(points, dt_factor=0.5, n_sigma=3.0)
     assert check["timestep_ok"].sel(mach=3.0, eta0=1e-2) == 0
     assert check["timestep_ok"].sel(mach=3.0, eta0=1e-3) == 1
-    summary = campaign.summarize(points, check, {})
+    summary = summarize(points, check, {})
     assert summary["failed"].sel(mach=3.0, eta0=1e-2) == 1
     assert summary["failed"].sel(mach=3.0, eta0=1e-3) == 0
     verdicts = {f.claim: f.verdict for f in paper_findings(summary)}
     assert verdicts["Ma 3: eta_diss = eta0 over the whole range"].startswith("undecided")
     assert "eta0 = 0.01)" in verdicts["Ma 3: eta_diss = eta0 over the whole range"]
     assert verdicts["Ma 3: |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]"].startswith("undecided")
-    healthy = campaign.summarize(points.where(points["eta0"] < 5e-3, drop=True),
+    healthy = summarize(points.where(points["eta0"] < 5e-3, drop=True),
                                  check.sel(eta0=[1e-3]), {})
     assert not any(f.verdict.startswith("undecided") for f in paper_findings(healthy))
     for fig in (figures.fig1(summary), figures.fig3(summary), figures.fig_profile(summary),

@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 import sph
-from sph.checkpoint import Checkpointer, RunInterrupted
+from sph.errors import RunInterrupted
+from sph.run.checkpoint import Checkpointer
 from sph.cli import main
-from sph.simulate import HealthLimits
+from sph.run.health import HealthLimits
 
 DATA = ("P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy", "dissipation",
         "accel_x", "sample_time", "snapshot_x", "snapshot_rho")
@@ -144,7 +145,7 @@ def test_diagnosis_names_nan_particle_and_keeps_partial_series(state_file, tmp_p
     """A NaN that appears during a run (here: injected into one particle's
     velocity after the first records) is caught at the next record; the CLI
     writes OUT.failed.nc with status 'failed' and exits 1."""
-    from sph.integrate import Integrator
+    from sph.engine.integrate import Integrator
     original = Integrator.advance
     calls = {"n": 0}
 
@@ -170,7 +171,7 @@ def test_on_failure_record_writes_the_partial_series_as_the_output(state_file, t
     """With --on-failure record (what the campaign uses) a run that blows up writes its
     partial series to OUT, marked status = failed with the diagnosis, leaves no
     checkpoint and exits 0, so that the campaign goes on and marks the point."""
-    from sph.integrate import Integrator
+    from sph.engine.integrate import Integrator
     original = Integrator.advance
     calls = {"n": 0}
 

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 import sph
-from sph.analysis import block_average, velocity_profile, viscosity
-from sph.box import streaming_velocity
-from sph.integrate import Integrator
-from sph.stress import observables
+from sph.analysis.statistics import block_average, velocity_profile, viscosity
+from sph.engine.box import streaming_velocity
+from sph.engine.integrate import Integrator
+from sph.engine.stress import observables
 
 from . import reference
 

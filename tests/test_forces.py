@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import sph
-from sph.integrate import Integrator
-from sph.stress import OBSERVABLES
+from sph.engine.integrate import Integrator
+from sph.engine.stress import OBSERVABLES
 
 from . import reference
 from .conftest import random_configuration

@@ -8,6 +8,7 @@ import pytest
 
 import sph
 from sph.cli import main
+from sph.data.provenance import sha256_file
 
 SERIES_VARS = {"P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy",
                "dissipation", "accel_x"}
@@ -40,7 +41,7 @@ def test_series_follows_the_contract(files):
     assert ds.snapshot_rho.dims == ("snapshot", "particle")
     assert PARAM_ATTRS | PROVENANCE <= set(ds.attrs)
     assert ds.attrs["eta0"] == 0.01 and ds.attrs["n_particles"] == 144
-    assert ds.attrs["input_0_sha256"] == sph.provenance.sha256_file(state)
+    assert ds.attrs["input_0_sha256"] == sha256_file(state)
     assert "10.1103/PhysRevE.82.046702" in ds.attrs["references"]
     assert np.all(np.isfinite(ds.P_xy_diss.values))
 

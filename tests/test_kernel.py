@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sph.kernel import lucy_dw, lucy_w, lucy_w0
+from sph.engine.kernel import lucy_dw, lucy_w, lucy_w0
 
 
 @pytest.mark.parametrize("h", [0.05, 0.09375, 1.0])

@@ -5,9 +5,9 @@ import pytest
 import xarray as xr
 
 import sph
-from sph.analysis import fit_decay
-from sph.findings import findings_html, paper_findings, resolution_findings
-from sph.wave import shear_wave
+from sph.analysis.statistics import fit_decay
+from sph.analysis.findings import findings_html, paper_findings, resolution_findings
+from sph.run.wave import shear_wave
 
 
 def test_fit_decay_recovers_a_known_rate_and_flags_oscillation():

@@ -33,10 +33,10 @@ def workflow_copy(where: Path) -> Path:
     return where
 
 
-def snakemake(where: Path, *args, timeout=900) -> subprocess.CompletedProcess:
+def snakemake(where: Path, *args, timeout=900, env=None) -> subprocess.CompletedProcess:
     return subprocess.run([*SNAKEMAKE, "--snakefile", str(where / "Snakefile"),
                            "--directory", str(where), *args],
-                          capture_output=True, text=True, timeout=timeout, cwd=where)
+                          capture_output=True, text=True, timeout=timeout, cwd=where, env=env)
 
 
 @pytest.fixture(scope="module")
@@ -168,9 +168,9 @@ def test_bad_config_is_refused_before_any_job(tmp_path, case):
     assert not (where / "results").exists()
 
 
-def dry_run_jobs(where: Path, *configs: str) -> dict[str, int]:
+def dry_run_jobs(where: Path, *configs: str, env=None) -> dict[str, int]:
     """Jobs per rule that a dry run would execute (empty when nothing is to be done)."""
-    run = snakemake(where, "--dry-run", "--configfile", *configs, timeout=300)
+    run = snakemake(where, "--dry-run", "--configfile", *configs, timeout=300, env=env)
     assert run.returncode == 0, run.stderr[-3000:]
     jobs, table = {}, False
     for line in run.stdout.splitlines():
@@ -193,6 +193,35 @@ def test_nothing_reruns_unless_it_changed(smoke):
     jobs = dry_run_jobs(smoke, "config/smoke.yaml", "longer.yaml")
     assert jobs.get("shear") == 9 and jobs.get("summarize") == 1
     assert "relax" not in jobs and "warm_numba_cache" not in jobs
+
+
+FIGURE_RULES = {"figure_viscosity", "figure_accel_pdf", "figure_kurtosis", "figure_snapshots",
+                "figure_profile", "figure_wave", "figure_kappa"}
+RUN_RULES = {"warm_numba_cache", "relax", "shear", "wave"}
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("edited, reruns, keeps", [
+    ("campaign/figures.py", FIGURE_RULES, RUN_RULES | {"analyse", "summarize", "findings"}),
+    ("analysis/point.py", {"analyse", "summarize", "timestep_check", "findings"}, RUN_RULES),
+    ("cli/analysis.py", {"analyse", "summarize", "findings"}, RUN_RULES),
+    ("engine/forces.py", RUN_RULES, set()),
+])
+def test_an_edit_reruns_the_stages_that_run_it(smoke, tmp_path, edited, reruns, keeps):
+    """The code fingerprints follow the imports: after the smoke campaign, a comment
+    added to one module of a copy of the package (put first on the path) re-runs the
+    stages that import it and nothing upstream of them."""
+    import os
+
+    import sph
+    copy = tmp_path / "pkg" / "sph"
+    shutil.copytree(Path(sph.__path__[0]), copy, ignore=shutil.ignore_patterns("__pycache__"))
+    env = {**os.environ, "PYTHONPATH": str(copy.parent)}
+    assert dry_run_jobs(smoke, "config/smoke.yaml", env=env) == {}
+    with open(copy / edited, "a") as f:
+        f.write("# an edit\n")
+    jobs = set(dry_run_jobs(smoke, "config/smoke.yaml", env=env)) - {"all"}
+    assert reruns <= jobs and not jobs & keeps, jobs
 
 
 @pytest.mark.workflow

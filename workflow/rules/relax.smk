@@ -10,7 +10,7 @@ rule warm_numba_cache:
     output:
         marker=WARMUP,
     params:
-        code=CODE["run"],
+        code=CODE["engine"],
         tmp=lambda wildcards, output: os.path.dirname(output.marker),
     log:
         f"{LOGS}/warm_numba_cache.log",
@@ -31,7 +31,7 @@ rule warm_numba_cache:
 
 rule relax:
     """Unsheared prerun: perturbed lattice -> calm, disordered state (criteria recorded
-    in the state file, see sph.simulate.relax)."""
+    in the state file, see sph.run.relax)."""
     input:
         warm=WARMUP,
     output:

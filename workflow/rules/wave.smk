@@ -27,7 +27,7 @@ rule wave:
 
 
 rule wave_summary:
-    """Decay fits (sph.analysis.fit_decay) of every wave run: eta_eff over (mach, eta0)."""
+    """Decay fits (sph.analysis.statistics.fit_decay) of every wave run: eta_eff over (mach, eta0)."""
     input:
         waves=ALL_WAVES,
     output:
@@ -72,7 +72,7 @@ rule figure_wave:
 
 rule findings:
     """The paper's stated findings (Sec. IV), each with our value and a verdict,
-    computed from the summary (sph.findings)."""
+    computed from the summary (sph.analysis.findings)."""
     input:
         summary=SUMMARY,
         resolution=[RESOLUTION] if STUDY["kappa"] else [],

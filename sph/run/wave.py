@@ -18,12 +18,12 @@ import time
 import numpy as np
 import xarray as xr
 
-from .integrate import Integrator
-from .params import ParameterError, Params
+from ..data.provenance import now, provenance_attrs
+from ..engine.integrate import Integrator
+from ..engine.timestep import choose_time_step
+from ..errors import ParameterError, SimulationError
+from .params import Params
 from .progress import Progress
-from .provenance import now, provenance_attrs
-from .simulate import SimulationError
-from .timestep import choose_time_step
 
 
 def shear_wave(state: xr.Dataset, params: Params, *, amplitude: float = 0.01,

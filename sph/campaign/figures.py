@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from . import analysis  # noqa: E402
+from ..analysis import statistics as analysis  # noqa: E402
 
 MARKERS = {"eta_kin": ("o", "C0", r"$\eta_{\rm kin}$"), "eta_pot": ("s", "C1", r"$\eta_{\rm pot}$"),
            "eta_diss": ("^", "C2", r"$\eta_{\rm diss}$"), "eta_total": ("D", "k", r"$\eta$"),

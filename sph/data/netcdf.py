@@ -3,7 +3,7 @@
 A file is written to a temporary name in the target directory and renamed
 into place only once complete, so a killed run never leaves a file that
 looks finished. Every file names what it holds in the ``sph_kind``
-attribute ("state", "series" or "summary"), and reading checks it.
+attribute, and reading checks it against the contract (:mod:`sph.data.contract`).
 """
 
 import json
@@ -13,17 +13,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-
-class FileContractError(ValueError):
-    """A file is unreadable, or not the kind of file expected."""
-
-
-#: variables a file of each kind must have (the rest of the contract is in the README)
-REQUIRED = {
-    "state": ("x", "y", "vx", "vy"),
-    "series": ("P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy",
-               "dissipation", "accel_x", "vx_deviation"),
-}
+from ..errors import FileContractError
+from .contract import REQUIRED
 
 
 def _netcdf_safe(value):

@@ -13,7 +13,9 @@ import sys
 from importlib import metadata
 from pathlib import Path
 
-PACKAGE_DIR = Path(__file__).resolve().parent
+from ..engine.cache import sources_sha256
+
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
 REFERENCE = ("M. Ellero, P. Espanol and N. A. Adams, Implicit atomistic viscosities in smoothed "
              "particle hydrodynamics, Phys. Rev. E 82, 046702 (2010), doi:10.1103/PhysRevE.82.046702")
 
@@ -26,12 +28,8 @@ def package_version() -> str:
 
 
 def code_fingerprint() -> str:
-    """sha256 over the package's Python sources, in name order."""
-    digest = hashlib.sha256()
-    for path in sorted(PACKAGE_DIR.glob("*.py")):
-        digest.update(path.name.encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
+    """sha256 over all the package's Python sources (``code_sha256`` of every file)."""
+    return sources_sha256(PACKAGE_DIR.rglob("*.py"), PACKAGE_DIR.parent)
 
 
 def _git(*args: str) -> str | None:

@@ -24,8 +24,6 @@ attributes say so and why.
 import math
 from dataclasses import dataclass
 
-from .params import Params
-
 PAPER_DT = {0.1: 2.3e-4, 3.0: 2.3e-3}
 PAPER_H = 3.0 / 32.0
 COURANT = 0.025
@@ -69,8 +67,9 @@ def friction_limit(rate: float) -> float:
     return 1.0 / rate if rate > 0 else math.inf
 
 
-def choose_time_step(params: Params, eta0: float | None = None, factor: float = 1.0) -> TimeStep:
-    """dt for ``params`` (at viscosity ``eta0``, default params.eta0), times ``factor``.
+def choose_time_step(params, eta0: float | None = None, factor: float = 1.0) -> TimeStep:
+    """dt for ``params`` (a :class:`sph.run.params.Params`) at viscosity ``eta0``
+    (default params.eta0), times ``factor``.
 
     ``factor`` (e.g. 0.5 for the time-step check) applies after the limits.
     """

@@ -10,9 +10,16 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+import numpy as np
 
-class ParameterError(ValueError):
-    """A parameter is out of its allowed range; the message names it."""
+from ..errors import ParameterError
+
+
+def positive_int(name, value, minimum=1):
+    """``value`` as an int, or :class:`ParameterError` naming ``name`` unless an integer >= minimum."""
+    if not isinstance(value, int | np.integer) or isinstance(value, bool) or value < minimum:
+        raise ParameterError(f"{name} = {value!r} is not allowed: an integer >= {minimum} is required")
+    return int(value)
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,8 @@ and removed once the run's output is complete.
 """
 
 import contextlib
+import hashlib
+import json
 import signal
 import time
 from pathlib import Path
@@ -15,16 +17,16 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .io import FileContractError, read_dataset, write_dataset
+from ..data.netcdf import read_dataset, write_dataset
+from ..errors import FileContractError
 
 
-class RunInterrupted(RuntimeError):
-    """SIGTERM or SIGINT arrived; the run saved a checkpoint and stopped."""
-
-    def __init__(self, signum: int, path):
-        self.signum = signum
-        super().__init__(f"stopped by {signal.Signals(signum).name}; checkpoint saved to {path}: "
-                         "run the same command again to resume")
+def run_identity(config: dict, *arrays: np.ndarray) -> str:
+    """sha256 of a run's configuration and input arrays: a checkpoint resumes only its own run."""
+    digest = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode())
+    for a in arrays:
+        digest.update(np.ascontiguousarray(a).tobytes())
+    return digest.hexdigest()
 
 
 class _Stop:

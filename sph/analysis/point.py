@@ -1,0 +1,140 @@
+"""One sheared run analysed: a series file -> a small *point* dataset.
+
+The point has dimensions (mach, eta0, dt_factor, seed) of length one: the
+viscosities eta_kin, eta_pot, eta_diss, eta_total (eta = -<P_xy>/shear_rate) and
+the energy-balance viscosity eta_energy = <D> / (shear_rate^2 L^2), each with a
+blocking standard error; <rho>; the kurtosis and unit-variance PDF of a_x; the
+mean velocity profile <v_x>(y) against the imposed one.
+
+Transient criterion: :func:`sph.analysis.statistics.equilibration_cut` (Chodera
+2016, the cut that maximises the number of uncorrelated samples kept) applied to
+the total shear stress P_xy_kin + P_xy_pot + P_xy_diss; every observable of the
+run (stress parts, dissipation, density, accelerations) is cut at the same time.
+"""
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from ..data.contract import (COMPONENTS, KURTOSIS_BLOCKS, MODEL_ATTRS, PROVENANCE_VARIABLES,
+                             RUN_DIMS, describe)
+from . import statistics as analysis
+
+
+def _kurtosis_with_error(samples: np.ndarray, times: np.ndarray) -> tuple[float, float]:
+    """Kurtosis of all samples, and its jackknife error over blocks of sample times.
+
+    Samples taken at the same time (one snapshot of all particles) are
+    correlated, so the error is estimated by leaving out contiguous blocks of
+    snapshots (at most KURTOSIS_BLOCKS); NaN with fewer than 2 snapshots.
+    """
+    value = analysis.kurtosis(samples)
+    unique = np.unique(times)
+    n_blocks = min(KURTOSIS_BLOCKS, unique.size)
+    if n_blocks < 2:
+        return value, float("nan")
+    block_of_time = np.minimum((np.arange(unique.size) * n_blocks) // unique.size, n_blocks - 1)
+    block = block_of_time[np.searchsorted(unique, times)]
+    leave_out = np.array([analysis.kurtosis(samples[block != b]) for b in range(n_blocks)])
+    error = math.sqrt((n_blocks - 1) / n_blocks * np.sum((leave_out - leave_out.mean()) ** 2))
+    return value, error
+
+
+def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Dataset:
+    """Viscosities, density and acceleration statistics of one sheared run.
+
+    A run that blew up (``status`` failed: the partial series that ``sph shear
+    --on-failure record`` keeps) is analysed over what it recorded and marked
+    ``run_failed`` = 1 with its diagnosis in ``failure``; the summary, the
+    figures and the findings then mark the point failed instead of using it.
+
+    The transient is cut by :func:`sph.analysis.equilibration_cut` on the
+    total P_xy; records from the cut on, and acceleration samples taken after
+    the end of the last discarded record window, are used. Standard errors
+    come from blocking (:func:`sph.analysis.block_average`). The PDF of a_x is
+    scaled to unit variance (:func:`sph.analysis.scaled_pdf`, ``bins`` bins
+    over +-``span`` standard deviations).
+    """
+    attrs = series.attrs
+    shear_rate = float(attrs["shear_rate"])
+    box_length = float(attrs["box_length"])
+    total = sum(series[f"P_xy_{c}"].values for c in COMPONENTS)
+    cut = analysis.equilibration_cut(total)
+    time = series["time"].values
+    cut_time = float(time[cut - 1]) if cut > 0 else 0.0
+    kept = slice(cut, None)
+    values = {}
+    for c in COMPONENTS:
+        values[f"eta_{c}"] = analysis.viscosity(series[f"P_xy_{c}"].values[kept], shear_rate)
+    values["eta_total"] = analysis.viscosity(total[kept], shear_rate)
+    values["eta_energy"] = analysis.block_average(
+        series["dissipation"].values[kept] / (shear_rate**2 * box_length**2))
+    values["rho_mean"] = analysis.block_average(series["rho_mean"].values[kept])
+    profile = analysis.velocity_profile(series["vx_deviation"].values[kept],
+                                        series["y_slab"].values, shear_rate, box_length)
+    values["profile_shear_ratio"] = profile.shear_ratio
+
+    accel = series["accel_x"].values.astype(float)
+    accel_time = series["sample_time"].values
+    after = accel_time > cut_time * (1 + 1e-12)
+    if after.sum() >= 2 * bins:
+        kurt, kurt_err = _kurtosis_with_error(accel[after], accel_time[after])
+        centers, pdf, pdf_err = analysis.scaled_pdf(accel[after], bins=bins, span=span)
+    else:  # too few samples to say anything: NaN, never a made-up number
+        kurt = kurt_err = float("nan")
+        centers = np.linspace(-span, span, bins + 1)
+        centers = 0.5 * (centers[1:] + centers[:-1])
+        pdf = pdf_err = np.full(bins, np.nan)
+
+    def grid(value, dtype=float):
+        return np.full((1, 1, 1, 1), value, dtype=dtype)
+
+    data = {}
+    for name, result in values.items():
+        data[name] = (RUN_DIMS, grid(result.mean))
+        data[f"{name}_stderr"] = (RUN_DIMS, grid(result.stderr))
+    record_time = float(attrs["sample_every"]) * float(attrs["dt"])
+    data["tau_int_P_xy"] = (RUN_DIMS, grid(
+        analysis.integrated_autocorrelation_time(total[kept]) * record_time
+        if time.size - cut > 1 else float("nan")))
+    data["dt_within_run_limits"] = (RUN_DIMS, grid(int(attrs.get("dt_within_run_limits", -1)),
+                                                   np.int8))
+    data["eta_total_plateau"] = (RUN_DIMS, grid(int(values["eta_total"].plateau), np.int8))
+    data["eta_total_block_size"] = (RUN_DIMS, grid(values["eta_total"].block_size, np.int64))
+    data["accel_kurtosis"] = (RUN_DIMS, grid(kurt))
+    data["accel_kurtosis_stderr"] = (RUN_DIMS, grid(kurt_err))
+    data["accel_samples"] = (RUN_DIMS, grid(int(after.sum()), np.int64))
+    data["profile_rms_deviation"] = (RUN_DIMS, grid(profile.rms))
+    data["profile_rms_noise"] = (RUN_DIMS, grid(profile.rms_noise))
+    data["profile_deviation"] = ((*RUN_DIMS, "y_slab"), profile.mean.reshape(1, 1, 1, 1, -1))
+    data["profile_deviation_stderr"] = ((*RUN_DIMS, "y_slab"),
+                                        profile.stderr.reshape(1, 1, 1, 1, -1))
+    data["accel_pdf"] = ((*RUN_DIMS, "a_bin"), pdf.reshape(1, 1, 1, 1, -1))
+    data["accel_pdf_stderr"] = ((*RUN_DIMS, "a_bin"), pdf_err.reshape(1, 1, 1, 1, -1))
+    data["transient_cut_index"] = (RUN_DIMS, grid(cut, np.int64))
+    data["transient_cut_time"] = (RUN_DIMS, grid(cut_time))
+    data["transient_cut_step"] = (RUN_DIMS, grid(int(series["step"].values[cut - 1]) if cut else 0,
+                                                 np.int64))
+    data["records_kept"] = (RUN_DIMS, grid(time.size - cut, np.int64))
+    data["dt"] = (RUN_DIMS, grid(float(attrs["dt"])))
+    data["wall_seconds"] = (RUN_DIMS, grid(float(attrs.get("wall_seconds", np.nan))))
+    for name in PROVENANCE_VARIABLES:
+        data[name] = (RUN_DIMS, grid(str(attrs.get(name, "unknown")), object))
+    data["git_dirty"] = (RUN_DIMS, grid(int(attrs.get("git_dirty", -1)), np.int8))
+    data["dt_source"] = (RUN_DIMS, grid(str(attrs.get("dt_source", "unknown")), object))
+    failed = attrs.get("status") == "failed"
+    data["run_failed"] = (RUN_DIMS, grid(int(failed), np.int8))
+    data["failure"] = (RUN_DIMS, grid(str(attrs.get("failure", "")) if failed else "", object))
+    coords = {"mach": [float(attrs["mach"])], "eta0": [float(attrs["eta0"])],
+              "dt_factor": [float(attrs["dt_factor"])], "seed": [int(attrs["seed"])],
+              "a_bin": ("a_bin", centers, {"long_name": "a_x / sigma(a_x), bin centre"}),
+              "y_slab": ("y_slab", series["y_slab"].values / box_length,
+                         {"long_name": "y / L of the slab centre"})}
+    point = xr.Dataset(data, coords=coords)
+    describe(point)
+    model = {k: attrs[k].item() if hasattr(attrs[k], "item") else attrs[k] for k in MODEL_ATTRS}
+    point.attrs = {"sph_kind": "point", **model,
+                   "transient_criterion": "sph.analysis.equilibration_cut on P_xy_kin + P_xy_pot "
+                                          "+ P_xy_diss (max effective samples, Chodera 2016)"}
+    return point

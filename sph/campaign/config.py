@@ -1,0 +1,113 @@
+"""Campaign configuration: the checks a JSON schema cannot state, and schema errors
+in plain words (key, value, what is allowed)."""
+
+import math
+
+from ..errors import ConfigError, ParameterError
+from ..run.params import Params
+
+
+def format_value(value: float) -> str:
+    """Canonical text of a grid value in paths and wildcards: 1e-05, 0.0003, 0.1, 3."""
+    return f"{float(value):g}"
+
+
+def _key_path(path) -> str:
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text or "(top level)"
+
+
+def _allowed(error) -> str:
+    """What the schema allows, in words, for a jsonschema ValidationError."""
+    kind, limit = error.validator, error.validator_value
+    if kind == "type":
+        names = {"number": "a number", "integer": "an integer", "string": "a string",
+                 "boolean": "true or false", "array": "a list", "object": "a mapping of keys"}
+        text = " or ".join(names.get(t, t) for t in ([limit] if isinstance(limit, str) else limit))
+        if isinstance(error.instance, str) and limit in ("number", "integer"):
+            text += " (YAML reads 1e-5 as text: write 1.0e-5)"
+        return text
+    words = {"minimum": f">= {limit}", "maximum": f"<= {limit}",
+             "exclusiveMinimum": f"> {limit}", "exclusiveMaximum": f"< {limit}",
+             "minItems": f"a list of at least {limit} entr{'y' if limit == 1 else 'ies'}",
+             "maxItems": f"a list of at most {limit} entries",
+             "uniqueItems": "a list without repeated entries",
+             "pattern": f"text matching {limit}", "enum": f"one of {limit}"}
+    return words.get(kind, error.message)
+
+
+def config_error_message(error) -> str:
+    """Plain-words message for a failed schema validation: key, value, what is allowed.
+
+    ``error`` is a jsonschema ValidationError or an exception raised while
+    handling one (snakemake.utils.validate wraps it in a WorkflowError).
+    """
+    seen = error
+    while seen is not None and not hasattr(seen, "validator"):
+        seen = seen.__cause__ or seen.__context__
+    if seen is None:
+        return f"config error: {error}"
+    error = seen
+    where = _key_path(error.absolute_path)
+    if error.validator == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        unknown = sorted(set(error.instance) - set(allowed))
+        prefix = "" if where == "(top level)" else where + "."
+        return (f"config error: unknown key {', '.join(prefix + str(k) for k in unknown)}"
+                f" = {', '.join(repr(error.instance[k]) for k in unknown)}: the keys allowed"
+                f"{' under ' + where if prefix else ''} are {', '.join(allowed)}")
+    if error.validator == "required":
+        return f"config error: {where}: {error.message} (keys needed: {', '.join(error.validator_value)})"
+    about = error.schema.get("description")
+    return (f"config error: {where} = {error.instance!r} is not allowed: it must be "
+            f"{_allowed(error)}" + (f" ({about})" if about else ""))
+
+
+def _in_grid(value, grid) -> bool:
+    return any(math.isclose(value, g, rel_tol=1e-9) for g in grid)
+
+
+def check_config(config: dict) -> None:
+    """Rules a schema cannot state; raises :class:`ConfigError` naming the key."""
+    shear = config["shear"]
+    for key in ("steps", "accel_every"):
+        if shear[key] % shear["sample_every"]:
+            raise ConfigError(f"config error: shear.{key} = {shear[key]} is not allowed: it must be "
+                              f"a multiple of shear.sample_every = {shear['sample_every']}")
+    if shear["steps"] // shear["sample_every"] < 20:
+        raise ConfigError(f"config error: shear.steps = {shear['steps']} is not allowed: it must "
+                          f"give at least 20 records of shear.sample_every = {shear['sample_every']}"
+                          " steps (transient cut and error bars need them)")
+    if shear["steps"] // shear["accel_every"] < 2:
+        raise ConfigError(f"config error: shear.accel_every = {shear['accel_every']} is not "
+                          f"allowed: it must be at most half of shear.steps = {shear['steps']}")
+    for i, point in enumerate(config["snapshots"]["points"]):
+        for key, grid in (("mach", config["mach"]), ("eta0", config["eta0"])):
+            if not _in_grid(point[key], grid):
+                raise ConfigError(f"config error: snapshots.points[{i}].{key} = {point[key]!r} is "
+                                  f"not allowed: it must be one of the grid's {key} {grid}")
+    model = config["model"]
+    study = config["resolution"]
+    for key, kappas, machs in (("model", [model["kappa"]], config["mach"]),
+                               ("resolution", study["kappa"], study["mach"])):
+        for kappa in kappas:
+            for mach in machs:
+                try:
+                    Params(n_side=model["n_side"], kappa=float(kappa), gamma=float(model["gamma"]),
+                           mach=float(mach))
+                except ParameterError as err:
+                    raise ConfigError(f"config error: {key}: {err}") from None
+    for i, mach in enumerate(config["wave"]["mach"]):
+        if not _in_grid(mach, config["mach"]):
+            raise ConfigError(f"config error: wave.mach[{i}] = {mach!r} is not allowed: it must "
+                              f"be one of mach {config['mach']} (the wave starts from its prerun)")
+    figures = config["figures"]
+    if not _in_grid(figures["pdf_mach"], config["mach"]):
+        raise ConfigError(f"config error: figures.pdf_mach = {figures['pdf_mach']!r} is not "
+                          f"allowed: it must be one of mach {config['mach']}")
+    for i, value in enumerate(figures["pdf_eta0"]):
+        if not _in_grid(value, config["eta0"]):
+            raise ConfigError(f"config error: figures.pdf_eta0[{i}] = {value!r} is not allowed: "
+                              f"it must be one of eta0 {config['eta0']}")

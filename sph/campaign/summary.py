@@ -1,0 +1,130 @@
+"""Summaries of a campaign: the points over (mach, eta0) with the time-step verdicts,
+the resolution study over kappa, and the shear-wave fits.
+
+Each is a pure function from datasets to a dataset; the CLI and the Snakemake
+workflow do the file handling. Replicas (seeds) are combined, and the
+provenance of every run is kept along the grid.
+"""
+
+import numpy as np
+import xarray as xr
+
+from ..analysis import statistics as analysis
+from ..data.contract import MODEL_ATTRS, PROVENANCE_VARIABLES, VISCOSITIES, describe
+from ..data.provenance import provenance_attrs
+
+
+def open_points(paths) -> xr.Dataset:
+    """All point files of a campaign as one dataset over (mach, eta0, dt_factor, seed)."""
+    with xr.open_mfdataset([str(p) for p in paths], combine="by_coords",
+                           combine_attrs="drop_conflicts", engine="netcdf4") as ds:
+        return ds.load()
+
+
+def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) -> xr.Dataset:
+    """The campaign summary over (mach, eta0) at the reference time step.
+
+    Replicas (seeds) are combined: means are averaged, standard errors combined
+    as sqrt(sum se^2) / n_seeds (independent replicas), PDFs pooled with the
+    sample counts as weights. Every per-run quantity, the provenance included,
+    is also kept as ``run_<name>`` over (mach, eta0, dt_factor, seed).
+    """
+    ref = points.sel(dt_factor=1.0).drop_vars("dt_factor")
+    n_seeds = ref.sizes["seed"]
+    out = xr.Dataset(coords={"mach": points["mach"].values, "eta0": points["eta0"].values})
+    for name in VISCOSITIES + ("rho_mean", "accel_kurtosis", "profile_shear_ratio",
+                               "profile_deviation"):
+        out[name] = ref[name].mean("seed")
+        out[f"{name}_stderr"] = np.sqrt((ref[f"{name}_stderr"] ** 2).sum("seed")) / n_seeds
+    for name in ("profile_rms_deviation", "profile_rms_noise"):
+        out[name] = ref[name].mean("seed")
+    weights = ref["accel_samples"].astype(float)
+    total = weights.sum("seed")
+    out["accel_samples"] = ref["accel_samples"].sum("seed")
+    out["accel_pdf"] = (ref["accel_pdf"] * weights).sum("seed") / total
+    out["accel_pdf_stderr"] = np.sqrt(((ref["accel_pdf_stderr"] * weights) ** 2).sum("seed")) / total
+    out = out.assign_coords(a_bin=points["a_bin"], y_slab=points["y_slab"])
+    out["tau_int_P_xy"] = ref["tau_int_P_xy"].mean("seed")
+    out["dt_within_run_limits"] = points["dt_within_run_limits"].min(("seed", "dt_factor"))
+    out["transient_cut_time"] = ref["transient_cut_time"].max("seed")
+    out["transient_cut_step"] = ref["transient_cut_step"].max("seed")
+    for name in ("timestep_ok", "timestep_max_z", "timestep_failed"):
+        out[name] = check[name].reindex_like(out[["mach", "eta0"]])
+    out["failed"] = ref["run_failed"].max("seed")
+    run_vars = [v for v in points.data_vars
+                if "a_bin" not in points[v].dims and "y_slab" not in points[v].dims]
+    for name in run_vars:
+        out[f"run_{name}"] = points[name]
+    describe(out)
+    out["transient_cut_time"].attrs["long_name"] += " (latest over seeds)"
+    out["accel_pdf"].attrs["long_name"] = "PDF of a_x / sigma after the transient cut"
+    for name in PROVENANCE_VARIABLES:
+        out[f"run_{name}"].attrs["long_name"] = f"{name} of each run"
+    keep = {k: v for k, v in points.attrs.items() if k in (*MODEL_ATTRS, "transient_criterion")}
+    out.attrs = {"sph_kind": "summary", **keep,
+                 "reference_dt_factor": 1.0, "timestep_dt_factor": check.attrs["dt_factor"],
+                 "timestep_n_sigma": check.attrs["n_sigma"], "seeds_combined": n_seeds,
+                 **provenance_attrs(config, inputs=inputs,
+                                    what="Summary of an SPH shear-viscosity campaign")}
+    return out
+
+
+
+def resolution_summary(points: list[xr.Dataset], config: dict, inputs=()) -> xr.Dataset:
+    """Points of runs at several kappa = h / dx (reference dt, one seed) over
+    (kappa, mach, eta0): the viscosities with their errors, <rho>, provenance."""
+    names = [n for v in VISCOSITIES + ("rho_mean",) for n in (v, f"{v}_stderr")]
+    names += ["eta_total_plateau", "tau_int_P_xy", "run_failed", *PROVENANCE_VARIABLES]
+    rows = []
+    for p in points:
+        row = p[names].isel(dt_factor=0, seed=0, drop=True)
+        rows.append(row.expand_dims(kappa=[float(p.attrs["kappa"])]))
+    out = xr.combine_by_coords(rows, combine_attrs="drop")
+    describe(out)
+    out["kappa"].attrs["long_name"] = "kernel support over particle spacing, h / dx"
+    out.attrs = {"sph_kind": "resolution_summary",
+                 **{k: v for k, v in points[0].attrs.items()
+                    if k in MODEL_ATTRS and k not in ("kappa", "h", "c_s")},
+                 **provenance_attrs(config, inputs=inputs,
+                                    what="Resolution study: viscosities against kappa")}
+    return out
+
+
+
+def wave_summary(waves: list[xr.Dataset], inputs=()) -> xr.Dataset:
+    """Decay fits of shear-wave runs over (mach, eta0): eta_eff = rho0 rate / k^2.
+
+    The noise level of each amplitude is the rms of its out-of-phase (cosine)
+    projection; :func:`sph.analysis.fit_decay` flags runs that ring or do not
+    decay exponentially, and their eta_eff is kept but marked invalid.
+    """
+    rows = []
+    for w in waves:
+        a = w.attrs
+        fit = analysis.fit_decay(w["time"].values, w["amplitude_sin"].values,
+                                 noise=float(np.std(w["amplitude_cos"].values)))
+        scale = float(a["rho0"]) / float(a["wave_number"]) ** 2
+        rows.append((float(a["mach"]), float(a["eta0"]), fit.rate * scale,
+                     fit.rate_stderr * scale, fit, str(a.get("code_sha256", "unknown"))))
+    machs = sorted({r[0] for r in rows})
+    eta0s = sorted({r[1] for r in rows})
+    shape = (len(machs), len(eta0s))
+    out = {name: np.full(shape, np.nan) for name in ("eta_eff", "eta_eff_stderr", "fit_t_end")}
+    flags = {name: np.zeros(shape, np.int8) for name in ("fit_valid", "oscillating")}
+    reason = np.full(shape, "not run", dtype=object)
+    for mach, eta0, eta, err, fit, _ in rows:
+        i, j = machs.index(mach), eta0s.index(eta0)
+        out["eta_eff"][i, j], out["eta_eff_stderr"][i, j] = eta, err
+        out["fit_t_end"][i, j] = fit.t_end
+        flags["fit_valid"][i, j], flags["oscillating"][i, j] = fit.valid, fit.oscillating
+        reason[i, j] = fit.reason or "valid"
+    dims = ("mach", "eta0")
+    ds = xr.Dataset({**{k: (dims, v) for k, v in out.items()},
+                     **{k: (dims, v) for k, v in flags.items()}, "fit_reason": (dims, reason)},
+                    coords={"mach": machs, "eta0": eta0s})
+    ds["eta_eff"].attrs = {"long_name": "viscosity from the shear-wave decay, rho0 rate / k^2",
+                           "units": "mass length-1 time-1"}
+    ds.attrs = {"sph_kind": "wave_summary",
+                **provenance_attrs({"waves": [str(p) for p in inputs]}, inputs=inputs,
+                                   what="Shear-wave decay fits")}
+    return ds

@@ -1,0 +1,63 @@
+"""Command line (also ``python -m sph``): ``sph <command> ...``.
+
+Runs (:mod:`sph.cli.runs`): ``sph relax``, ``sph shear``, ``sph wave``. Analysis
+(:mod:`sph.cli.analysis`): ``sph analyse`` (one series -> one point file), ``sph
+timestep-check``, ``sph summarize`` (points -> summary), ``sph resolution-summary``,
+``sph wave-summary``, ``sph findings``. Figures (:mod:`sph.cli.figures`): ``sph
+figures``. Any file (:mod:`sph.cli.info`): ``sph info``.
+
+The command modules are found by name (:data:`COMMANDS`) and only the one a
+command needs is imported, so that each is a stage of its own for the code
+fingerprints (:mod:`sph.data.fingerprint`) and a run does not load the plotting code.
+"""
+
+import argparse
+import importlib
+import sys
+
+from ..errors import InputError, RunFailed, RunInterrupted
+
+#: the module of each command
+COMMANDS = {
+    "relax": "runs", "shear": "runs", "wave": "runs",
+    "analyse": "analysis", "timestep-check": "analysis", "summarize": "analysis",
+    "resolution-summary": "analysis", "wave-summary": "analysis", "findings": "analysis",
+    "figures": "figures", "info": "info",
+}
+
+
+def parser(argv) -> argparse.ArgumentParser:
+    """The parser with the commands of the module ``argv`` asks for (all for help)."""
+    top = argparse.ArgumentParser(
+        prog="sph", description="2D SPH (Lucy kernel) under Lees-Edwards shear: implicit "
+        "atomistic viscosities after Ellero, Espanol & Adams, PRE 82, 046702 (2010). "
+        "Units: box length L, density rho0 and shear rate set the scales.")
+    sub = top.add_subparsers(dest="command", required=True)
+    wanted = COMMANDS.get(argv[0]) if argv else None
+    for name in dict.fromkeys(COMMANDS.values()):
+        if wanted in (None, name):
+            importlib.import_module(f"{__name__}.{name}").register(sub)
+    return top
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = parser(argv).parse_args(argv)
+    try:
+        args.handler(args)
+    except InputError as err:
+        print(f"sph {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except RunInterrupted as err:
+        print(f"sph {args.command}: {err}", file=sys.stderr)
+        return 128 + err.signum
+    except RunFailed as err:
+        print(f"sph {args.command}: failed: {err}", file=sys.stderr)
+        if err.partial is not None:
+            from ..data.netcdf import write_dataset
+
+            kept = write_dataset(err.partial, f"{args.out}.failed.nc")
+            print(f"sph {args.command}: the partial series, marked failed, is in {kept}",
+                  file=sys.stderr)
+        return 1
+    return 0

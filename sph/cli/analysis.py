@@ -1,0 +1,101 @@
+"""Commands that analyse runs: ``sph analyse``, ``sph timestep-check``, ``sph summarize``,
+``sph resolution-summary``, ``sph wave-summary``, ``sph findings``."""
+
+import argparse
+import json
+from pathlib import Path
+
+from ..analysis.findings import findings_html, paper_findings, resolution_findings
+from ..analysis.point import analyse_run
+from ..campaign.summary import open_points, resolution_summary, summarize, wave_summary
+from ..campaign.timestep_check import timestep_check, timestep_table
+from ..data.netcdf import read_dataset, write_dataset
+from ..data.provenance import provenance_attrs
+
+
+def register(sub) -> None:
+    """Add the analysis commands to the subparsers ``sub``."""
+    a = sub.add_parser("analyse", help="transient cut, viscosities, density and acceleration "
+                       "statistics of one series file into a point file",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    a.add_argument("series", help="series file written by 'sph shear'")
+    a.add_argument("--out", required=True, help="point file to write (netCDF)")
+    a.add_argument("--bins", type=int, default=81, help="bins of the a_x / sigma histogram")
+    a.add_argument("--span", type=float, default=10.0, help="histogram range, +-span sigma")
+    a.set_defaults(handler=_analyse)
+
+    t = sub.add_parser("timestep-check", help="compare the points at dt and at dt * factor",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    t.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
+    t.add_argument("--dt-factor", type=float, required=True, help="factor of the smaller dt")
+    t.add_argument("--n-sigma", type=float, default=2.0,
+                   help="pass if |difference| <= n_sigma * combined standard error")
+    t.add_argument("--out", required=True, help="verdicts (netCDF)")
+    t.add_argument("--csv", required=True, help="table of every comparison (CSV)")
+    t.set_defaults(handler=_timestep_check)
+
+    m = sub.add_parser("summarize", help="points and time-step verdicts into the campaign summary")
+    m.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
+    m.add_argument("--timestep", required=True, help="verdicts written by 'sph timestep-check'")
+    m.add_argument("--config-json", default="{}", help="the campaign configuration (JSON), "
+                   "recorded in the provenance")
+    m.add_argument("--out", required=True, help="summary file to write (netCDF)")
+    m.set_defaults(handler=_summarize)
+
+    ws = sub.add_parser("wave-summary", help="decay fits of wave files into one summary")
+    ws.add_argument("waves", nargs="+", help="wave files written by 'sph wave'")
+    ws.add_argument("--out", required=True, help="summary file to write (netCDF)")
+    ws.set_defaults(handler=_wave_summary)
+
+    rs = sub.add_parser("resolution-summary",
+                        help="points of runs at several kappa into one summary over kappa")
+    rs.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
+    rs.add_argument("--config-json", default="{}", help="the study's configuration (JSON), "
+                    "recorded in the provenance")
+    rs.add_argument("--out", required=True, help="summary file to write (netCDF)")
+    rs.set_defaults(handler=_resolution_summary)
+
+    fd = sub.add_parser("findings", help="the paper's findings checked against a summary (HTML)")
+    fd.add_argument("summary", help="summary file written by 'sph summarize'")
+    fd.add_argument("--resolution", help="resolution summary (the claims about kappa)")
+    fd.add_argument("--title", default="The paper's findings, checked", help="page title")
+    fd.add_argument("--out", required=True, help="HTML file to write")
+    fd.set_defaults(handler=_findings)
+
+
+def _analyse(args) -> None:
+    point = analyse_run(read_dataset(args.series, kind="series"), bins=args.bins, span=args.span)
+    point.attrs.update(provenance_attrs({"bins": args.bins, "span": args.span},
+                                        inputs=[args.series], what="Analysis of one SPH run"))
+    write_dataset(point, args.out)
+
+
+def _timestep_check(args) -> None:
+    points = open_points(args.points)
+    check = timestep_check(points, args.dt_factor, args.n_sigma)
+    write_dataset(check, args.out)
+    Path(args.csv).write_text(timestep_table(points, check))
+
+
+def _summarize(args) -> None:
+    check = read_dataset(args.timestep, kind="timestep_check")
+    summary = summarize(open_points(args.points), check, json.loads(args.config_json),
+                        inputs=[*args.points, args.timestep])
+    write_dataset(summary, args.out)
+
+
+def _wave_summary(args) -> None:
+    write_dataset(wave_summary([read_dataset(p, kind="wave") for p in args.waves],
+                               inputs=args.waves), args.out)
+
+
+def _resolution_summary(args) -> None:
+    write_dataset(resolution_summary([read_dataset(p, kind="point") for p in args.points],
+                                     json.loads(args.config_json), inputs=args.points), args.out)
+
+
+def _findings(args) -> None:
+    findings = paper_findings(read_dataset(args.summary, kind="summary"))
+    if args.resolution:
+        findings += resolution_findings(read_dataset(args.resolution, kind="resolution_summary"))
+    Path(args.out).write_text(findings_html(findings, args.title))

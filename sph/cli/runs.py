@@ -1,0 +1,159 @@
+"""Commands that run the engine: ``sph relax``, ``sph shear``, ``sph wave``."""
+
+import argparse
+import os
+import sys
+
+from ..data.netcdf import read_dataset, write_dataset
+from ..errors import SimulationError
+from ..run.checkpoint import Checkpointer
+from ..run.params import ParameterError, Params
+from ..run.relax import relax, state_params
+from ..run.shear import shear
+from ..run.wave import shear_wave
+
+_DEFAULTS = Params()
+
+
+def register(sub) -> None:
+    """Add the run commands to the subparsers ``sub``."""
+    r = sub.add_parser("relax", help="relax a perturbed lattice (no shear) into a state file",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    r.add_argument("--mach", type=float, required=True,
+                   help="Mach number Ma = shear_rate L / c_s (paper: 0.1 and 3)")
+    r.add_argument("--out", required=True, help="state file to write (netCDF)")
+    r.add_argument("--n-side", type=int, default=_DEFAULTS.n_side,
+                   help="particles per side; N = n_side^2")
+    r.add_argument("--kappa", type=float, default=_DEFAULTS.kappa,
+                   help="kernel support over lattice spacing, h = kappa L / n_side")
+    r.add_argument("--gamma", type=float, default=_DEFAULTS.gamma, help="EOS exponent (Eq. 6)")
+    r.add_argument("--seed", type=int, default=_DEFAULTS.seed, help="seed of the perturbation")
+    r.add_argument("--rho0", type=float, default=_DEFAULTS.rho0, help="reference density [mass/length^2]")
+    r.add_argument("--box-length", type=float, default=_DEFAULTS.box_length, help="L [length]")
+    r.add_argument("--shear-rate", type=float, default=_DEFAULTS.shear_rate,
+                   help="shear rate of the later production run [1/time]; sets c_s with Ma")
+    r.add_argument("--skin", type=float, default=_DEFAULTS.skin, help="Verlet skin [fraction of h]")
+    r.add_argument("--relax-eta0", type=float, default=0.1,
+                   help="viscosity of the relaxation [mass/(length time)]")
+    r.add_argument("--displacement", type=float, default=3.0,
+                   help="initial random displacement of the lattice sites [spacings]")
+    r.add_argument("--order-tol", type=float, default=10.0,
+                   help="disordered when lattice order S < order_tol / N")
+    r.add_argument("--calm-tol", type=float, default=1e-3, help="calm when v_rms < calm_tol c_s")
+    r.add_argument("--max-steps", type=int, default=200_000,
+                   help="step cap; the run fails if not relaxed by then")
+    r.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _checkpoint_options(r)
+    r.set_defaults(handler=_relax)
+
+    s = sub.add_parser("shear", help="sheared production run from a state file",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    s.add_argument("state", help="state file written by 'sph relax'")
+    s.add_argument("--eta0", type=float, required=True,
+                   help="input shear viscosity eta0 [mass/(length time)]")
+    s.add_argument("--steps", type=int, required=True, help="number of time steps")
+    s.add_argument("--out", required=True, help="series file to write (netCDF)")
+    s.add_argument("--dt", type=float, default=None,
+                   help="time step [time]; default: the paper's, checked against the sound "
+                   "and viscous limits")
+    s.add_argument("--dt-factor", type=float, default=1.0,
+                   help="multiply the chosen dt by this (0.5 for the time-step check)")
+    s.add_argument("--sample-every", type=int, default=100,
+                   help="steps per record; each record is the mean over those steps")
+    s.add_argument("--accel-every", type=int, default=1000,
+                   help="steps between samples of a_x of all particles (0: none)")
+    s.add_argument("--snapshot-every", type=int, default=0,
+                   help="steps between field snapshots (0: none)")
+    s.add_argument("--skin", type=float, default=None, help="Verlet skin [fraction of h]; "
+                   "default: the state's")
+    s.add_argument("--on-failure", choices=["stop", "record"], default="stop",
+                   help="a run that blows up: 'stop' exits 1 and keeps the partial series in "
+                   "OUT.failed.nc; 'record' writes it to OUT, marked status = failed, and exits "
+                   "0, so that a campaign goes on and marks the point failed")
+    s.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _checkpoint_options(s)
+    s.set_defaults(handler=_shear)
+
+    w = sub.add_parser("wave", help="shear-wave decay in a periodic box from a state file",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    w.add_argument("state", help="state file written by 'sph relax'")
+    w.add_argument("--eta0", type=float, required=True,
+                   help="input shear viscosity eta0 [mass/(length time)]")
+    w.add_argument("--out", required=True, help="wave file to write (netCDF)")
+    w.add_argument("--amplitude", type=float, default=0.01, help="initial amplitude [c_s]")
+    w.add_argument("--decay-times", type=float, default=1.5,
+                   help="run length in decay times rho0 / (eta0 k^2)")
+    w.add_argument("--max-steps", type=int, default=40000, help="step cap")
+    w.add_argument("--sample-every", type=int, default=10, help="steps per amplitude record")
+    w.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    w.set_defaults(handler=_wave)
+
+
+def _checkpoint_options(parser) -> None:
+    group = parser.add_argument_group(
+        "checkpoints", "the run saves itself periodically and on SIGTERM/SIGINT (then exits "
+        "128 + signal); the same command again resumes it bit for bit")
+    group.add_argument("--checkpoint", default=None,
+                       help="checkpoint file (default: OUT.checkpoint; removed when done)")
+    group.add_argument("--checkpoint-every", type=int, default=0,
+                       help="steps between checkpoints (0: by time only)")
+    group.add_argument("--checkpoint-minutes", type=float,
+                       default=float(os.environ.get("SPH_CHECKPOINT_MINUTES", 10.0)),
+                       help="minutes between checkpoints (0: by steps only); default from "
+                       "the environment variable SPH_CHECKPOINT_MINUTES, else 10")
+    group.add_argument("--no-checkpoint", action="store_true", help="no checkpoints, no resume")
+
+
+def _checkpointer(args) -> Checkpointer:
+    if args.no_checkpoint:
+        return Checkpointer()
+    if args.checkpoint_every < 0 or args.checkpoint_minutes < 0:
+        raise ParameterError(f"--checkpoint-every = {args.checkpoint_every}, --checkpoint-minutes"
+                             f" = {args.checkpoint_minutes} are not allowed: both must be >= 0")
+    return Checkpointer(args.checkpoint or f"{args.out}.checkpoint",
+                        every_steps=args.checkpoint_every,
+                        every_seconds=60.0 * args.checkpoint_minutes)
+
+
+def _relax(args) -> None:
+    params = Params(n_side=args.n_side, kappa=args.kappa, mach=args.mach, gamma=args.gamma,
+                    seed=args.seed, rho0=args.rho0, box_length=args.box_length,
+                    shear_rate=args.shear_rate, skin=args.skin)
+    state = relax(params, eta0=args.relax_eta0, displacement=args.displacement,
+                  order_tol=args.order_tol, calm_tol=args.calm_tol, max_steps=args.max_steps,
+                  progress=not args.quiet, checkpoint=(checkpoint := _checkpointer(args)))
+    write_dataset(state, args.out)
+    checkpoint.remove()
+
+
+def _shear(args) -> None:
+    state = read_dataset(args.state, kind="state")
+    changes = {"eta0": args.eta0, "dt": args.dt}
+    if args.skin is not None:
+        changes["skin"] = args.skin
+    params = state_params(state, **changes)
+    checkpoint = _checkpointer(args)
+    try:
+        series = shear(state, params, steps=args.steps, sample_every=args.sample_every,
+                       accel_every=args.accel_every, snapshot_every=args.snapshot_every,
+                       dt_factor=args.dt_factor, progress=not args.quiet, inputs=[args.state],
+                       checkpoint=checkpoint)
+    except SimulationError as err:
+        if args.on_failure != "record" or err.partial is None:
+            raise
+        write_dataset(err.partial, args.out)
+        checkpoint.remove()
+        print(f"sph shear: failed: {err}\nsph shear: the partial series, marked "
+              f"status = failed, is in {args.out}", file=sys.stderr)
+        return
+    write_dataset(series, args.out)
+    checkpoint.remove()
+
+
+def _wave(args) -> None:
+    state = read_dataset(args.state, kind="state")
+    wave = shear_wave(state, state_params(state, eta0=args.eta0), amplitude=args.amplitude,
+                      decay_times=args.decay_times, max_steps=args.max_steps,
+                      sample_every=args.sample_every, progress=not args.quiet,
+                      inputs=[args.state])
+    write_dataset(wave, args.out)

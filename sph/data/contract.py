@@ -1,0 +1,101 @@
+"""The data contract between the stages: every kind of file, its variables and attributes.
+
+Each file names its kind in the ``sph_kind`` attribute. Readers check it
+(:func:`sph.data.netcdf.read_dataset`) against :data:`REQUIRED`; writers take
+the names, units and long names from here, so that a variable is added in one
+place. Units are in the project's scales: the box length L, the density rho0 and
+the inverse shear rate (mass = rho0 L^2).
+
+Kinds: state (``sph relax``), series (``sph shear``), checkpoint, point (``sph
+analyse``), timestep_check, summary (``sph summarize``), resolution_summary,
+wave (``sph wave``), wave_summary.
+"""
+
+import xarray as xr
+
+#: parts of the shear stress, Eq. (7): P_xy_<part> in a series, eta_<part> in a point
+COMPONENTS = ("kin", "pot", "diss")
+VISCOSITIES = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy")
+#: dimensions of a point file (one run) and of the per-run variables of a summary
+RUN_DIMS = ("mach", "eta0", "dt_factor", "seed")
+PROVENANCE_VARIABLES = ("git_commit", "code_sha256", "config_sha256")
+#: model and run attributes a point and a summary carry over from their series
+MODEL_ATTRS = ("n_side", "n_particles", "kappa", "gamma", "h", "c_s", "rho0", "box_length",
+               "shear_rate", "steps", "sample_every", "accel_every")
+#: attributes of a state that fix the model a run from it must have
+STATE_MODEL = ("n_side", "kappa", "mach", "gamma", "rho0", "box_length")
+
+#: series variables along ``time`` (window means): long name and units
+SERIES_VARIABLES = {
+    "P_xy_kin": ("kinetic part of P_xy, m sum c_x c_y / V", "mass time-2"),
+    "P_xy_pot": ("potential (conservative) part of P_xy, sum F_x^cons y_ij / V", "mass time-2"),
+    "P_xy_diss": ("dissipative part of P_xy, sum F_x^diss y_ij / V (Eq. A5 ordering)",
+                  "mass time-2"),
+    "P_xy_diss_transposed": ("dissipative virial in the other ordering, sum x_ij F_y^diss / V",
+                             "mass time-2"),
+    "pressure": ("mean normal stress (P_xx + P_yy)/2, all parts", "mass time-2"),
+    "rho_mean": ("mean SPH density m <d_i>", "mass length-2"),
+    "kinetic_energy": ("peculiar kinetic energy sum m c^2 / 2", "mass length2 time-2"),
+    "dissipation": ("dissipation rate D = -sum v_ij . F_ij^diss", "mass length2 time-3"),
+}
+#: fields of a snapshot (``snapshot_<field>``, dims snapshot, particle)
+SNAPSHOT_FIELDS = ("x", "y", "cx", "cy", "ax", "ay", "rho")
+#: slabs in y of the mean velocity profile ``vx_deviation`` (64 particles each at N = 32^2)
+PROFILE_BINS = 16
+
+#: variables a file of each kind must have; checked on every read
+REQUIRED = {
+    "state": ("x", "y", "vx", "vy"),
+    "series": (*SERIES_VARIABLES, "step", "accel_x", "sample_time", "vx_deviation"),
+    "point": (*VISCOSITIES, "rho_mean", "accel_kurtosis", "run_failed"),
+    "summary": (*VISCOSITIES, "rho_mean", "accel_kurtosis", "failed", "timestep_ok"),
+    "timestep_check": ("timestep_ok", "timestep_max_z", "timestep_failed", "timestep_z"),
+    "resolution_summary": (*VISCOSITIES, "rho_mean"),
+    "wave": ("amplitude_sin", "amplitude_cos"),
+    "wave_summary": ("eta_eff", "eta_eff_stderr", "fit_valid"),
+}
+
+#: what the analysed variables of a point and a summary mean
+DESCRIPTIONS = {
+    "eta_kin": "kinetic viscosity -<P_xy_kin>/shear_rate",
+    "eta_pot": "potential (conservative) viscosity -<P_xy_pot>/shear_rate",
+    "eta_diss": "dissipative viscosity -<P_xy_diss>/shear_rate",
+    "eta_total": "total viscosity -<P_xy>/shear_rate",
+    "eta_energy": "energy-balance viscosity <D>/(shear_rate^2 L^2)",
+    "rho_mean": "mean SPH density",
+    "accel_kurtosis": "kurtosis <a^4>/<a^2>^2 of a_x about its mean (Gaussian 3)",
+    "transient_cut_time": "time of the transient cut (end of the last discarded record)",
+    "profile_shear_ratio": "slope of the mean profile <v_x>(y) over the imposed shear rate",
+    "profile_rms_deviation": "rms over slabs of <v_x>(y) - shear_rate (y - L/2), over V0 = "
+                             "shear_rate L / 2",
+    "profile_rms_noise": "rms over slabs of the standard error of the profile, over V0 "
+                         "(the rms deviation that noise alone gives)",
+    "profile_deviation": "<v_x>(y) - shear_rate (y - L/2) per slab, over V0 = shear_rate L / 2",
+    "tau_int_P_xy": "integrated autocorrelation time of the total P_xy after the cut [time]",
+    "dt_within_run_limits": "1 if dt stayed below the force, flow and friction limits met in "
+                            "the run",
+    "transient_cut_step": "step of the transient cut",
+    "eta_total_plateau": "1 if blocking found a plateau for eta_total (else its error is a "
+                         "lower bound: the run is too short for its correlation time)",
+    "transient_cut_index": "index of the first record kept",
+    "run_failed": "1 if the run blew up (its values come from the records before the failure)",
+    "failed": "1 if a run at the reference dt blew up: its values are not to be used",
+    "failure": "diagnosis of the blow-up (empty: none)",
+}
+
+KURTOSIS_BLOCKS = 10  # jackknife blocks of the kurtosis error
+
+
+def describe(ds: xr.Dataset) -> None:
+    for name, text in DESCRIPTIONS.items():
+        for var, suffix in ((name, ""), (f"{name}_stderr", " (standard error)")):
+            if var in ds:
+                ds[var].attrs["long_name"] = text + suffix
+                if name.startswith("eta"):
+                    ds[var].attrs["units"] = "mass length-1 time-1"
+    if "eta_kin_stderr" in ds:
+        for name in VISCOSITIES + ("rho_mean",):
+            ds[f"{name}_stderr"].attrs["method"] = "Flyvbjerg-Petersen blocking after the transient cut"
+    if "accel_kurtosis_stderr" in ds:
+        ds["accel_kurtosis_stderr"].attrs["method"] = (
+            f"jackknife over up to {KURTOSIS_BLOCKS} blocks of sample times")

@@ -1,0 +1,50 @@
+"""The errors a user can meet, by what the command line does with them.
+
+:class:`InputError`: a parameter, file or config is not allowed (exit 2, one line
+naming it). :class:`RunFailed`: a run did not reach its goal (exit 1, with the
+diagnosis; ``partial`` keeps what it had recorded). :class:`RunInterrupted`:
+SIGTERM or SIGINT arrived and the run saved a checkpoint (exit 128 + signal).
+"""
+
+import signal
+
+
+class InputError(ValueError):
+    """An input is not allowed; the message names it, its value and what is allowed."""
+
+
+class ParameterError(InputError):
+    """A parameter is out of its allowed range; the message names it."""
+
+
+class FileContractError(InputError):
+    """A file is unreadable, or not the kind of file expected."""
+
+
+class ConfigError(InputError):
+    """A campaign configuration is not allowed; the message names the key and the value."""
+
+
+class RunFailed(RuntimeError):
+    """A run did not reach its goal; ``partial`` holds what it had recorded, if anything."""
+
+    def __init__(self, message: str, partial=None):
+        super().__init__(message)
+        self.partial = partial
+
+
+class RelaxationError(RunFailed):
+    """The prerun did not reach a disordered, calm state within its step cap."""
+
+
+class SimulationError(RunFailed):
+    """A run became unphysical; ``partial`` holds what it had recorded, marked failed."""
+
+
+class RunInterrupted(RuntimeError):
+    """SIGTERM or SIGINT arrived; the run saved a checkpoint and stopped."""
+
+    def __init__(self, signum: int, path):
+        self.signum = signum
+        super().__init__(f"stopped by {signal.Signals(signum).name}; checkpoint saved to {path}: "
+                         "run the same command again to resume")

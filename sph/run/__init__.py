@@ -1,0 +1,2 @@
+"""The drivers: parameters, the relaxation and shear runs, the shear wave, their health
+checks, checkpoints and progress."""

@@ -1,0 +1,59 @@
+"""Health of a run: the bounds outside which it is stopped, and the diagnosis.
+
+A run that becomes unphysical (a NaN or Inf, a density outside its bounds, a
+pair closer than allowed) is stopped with the step, the particle, the quantity
+and the likely cause; the drivers keep what they had recorded.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..engine.integrate import Integrator
+from ..engine.timestep import TimeStep
+
+
+@dataclass(frozen=True)
+class HealthLimits:
+    """Bounds outside which a run is stopped with a diagnosis.
+
+    density: particle densities allowed, in units of rho0;
+    min_separation: closest pair allowed, in lattice spacings; 0 (the default)
+    checks nothing. Close approaches are not a sign of trouble in this model:
+    the Lucy force vanishes as r -> 0 (w' ~ r), and in the kinetic regime at Ma 3
+    pairs pass within 4e-4 spacings of each other in runs that are otherwise sane.
+    """
+
+    density: tuple[float, float] = (0.2, 5.0)
+    min_separation: float = 0.0
+
+
+def diagnose(engine: Integrator, step: TimeStep, limits: HealthLimits,
+              dt_force_min: float) -> str | None:
+    """None if the configuration is sane, else what is wrong, where, and the likely cause."""
+    p = engine.params
+    where = f"at step {engine.steps} (t = {engine.time:.6g})"
+    if dt_force_min < step.dt:
+        cause = (f"dt = {step.dt:.3g} is above the force limit {dt_force_min:.3g} "
+                 f"reached in this run: use a smaller dt (--dt or --dt-factor)")
+    else:
+        cause = (f"dt = {step.dt:.3g} ({step.source}) may still be too large for this flow "
+                 f"(sound limit {step.limit_sound:.3g}, viscous limit {step.limit_viscous:.3g}); "
+                 "try --dt-factor 0.5")
+    for name, values in (("x", engine.x), ("y", engine.y), ("v_x", engine.vx),
+                         ("v_y", engine.vy), ("density", engine.d)):
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            return f"{where}: {name} of particle {engine.ids[bad[0]]} is {values[bad[0]]}; {cause}"
+    rho = p.mass * engine.d / p.rho0
+    for i, bound, word in ((int(np.argmin(rho)), limits.density[0], "below"),
+                           (int(np.argmax(rho)), limits.density[1], "above")):
+        if (rho[i] < bound) if word == "below" else (rho[i] > bound):
+            return (f"{where}: density of particle {engine.ids[i]} is {rho[i]:.3g} rho0, {word} "
+                    f"the bound {bound:g} rho0; {cause}")
+    closest = engine.closest_pair() if limits.min_separation > 0 else None
+    if closest is not None and closest[0] < limits.min_separation * p.spacing:
+        r, i, j = closest
+        return (f"{where}: particles {engine.ids[i]} and {engine.ids[j]} are {r / p.spacing:.3g} "
+                f"spacings apart, closer than {limits.min_separation:g}; {cause}")
+    return None

@@ -1,0 +1,214 @@
+"""The sheared production run: Lees-Edwards shear from a relaxed state, recorded
+as a *series* (the stress parts and other observables in time, acceleration
+samples, the mean velocity profile, optional field snapshots).
+
+The Python layer holds validation, recording, health checks, checkpoints and
+progress; all stepping happens in :class:`sph.engine.integrate.Integrator`.
+"""
+
+import math
+import time
+
+import numpy as np
+import xarray as xr
+
+from ..data.contract import PROFILE_BINS, SERIES_VARIABLES, SNAPSHOT_FIELDS, STATE_MODEL
+from ..data.provenance import now, provenance_attrs
+from ..engine.box import streaming_velocity
+from ..engine.integrate import Integrator
+from ..engine.stress import observables
+from ..engine.timestep import choose_time_step, flow_limit, force_limit, friction_limit
+from ..errors import ParameterError, RunInterrupted, SimulationError
+from .checkpoint import Checkpointer, deferred_signals, run_identity
+from .health import HealthLimits, diagnose
+from .params import Params, positive_int
+from .progress import Progress
+from .relax import state_params
+
+
+class _Recorder:
+    """The records of a sheared run: window means, a_x samples, snapshots."""
+
+    def __init__(self, n_records: int, n_particles: int, profile_bins: int,
+                 saved: dict | None = None):
+        self.series = {name: np.full(n_records, np.nan) for name in SERIES_VARIABLES}
+        self.profile = np.full((n_records, profile_bins), np.nan)
+        self.done = 0
+        self.n_particles = n_particles
+        self.accel, self.accel_time, self.snapshots, self.snapshot_time = [], [], [], []
+        self.dt_force_min = math.inf
+        self.dt_flow_min = math.inf
+        self.dt_friction_min = math.inf
+        if saved is not None:
+            for name in SERIES_VARIABLES:
+                self.series[name][:] = saved[f"record_{name}"]
+            self.profile[:] = saved["record_profile"]
+            self.done = int(saved["records_done"])
+            self.accel = list(saved["accel"])
+            self.accel_time = list(saved["accel_time"])
+            self.snapshots = list(saved["snapshots"])
+            self.snapshot_time = list(saved["snapshot_time"])
+            self.dt_force_min = float(saved["dt_force_min"])
+            self.dt_flow_min = float(saved["dt_flow_min"])
+            self.dt_friction_min = float(saved.get("dt_friction_min", math.inf))
+
+    def _arrays(self):
+        n, f = self.n_particles, len(SNAPSHOT_FIELDS)
+        return (np.array(self.accel, np.float32).reshape(-1, n), np.array(self.accel_time),
+                np.array(self.snapshots).reshape(-1, f, n), np.array(self.snapshot_time))
+
+    def save(self) -> dict:
+        accel, accel_time, snapshots, snapshot_time = self._arrays()
+        return {**{f"record_{k}": v for k, v in self.series.items()},
+                "record_profile": self.profile, "records_done": self.done,
+                "accel": accel, "accel_time": accel_time, "snapshots": snapshots,
+                "snapshot_time": snapshot_time, "dt_force_min": self.dt_force_min,
+                "dt_flow_min": self.dt_flow_min, "dt_friction_min": self.dt_friction_min}
+
+    def record_profile(self, y: np.ndarray, cx: np.ndarray, box_length: float) -> None:
+        """Mean peculiar c_x in each slab of y, now: the deviation of <v_x>(y) from the
+        imposed shear_rate (y - L/2)."""
+        bins = self.profile.shape[1]
+        slab = np.minimum((y * (bins / box_length)).astype(np.int64), bins - 1)
+        self.profile[self.done] = (np.bincount(slab, cx, bins)
+                                   / np.maximum(np.bincount(slab, minlength=bins), 1))
+
+    def dataset(self, sample_every: int, dt: float, box_length: float) -> xr.Dataset:
+        k = self.done
+        times = (np.arange(k) + 1) * sample_every * dt
+        bins = self.profile.shape[1]
+        ds = xr.Dataset(coords={
+            "time": ("time", times, {"units": "time",
+                                     "long_name": "end of the averaging window of sample_every steps"}),
+            "y_slab": ("y_slab", (np.arange(bins) + 0.5) * box_length / bins, {
+                "units": "length", "long_name": "centre of the slab in y"})})
+        for name, (long_name, units) in SERIES_VARIABLES.items():
+            ds[name] = ("time", self.series[name][:k], {"long_name": long_name, "units": units,
+                                                        "cell_methods": "time: mean"})
+        ds["step"] = ("time", (np.arange(k) + 1) * sample_every)
+        ds["vx_deviation"] = (("time", "y_slab"), self.profile[:k], {
+            "long_name": "mean of c_x = v_x - shear_rate (y - L/2) over the particles of a slab, "
+                         "at the end of each record window", "units": "length time-1"})
+        accel, accel_time, snapshots, snapshot_time = self._arrays()
+        ds["accel_x"] = ("sample", accel.ravel(), {
+            "long_name": "x acceleration of every particle, every accel_every steps",
+            "units": "length time-2", "normalised": 0})
+        ds["sample_time"] = ("sample", np.repeat(accel_time, self.n_particles), {"units": "time"})
+        if snapshot_time.size:
+            for f, name in enumerate(SNAPSHOT_FIELDS):
+                ds[f"snapshot_{name}"] = (("snapshot", "particle"), snapshots[:, f, :])
+            ds = ds.assign_coords(snapshot_time=("snapshot", snapshot_time))
+        return ds
+
+
+def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
+          sample_every: int = 100, accel_every: int = 1000, snapshot_every: int = 0,
+          dt_factor: float = 1.0, progress: bool = True, inputs=(),
+          checkpoint: Checkpointer | None = None,
+          limits: HealthLimits = HealthLimits()) -> xr.Dataset:
+    """Shear a relaxed ``state`` under Lees-Edwards boundaries and record the stress.
+
+    ``params`` defaults to the state's own (:func:`state_params`); its model
+    part (n_side, kappa, mach, gamma, rho0, box_length) must match the state.
+    The imposed profile u_x = shear_rate (y - L/2) is added to the state's
+    velocities (after removing their mean). Every ``sample_every`` steps the
+    means over those steps of P_xy_kin, P_xy_pot, P_xy_diss and the other
+    SERIES_VARIABLES observables are recorded, and the mean peculiar velocity c_x in
+    PROFILE_BINS slabs of y (the deviation of <v_x>(y) from the imposed profile,
+    at the end of each window); every ``accel_every`` steps (0: never)
+    a_x of all particles; every ``snapshot_every`` steps (0: never) the fields.
+    ``inputs`` are paths whose sha256 goes into the provenance (the state file).
+    With a ``checkpoint``, the run saves itself periodically and on SIGTERM or
+    SIGINT (then raises :class:`~sph.checkpoint.RunInterrupted`), and resumes
+    from it bit for bit. A run that leaves ``limits`` (or produces NaN) raises
+    :class:`SimulationError` with a diagnosis and the partial series.
+    """
+    steps = positive_int("steps", steps)
+    sample_every = positive_int("sample_every", sample_every)
+    accel_every = positive_int("accel_every", accel_every, minimum=0)
+    snapshot_every = positive_int("snapshot_every", snapshot_every, minimum=0)
+    for name, every in (("steps", steps), ("accel_every", accel_every),
+                        ("snapshot_every", snapshot_every)):
+        if every % sample_every:
+            raise ParameterError(f"{name} = {every} is not allowed: it must be a multiple of "
+                                 f"sample_every = {sample_every}")
+    own = state_params(state)
+    params = own if params is None else params
+    for name in STATE_MODEL:
+        if not math.isclose(getattr(params, name), getattr(own, name)):
+            raise ParameterError(f"{name} = {getattr(params, name)!r} does not match the state's "
+                                 f"{getattr(own, name)!r}: relax a state with these parameters")
+    started, wall = now(), time.perf_counter()
+    step = choose_time_step(params, factor=dt_factor)
+    run = {"steps": steps, "sample_every": sample_every, "accel_every": accel_every,
+           "snapshot_every": snapshot_every, "dt_factor": dt_factor}
+    config = {**params.as_attrs(), **step.as_attrs(), **run}
+    x, y = state["x"].values, state["y"].values
+    checkpoint = checkpoint or Checkpointer()
+    checkpoint.identity = run_identity(config, x, y, state["vx"].values, state["vy"].values)
+    saved = checkpoint.load()
+    n_records = steps // sample_every
+    if saved is None:
+        vx = state["vx"].values - state["vx"].values.mean()
+        vy = state["vy"].values - state["vy"].values.mean()
+        vx = vx + streaming_velocity(y, params.shear_rate, params.box_length)
+        engine = Integrator(params, x, y, vx, vy, eta0=params.eta0, shear_rate=params.shear_rate)
+        earlier_wall = 0.0
+    else:
+        engine = Integrator.restore(params, params.eta0, params.shear_rate, saved)
+        started, earlier_wall = saved["time_start"], saved["wall_seconds"]
+    rec = _Recorder(n_records, params.n_particles, PROFILE_BINS, saved)
+    report = Progress(steps, f"shear eta0={params.eta0:g} Ma={params.mach:g}", enabled=progress)
+
+    def finished(status: str, **extra) -> xr.Dataset:
+        ds = rec.dataset(sample_every, step.dt, params.box_length)
+        ds.attrs = {"sph_kind": "series", "status": status, **config,
+                    "dt_limit_force_min": rec.dt_force_min, "dt_limit_flow_min": rec.dt_flow_min,
+                    "dt_limit_friction_min": rec.dt_friction_min,
+                    "dt_within_run_limits": int(step.dt <= min(rec.dt_force_min, rec.dt_flow_min,
+                                                               rec.dt_friction_min)),
+                    "neighbour_rebuilds": engine.rebuilds, "resumed": int(saved is not None),
+                    "state_config_sha256": state.attrs.get("config_sha256", "unknown"),
+                    "state_git_commit": state.attrs.get("git_commit", "unknown"), **extra,
+                    **provenance_attrs(config, inputs=inputs, started=started,
+                                       wall_seconds=earlier_wall + time.perf_counter() - wall,
+                                       what="SPH shear stress time series (Lees-Edwards)")}
+        return ds
+
+    with deferred_signals() as stop:
+        while rec.done < n_records:
+            values = observables(engine.advance(sample_every, step.dt), params.mass,
+                                 params.volume, params.n_particles)
+            ax, ay = engine.accelerations()
+            a_max = float(np.sqrt(ax**2 + ay**2).max())
+            cx, cy = engine.peculiar_velocities()
+            rec.dt_force_min = min(rec.dt_force_min, force_limit(params.h, a_max))
+            rec.dt_flow_min = min(rec.dt_flow_min,
+                                  flow_limit(params.h, float(np.sqrt(cx**2 + cy**2).max())))
+            rec.dt_friction_min = min(rec.dt_friction_min, friction_limit(engine.friction_rate()))
+            problem = diagnose(engine, step, limits, rec.dt_force_min)
+            if problem or not all(math.isfinite(v) for v in values.values()):
+                problem = problem or f"at step {engine.steps}: non-finite stress {values}"
+                raise SimulationError(f"shear run failed {problem}",
+                                      partial=finished("failed", failure=problem))
+            for name in SERIES_VARIABLES:
+                rec.series[name][rec.done] = values[name]
+            rec.record_profile(engine.y, cx, params.box_length)
+            rec.done += 1
+            if accel_every and engine.steps % accel_every == 0:
+                rec.accel.append(engine.by_id(ax).astype(np.float32))
+                rec.accel_time.append(engine.time)
+            if snapshot_every and engine.steps % snapshot_every == 0:
+                rec.snapshots.append(np.array([engine.by_id(v) for v in (
+                    engine.x, engine.y, cx, cy, ax, ay, params.mass * engine.d)]))
+                rec.snapshot_time.append(engine.time)
+            eta_total = -sum(values[f"P_xy_{p}"] for p in ("kin", "pot", "diss"))
+            report.update(engine.steps, f"eta_total/eta0 = "
+                          f"{eta_total / (params.shear_rate * params.eta0):.3g}")
+            if stop.requested or checkpoint.due(engine.steps):
+                checkpoint.save({**engine.save(), **rec.save(), "time_start": started,
+                                 "wall_seconds": earlier_wall + time.perf_counter() - wall},
+                                engine.steps)
+                if stop.requested:
+                    raise RunInterrupted(stop.requested, checkpoint.path)
+    return finished("complete")

@@ -1,0 +1,66 @@
+"""The package's layers: what imports what, and the code fingerprints derived from it."""
+
+import ast
+from pathlib import Path
+
+import pytest
+
+from sph.data import fingerprint
+
+PACKAGE_DIR = fingerprint.PACKAGE_DIR
+#: the layers from the bottom; a module may import its own layer and those before it
+LAYERS = ("errors", "engine", "data", "run", "analysis", "campaign", "cli")
+
+
+def imported_layers(path: Path) -> set[str]:
+    name = ".".join(path.relative_to(PACKAGE_DIR.parent).with_suffix("").parts)
+    modules = fingerprint._imported(name.removesuffix(".__init__"), path)
+    return {m.split(".")[1] for m in modules if m.count(".") >= 1}
+
+
+def test_the_engine_imports_nothing_else_of_the_package():
+    for path in (PACKAGE_DIR / "engine").glob("*.py"):
+        assert imported_layers(path) <= {"engine"}, path.name
+
+
+@pytest.mark.parametrize("layer", LAYERS[1:])
+def test_arrows_point_down(layer):
+    """No module imports a layer above its own (``sph/__init__`` and ``sph.bench`` sit
+    outside the layers: the first loads names lazily, the second is a tool)."""
+    allowed = set(LAYERS[: LAYERS.index(layer) + 1])
+    for path in (PACKAGE_DIR / layer).glob("*.py"):
+        assert imported_layers(path) <= allowed, (path.name, imported_layers(path) - allowed)
+
+
+def test_stage_closures_follow_the_imports():
+    """The run stage holds the engine and the drivers but no analysis, campaign or
+    figure code; the analysis stage holds no engine kernel and no figure code; the
+    figure stage holds no run code; the CLI modules of other stages are in none."""
+    names = {stage: {str(p.relative_to(PACKAGE_DIR)) for p in fingerprint.stage_sources(stage)}
+             for stage in fingerprint.STAGES}
+    assert {"engine/forces.py", "run/shear.py", "cli/runs.py", "data/contract.py"} <= names["run"]
+    assert not any(n.startswith(("analysis/", "campaign/")) for n in names["run"])
+    assert {"analysis/point.py", "campaign/summary.py", "cli/analysis.py"} <= names["analysis"]
+    assert not names["analysis"] & {"engine/forces.py", "campaign/figures.py", "cli/runs.py"}
+    assert "campaign/figures.py" in names["figures"]
+    assert not any(n.startswith("run/") for n in names["figures"])
+    assert "cli/figures.py" not in names["analysis"] | names["run"]
+
+
+def test_engine_fingerprint_keys_the_numba_cache():
+    import os
+
+    from sph.engine.cache import engine_fingerprint
+    assert fingerprint.stage_fingerprint("engine") == engine_fingerprint()
+    if "sph-viscosity" in os.environ.get("NUMBA_CACHE_DIR", ""):
+        assert engine_fingerprint()[:16] in os.environ["NUMBA_CACHE_DIR"]
+
+
+def test_every_import_in_a_function_counts(tmp_path):
+    """An import inside a function (a command's lazy import) is part of the stage, and
+    relative imports resolve against the module's package."""
+    path = tmp_path / "lazy.py"
+    path.write_text("import numpy\n\ndef f():\n    from ..analysis import point\n"
+                    "    from .runs import register\n")
+    assert fingerprint._imported("sph.cli.lazy", path) == {
+        "sph.analysis", "sph.analysis.point", "sph.cli.runs"}
