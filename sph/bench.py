@@ -34,7 +34,7 @@ def measure(n_side: int, repeats: int, particle_steps: float) -> dict:
     order = rng.permutation(p.n_particles)
     x, y = x[order], y[order]
     engine = Integrator(p, x, y, streaming_velocity(y, p.shear_rate, p.box_length),
-                        np.zeros_like(y), eta0=p.eta0, shear_rate=p.shear_rate)
+                        np.zeros_like(y))
     steps = max(10, int(particle_steps / p.n_particles))
     engine.advance(steps, dt)  # warm-up: compile, settle the start-up
     rebuilds = engine.rebuilds

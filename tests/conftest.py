@@ -28,8 +28,7 @@ def affine_lattice(params, strain):
     x, y = square_lattice(params)
     u = params.shear_rate * (y - 0.5 * params.box_length)
     x = (x + u * strain / params.shear_rate) % params.box_length
-    return Integrator(params, x, y, u, np.zeros_like(y), eta0=params.eta0,
-                      shear_rate=params.shear_rate, time=strain / params.shear_rate)
+    return Integrator(params, x, y, u, np.zeros_like(y), time=strain / params.shear_rate)
 
 
 def random_configuration(params, seed):

@@ -60,7 +60,7 @@ def test_lattice_at_rest_has_no_conservative_shear_stress():
     p = sph.Params(mach=0.1)
     engine = affine_lattice(p, 0.0)
     engine.vx[:] = 0.0
-    engine.shear_rate = 0.0
+    engine.model = engine.model._replace(shear_rate=0.0)
     values = observables(engine.measure(), p.mass, p.volume, p.n_particles)
     assert engine.d.std() < 1e-13 * engine.d.mean()
     assert abs(values["P_xy_pot"]) < 1e-12 * values["pressure"]

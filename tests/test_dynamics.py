@@ -16,8 +16,7 @@ def sheared_engine(state, eta0):
     p = sph.state_params(state, eta0=eta0)
     y = state.y.values
     vx = state.vx.values + streaming_velocity(y, p.shear_rate, p.box_length)
-    return p, Integrator(p, state.x.values, y, vx, state.vy.values, eta0=eta0,
-                         shear_rate=p.shear_rate)
+    return p, Integrator(p, state.x.values, y, vx, state.vy.values)
 
 
 def test_momentum_conserved_in_sheared_run(relaxed_small_ma3):
@@ -49,7 +48,7 @@ def test_verlet_list_never_misses_a_pair(relaxed_small_ma3):
     x, y = state.x.values, state.y.values
     vx = streaming_velocity(y, 1.0, 1.0) + 0.3 * np.sin(7 * y)
     vy = 0.3 * np.cos(5 * x)
-    engine = Integrator(p, x, y, vx, vy, eta0=p.eta0, shear_rate=1.0)
+    engine = Integrator(p, x, y, vx, vy)
     reused = 0
     for _ in range(150):
         before = engine.rebuilds

@@ -19,7 +19,7 @@ def test_engine_matches_all_images_reference(n_side, time):
     1e-9 relative (sums of a few thousand terms in a different order)."""
     p = sph.Params(n_side=n_side, mach=3.0, eta0=0.3)
     x, y, vx, vy = random_configuration(p, seed=n_side)
-    engine = Integrator(p, x, y, vx, vy, eta0=p.eta0, shear_rate=p.shear_rate, time=time)
+    engine = Integrator(p, x, y, vx, vy, time=time)
     obs = dict(zip(OBSERVABLES, engine.measure()))
     # the engine wraps and reorders particles; compare in its order
     ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
@@ -40,8 +40,7 @@ def test_engine_matches_all_images_reference(n_side, time):
 def test_pair_forces_conserve_momentum_exactly():
     """Each pair force is added to i and subtracted from j: sum F = 0 to round-off."""
     p = sph.Params(n_side=24, mach=0.1, eta0=0.1)
-    engine = Integrator(p, *random_configuration(p, seed=5), eta0=p.eta0,
-                        shear_rate=p.shear_rate, time=0.4)
+    engine = Integrator(p, *random_configuration(p, seed=5), time=0.4)
     scale = np.abs(engine.fx).sum()
     assert abs(engine.fx.sum()) < 1e-12 * scale and abs(engine.fy.sum()) < 1e-12 * scale
 
@@ -55,7 +54,7 @@ def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix():
     dt <= 1 / friction_rate keeps an explicit friction step stable."""
     p = sph.Params(n_side=12, mach=3.0, eta0=0.3)
     x, y, vx, vy = random_configuration(p, seed=3)
-    engine = Integrator(p, x, y, vx, vy, eta0=p.eta0, shear_rate=p.shear_rate, time=0.37)
+    engine = Integrator(p, x, y, vx, vy, time=0.37)
     n = p.n_particles
     zero = np.zeros(n)
 

@@ -9,11 +9,11 @@ whether the box is sheared: with shear_rate = 0 it is an ordinary periodic box.
 
 import math
 
-import numpy as np
 from numba import njit
 
 
-def image_offset(shear_rate: float, box_length: float, time: float) -> float:
+@njit(cache=True, inline="always")
+def image_offset(shear_rate, box_length, time):
     """x-shift [length] of the image above at ``time``, in [0, L)."""
     return (shear_rate * box_length * time) % box_length
 
@@ -77,8 +77,10 @@ def wrap(x, y, vx, box_length, offset, image_vx):
             y[i] -= box_length
 
 
-def streaming_velocity(y: np.ndarray, shear_rate: float, box_length: float) -> np.ndarray:
-    """Imposed shear profile u_x(y) = shear_rate (y - L/2) [length/time].
+@njit(cache=True, inline="always")
+def streaming_velocity(y, shear_rate, box_length):
+    """Imposed shear profile u_x(y) = shear_rate (y - L/2) [length/time], of a number
+    or an array.
 
     Centred on the box so that the streaming momentum is zero; with zero total
     y momentum the choice of origin does not change P_xy.

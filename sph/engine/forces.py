@@ -19,7 +19,8 @@ The same loop accumulates, split by force, the virial W^ab = sum_{i<j} r_ij^a F_
 and the dissipation rate D = -sum_{i<j} v_ij . F_ij^diss >= 0, so the stress
 split of Eq. (7) falls out of the force loop instead of being recomputed.
 Layout of ``obs`` (summed into, so a caller can accumulate over steps): see
-:data:`sph.stress.OBSERVABLES`.
+:data:`sph.engine.stress.OBSERVABLES`. Both passes take the particles, the pair
+lists and the model as named tuples (:mod:`sph.engine.state`).
 """
 
 import math
@@ -28,22 +29,32 @@ import numpy as np
 from numba import njit
 
 from .box import separation
-from .kernel import FASTMATH
+from .kernel import FASTMATH, lucy_dw_over_r, lucy_w
+from .stress import WC_XX, WC_XY, WC_YY, WD_XX, WD_XY, WD_YX, WD_YY, D
+
+
+@njit(cache=True, inline="always")
+def eos_pressure(rho, p0, rho0, gamma):
+    """p = p0 [(rho/rho0)^gamma - 1] [mass/time^2], Eq. (6)."""
+    return p0 * ((rho / rho0) ** gamma - 1.0)
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def density_pass(x, y, first, neighbours, box_length, offset, h, w0, d,
-                 compact_first, compact_j, compact_geo):
-    """Number densities into ``d``; the pairs with r < h into the compact list.
+def density_pass(particles, lists, model, offset):
+    """Number densities into ``particles.d``; the pairs with r < h into the compact list.
 
     Input and output lists are compressed rows (see
-    :func:`sph.neighbours.build_pairs`); ``compact_geo`` rows are dx, dy, r
-    and the image sign s. Branch-free: every listed pair is written, and the
-    write position advances only when r < h.
+    :func:`sph.engine.neighbours.build_pairs`); ``compact_geo`` rows are dx, dy,
+    r and the image sign s. Branch-free: every listed pair is written, and the
+    write position advances only when r < h. Returns the number of pairs inside h.
     """
+    x, y, d = particles.x, particles.y, particles.d
+    first, neighbours = lists.first, lists.neighbours
+    compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
+    box_length, h, w0 = model.box_length, model.h, model.w0
     n = x.shape[0]
     for i in range(n):
-        d[i] = w0
+        d[i] = lucy_w(0.0, w0)
     h2 = h * h
     inv_h = 1.0 / h
     n_compact = np.uint64(0)
@@ -57,9 +68,7 @@ def density_pass(x, y, first, neighbours, box_length, offset, h, w0, d,
             dx, dy, s = separation(xi, yi, x[j], y[j], box_length, offset)
             r2 = dx * dx + dy * dy
             r = math.sqrt(r2)
-            q = min(r * inv_h, 1.0)
-            omq = 1.0 - q
-            w = w0 * (1.0 + 3.0 * q) * omq * omq * omq
+            w = lucy_w(min(r * inv_h, 1.0), w0)
             di += w
             d[j] += w
             compact_j[n_compact] = j
@@ -74,26 +83,26 @@ def density_pass(x, y, first, neighbours, box_length, offset, h, w0, d,
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def force_pass(
-    vx, vy, d, compact_first, compact_j, compact_geo,
-    mass, h, w0, p0, rho0, gamma, eta0, image_vx,
-    fx, fy, pressure_term, inv_rho, obs,
-):
-    """Pair forces into ``fx``, ``fy`` [mass length/time^2]; virials into ``obs``.
+def force_pass(particles, lists, model, obs):
+    """Pair forces into ``particles.fx``, ``fy`` [mass length/time^2]; virials into ``obs``.
 
-    ``pressure_term`` and ``inv_rho`` are scratch arrays (p/rho^2 and 1/rho).
+    ``particles.pressure_term`` and ``inv_rho`` are scratch (p/rho^2 and 1/rho).
     """
+    vx, vy, d, fx, fy = particles.vx, particles.vy, particles.d, particles.fx, particles.fy
+    pressure_term, inv_rho = particles.pressure_term, particles.inv_rho
+    compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
+    mass, h, w0 = model.mass, model.h, model.w0
+    image_vx = model.shear_rate * model.box_length
     n = d.shape[0]
     for i in range(n):
         rho = mass * d[i]
-        p = p0 * ((rho / rho0) ** gamma - 1.0)
+        p = eos_pressure(rho, model.p0, model.rho0, model.gamma)
         inv_rho[i] = 1.0 / rho
         pressure_term[i] = p * inv_rho[i] * inv_rho[i]
         fx[i] = 0.0
         fy[i] = 0.0
     m2 = mass * mass
-    dw_over_r = -12.0 * w0 / (h * h)  # times (1 - q)^2
-    diss = eta0 * m2 / 3.0
+    diss = model.eta0 * m2 / 3.0
     inv_h = 1.0 / h
     wc_xx = 0.0
     wc_xy = 0.0
@@ -116,8 +125,7 @@ def force_pass(
             dy = compact_geo[1, k]
             r = compact_geo[2, k]
             s = compact_geo[3, k]
-            omq = 1.0 - r * inv_h
-            wr = dw_over_r * omq * omq
+            wr = lucy_dw_over_r(r * inv_h, w0, h)
             dvx = vxi - vx[j] - s * image_vx
             dvy = vyi - vy[j]
             fc = -m2 * (pi_ + pressure_term[j]) * wr
@@ -141,11 +149,11 @@ def force_pass(
             dissipation -= dvx * fdx + dvy * fdy
         fx[i] += fxi
         fy[i] += fyi
-    obs[3] += wc_xx
-    obs[4] += wc_xy
-    obs[5] += wc_yy
-    obs[6] += wd_xx
-    obs[7] += wd_xy
-    obs[8] += wd_yx
-    obs[9] += wd_yy
-    obs[10] += dissipation
+    obs[WC_XX] += wc_xx
+    obs[WC_XY] += wc_xy
+    obs[WC_YY] += wc_yy
+    obs[WD_XX] += wd_xx
+    obs[WD_XY] += wd_xy
+    obs[WD_YX] += wd_yx
+    obs[WD_YY] += wd_yy
+    obs[D] += dissipation

@@ -16,9 +16,9 @@ so the total momentum is conserved to round-off (the peculiar x momentum too:
 the Lees-Edwards shift changes v_x and the streaming velocity by the same
 amount).
 
-:class:`Integrator` holds the particle arrays and the neighbour buffers; its
-:meth:`~Integrator.advance` runs many steps in compiled code and returns the
-mean of the raw observables (:data:`sph.stress.OBSERVABLES`) over them.
+:class:`Integrator` holds the named state (:mod:`sph.engine.state`) of one run;
+its :meth:`~Integrator.advance` runs many steps in compiled code and returns the
+mean of the raw observables (:data:`sph.engine.stress.OBSERVABLES`) over them.
 """
 
 import math
@@ -30,128 +30,121 @@ from .box import image_offset, streaming_velocity, wrap
 from .forces import density_pass, force_pass
 from .kernel import lucy_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
+from .state import Model, PairLists, new_pair_lists, new_particles
 from .stress import N_OBSERVABLES, accumulate_kinetic
 
 #: widest Verlet skin the adaptation may choose, as a fraction of h
 MAX_SKIN = 0.6
 
-# rows of the per-particle array permuted on every rebuild
-_VX, _VY, _DISP_X, _DISP_Y = 0, 1, 2, 3
-
 
 @njit(cache=True)
-def _rebuild(x, y, moving, ids, box_length, n_cells, offset, rc, lists):
-    start = sort_by_cell(x, y, moving, ids, box_length, n_cells)
-    first, neighbours, compact_first, compact_j, compact_geo = lists
-    neighbours = build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
+def _rebuild(particles, lists, box_length, n_cells, offset, rc):
+    """Sort by cell and build the Verlet list; the displacements start again from zero."""
+    start = sort_by_cell(particles, box_length, n_cells)
+    neighbours = build_pairs(particles.x, particles.y, start, n_cells, box_length, offset, rc,
+                             lists.first, lists.neighbours)
+    compact_j, compact_geo = lists.compact_j, lists.compact_geo
     if compact_j.shape[0] < neighbours.shape[0]:
         compact_j = np.empty(neighbours.shape[0], dtype=compact_j.dtype)
         compact_geo = np.empty((4, neighbours.shape[0]), dtype=compact_geo.dtype)
-    moving[_DISP_X, :] = 0.0
-    moving[_DISP_Y, :] = 0.0
-    return first, neighbours, compact_first, compact_j, compact_geo
+    particles.disp_x[:] = 0.0
+    particles.disp_y[:] = 0.0
+    return PairLists(lists.first, neighbours, lists.compact_first, compact_j, compact_geo)
 
 
 @njit(cache=True)
-def _forces(x, y, moving, d, fx, fy, scratch, lists,
-            box_length, offset, h, w0, mass, p0, rho0, gamma, eta0, image_vx, obs):
-    first, neighbours, compact_first, compact_j, compact_geo = lists
-    n_compact = density_pass(x, y, first, neighbours, box_length, offset, h, w0, d,
-                             compact_first, compact_j, compact_geo)
-    force_pass(moving[_VX], moving[_VY], d, compact_first, compact_j, compact_geo,
-               mass, h, w0, p0, rho0, gamma, eta0, image_vx, fx, fy,
-               scratch[0], scratch[1], obs)
+def _forces(particles, lists, model, offset, obs):
+    n_compact = density_pass(particles, lists, model, offset)
+    force_pass(particles, lists, model, obs)
     return n_compact
 
 
 @njit(cache=True)
-def _advance(x, y, moving, ids, d, fx, fy, scratch, lists, time, time_since_build, max_disp, n_steps, dt, box_length, shear_rate, n_cells,
-             h, rc, w0, mass, p0, rho0, gamma, eta0, obs):
+def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs):
+    """``n_steps`` steps of ``dt``; ``clock`` is (time, time since the build, largest
+    displacement since the build). Returns the lists, the clock and the rebuilds."""
+    time, time_since_build, max_disp = clock
+    x, y, vx, vy = particles.x, particles.y, particles.vx, particles.vy
+    disp_x, disp_y, fx, fy = particles.disp_x, particles.disp_y, particles.fx, particles.fy
+    box_length, shear_rate = model.box_length, model.shear_rate
     n = x.shape[0]
     image_vx = shear_rate * box_length
-    half_box = 0.5 * box_length
-    inv_m = 1.0 / mass
-    vx = moving[_VX]
-    vy = moving[_VY]
+    inv_m = 1.0 / model.mass
     rebuilds = 0
     for _ in range(n_steps):
-        offset_now = (shear_rate * box_length * (time + dt)) % box_length
+        offset_now = image_offset(shear_rate, box_length, time + dt)
         step_max = 0.0
         for i in range(n):
             vx[i] += 0.5 * dt * fx[i] * inv_m
             vy[i] += 0.5 * dt * fy[i] * inv_m
             # peculiar displacement over the step, streaming taken at mid-step y
             y_mid = y[i] + 0.5 * dt * vy[i]
-            moving[_DISP_X, i] += dt * (vx[i] - shear_rate * (y_mid - half_box))
-            moving[_DISP_Y, i] += dt * vy[i]
+            disp_x[i] += dt * (vx[i] - streaming_velocity(y_mid, shear_rate, box_length))
+            disp_y[i] += dt * vy[i]
             x[i] += dt * vx[i]
             y[i] += dt * vy[i]
-            dd = moving[_DISP_X, i] ** 2 + moving[_DISP_Y, i] ** 2
+            dd = disp_x[i] ** 2 + disp_y[i] ** 2
             if dd > step_max:
                 step_max = dd
         time += dt
         time_since_build += dt
         max_disp = max(max_disp, math.sqrt(step_max))
         wrap(x, y, vx, box_length, offset_now, image_vx)
-        if not list_still_valid(rc, h, shear_rate, max_disp, time_since_build):
-            lists = _rebuild(x, y, moving, ids, box_length, n_cells, offset_now, rc, lists)
-            vx = moving[_VX]
-            vy = moving[_VY]
+        if not list_still_valid(rc, model.h, shear_rate, max_disp, time_since_build):
+            lists = _rebuild(particles, lists, box_length, n_cells, offset_now, rc)
             time_since_build = 0.0
             max_disp = 0.0
             rebuilds += 1
-        _forces(x, y, moving, d, fx, fy, scratch, lists, box_length, offset_now, h, w0, mass, p0, rho0, gamma, eta0, image_vx, obs)
+        _forces(particles, lists, model, offset_now, obs)
         for i in range(n):
             vx[i] += 0.5 * dt * fx[i] * inv_m
             vy[i] += 0.5 * dt * fy[i] * inv_m
-        accumulate_kinetic(y, vx, vy, d, shear_rate, box_length, obs)
-    return lists, time, time_since_build, max_disp, rebuilds
+        accumulate_kinetic(particles, model, obs)
+    return lists, (time, time_since_build, max_disp), rebuilds
 
 
 class Integrator:
-    """Particles, neighbour buffers and the compiled stepper of one run.
+    """The named state and the compiled stepper of one run.
 
-    Positions are kept in [0, L)^2; velocities are lab-frame (streaming
-    included). Particles are reordered by cell at every neighbour rebuild;
-    ``ids`` maps the storage order back to the particle labels, and
-    :meth:`by_id` returns any per-particle array in label order.
+    ``params`` (a :class:`sph.run.params.Params`) is the one source of the model:
+    its eta0, and its imposed shear rate (0 for a plain periodic box). Positions
+    are kept in [0, L)^2; velocities are lab-frame (streaming included).
+    Particles are reordered by cell at every neighbour rebuild; ``ids`` maps the
+    storage order back to the particle labels, and :meth:`by_id` returns any
+    per-particle array in label order.
     """
 
-    def __init__(self, params, x, y, vx, vy, eta0, shear_rate, time=0.0):
+    #: particle arrays a checkpoint holds (the scratch arrays are recomputed)
+    SAVED = ("x", "y", "vx", "vy", "disp_x", "disp_y", "ids", "d", "fx", "fy")
+
+    def __init__(self, params, x, y, vx, vy, time=0.0):
         n = params.n_particles
         if not (len(x) == len(y) == len(vx) == len(vy) == n):
             raise ValueError(f"need {n} particles for n_side = {params.n_side}, got {len(x)}")
-        self._allocate(params, eta0, shear_rate, time)
+        self._allocate(params, time)
         self.x[:] = x
         self.y[:] = y
-        self.moving[_VX] = vx
-        self.moving[_VY] = vy
-        wrap(self.x, self.y, self.moving[_VX], params.box_length, self.offset, self.image_vx)
+        self.vx[:] = vx
+        self.vy[:] = vy
+        wrap(self.x, self.y, self.vx, params.box_length, self.offset,
+             self.model.shear_rate * params.box_length)
         self._rebuild()
         self.measure()
 
-    def _allocate(self, params, eta0, shear_rate, time):
+    def _allocate(self, params, time):
         self.params = params
-        self.eta0 = float(eta0)
-        self.shear_rate = float(shear_rate)
+        h = params.h
+        self.model = Model(box_length=float(params.box_length),
+                           shear_rate=float(params.imposed_shear_rate), h=float(h),
+                           w0=lucy_w0(h), mass=float(params.mass), p0=float(params.p0),
+                           rho0=float(params.rho0), gamma=float(params.gamma),
+                           eta0=float(params.eta0))
         n = params.n_particles
-        self.x = np.zeros(n)
-        self.y = np.zeros(n)
-        self.moving = np.zeros((4, n))
-        self.ids = np.arange(n, dtype=np.int64)
-        self.d = np.zeros(n)
-        self.fx = np.zeros(n)
-        self.fy = np.zeros(n)
-        self.scratch = np.zeros((2, n))
+        self.particles = new_particles(n)
         self.time = float(time)
-        self.h = params.h
         self._set_skin(params.skin)
-        self.w0 = lucy_w0(self.h)
         capacity = max(64, int(1.5 * n * math.pi * self.rc**2 / params.volume * n / 2))
-        # Verlet list and the compact list of pairs inside h, both compressed rows
-        self.lists = (np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
-                      np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
-                      np.zeros((4, capacity)))
+        self.lists = new_pair_lists(n, capacity)
         self.rebuilds = 0
         self.steps = 0
         self.time_since_build = 0.0
@@ -183,7 +176,7 @@ class Integrator:
         if steps < 1.5 * builds:
             skin = self.params.skin
         elif steps < 8 * builds:
-            skin = min(1.5 * self.skin, MAX_SKIN, 0.999 * 0.5 * self.params.box_length / self.h - 1)
+            skin = min(1.5 * self.skin, MAX_SKIN, 0.999 * 0.5 * self.params.box_length / self.params.h - 1)
         elif 64 * builds < steps:
             skin = max(self.skin / 1.5, self.params.skin)
         else:
@@ -195,27 +188,28 @@ class Integrator:
 
     def save(self) -> dict:
         """Everything needed to continue this run bit for bit (copies)."""
-        first, neighbours = self.lists[0], self.lists[1]
-        saved = {name: np.copy(getattr(self, name)) for name in
-                 ("x", "y", "moving", "ids", "d", "fx", "fy")}
-        saved.update(first=first.copy(), neighbours=neighbours[: self.n_pairs].copy(),
-                     skin=self.skin, window=np.array(self.window), time=self.time, time_since_build=self.time_since_build,
-                     max_disp=self.max_disp, steps=self.steps, rebuilds=self.rebuilds)
+        saved = {name: np.copy(getattr(self.particles, name)) for name in self.SAVED}
+        saved.update(first=self.lists.first.copy(),
+                     neighbours=self.lists.neighbours[: self.n_pairs].copy(),
+                     skin=self.skin, window=np.array(self.window), time=self.time,
+                     time_since_build=self.time_since_build, max_disp=self.max_disp,
+                     steps=self.steps, rebuilds=self.rebuilds)
         return saved
 
     @classmethod
-    def restore(cls, params, eta0, shear_rate, saved: dict) -> "Integrator":
+    def restore(cls, params, saved: dict) -> "Integrator":
         """An integrator continuing exactly where the one that made ``saved`` stopped."""
         engine = cls.__new__(cls)
-        engine._allocate(params, eta0, shear_rate, float(saved["time"]))
-        for name in ("x", "y", "moving", "ids", "d", "fx", "fy"):
-            getattr(engine, name)[...] = saved[name]
+        engine._allocate(params, float(saved["time"]))
+        for name in cls.SAVED:
+            getattr(engine.particles, name)[...] = saved[name]
         neighbours = np.asarray(saved["neighbours"], dtype=np.uint32)
-        capacity = max(engine.lists[1].shape[0], neighbours.shape[0])
-        engine.lists = (np.asarray(saved["first"], dtype=np.uint32).copy(),
-                        np.zeros(capacity, dtype=np.uint32), engine.lists[2],
-                        np.zeros(capacity, dtype=np.uint32), np.zeros((4, capacity)))
-        engine.lists[1][: neighbours.shape[0]] = neighbours
+        capacity = max(engine.lists.neighbours.shape[0], neighbours.shape[0])
+        engine.lists = engine.lists._replace(
+            first=np.asarray(saved["first"], dtype=np.uint32).copy(),
+            neighbours=np.zeros(capacity, dtype=np.uint32),
+            compact_j=np.zeros(capacity, dtype=np.uint32), compact_geo=np.zeros((4, capacity)))
+        engine.lists.neighbours[: neighbours.shape[0]] = neighbours
         engine._set_skin(float(saved["skin"]))
         engine.window = tuple(int(v) for v in saved["window"])
         engine.time_since_build = float(saved["time_since_build"])
@@ -225,43 +219,35 @@ class Integrator:
         return engine
 
     @property
-    def image_vx(self) -> float:
-        return self.shear_rate * self.params.box_length
-
-    @property
     def offset(self) -> float:
-        return image_offset(self.shear_rate, self.params.box_length, self.time)
+        """x-shift of the image above now [length]."""
+        return image_offset(self.model.shear_rate, self.model.box_length, self.time)
 
-    @property
-    def vx(self):
-        return self.moving[_VX]
-
-    @property
-    def vy(self):
-        return self.moving[_VY]
+    x = property(lambda self: self.particles.x, doc="positions x, storage order")
+    y = property(lambda self: self.particles.y, doc="positions y, storage order")
+    vx = property(lambda self: self.particles.vx, doc="velocities v_x (lab frame)")
+    vy = property(lambda self: self.particles.vy, doc="velocities v_y")
+    ids = property(lambda self: self.particles.ids, doc="particle label of each slot")
+    d = property(lambda self: self.particles.d, doc="number densities at the last forces")
+    fx = property(lambda self: self.particles.fx, doc="forces F_x at the last evaluation")
+    fy = property(lambda self: self.particles.fy, doc="forces F_y at the last evaluation")
 
     def _rebuild(self):
-        p = self.params
-        self.lists = _rebuild(self.x, self.y, self.moving, self.ids, p.box_length, self.n_cells,
-                              self.offset, self.rc, self.lists)
+        self.lists = _rebuild(self.particles, self.lists, self.model.box_length, self.n_cells,
+                              self.offset, self.rc)
         self.time_since_build = 0.0
         self.max_disp = 0.0
 
     def _forces(self, obs) -> int:
-        p = self.params
-        return _forces(self.x, self.y, self.moving, self.d, self.fx, self.fy, self.scratch,
-                       self.lists, p.box_length, self.offset, self.h, self.w0, p.mass, p.p0, p.rho0, p.gamma, self.eta0,
-                       self.image_vx, obs)
+        return _forces(self.particles, self.lists, self.model, self.offset, obs)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
-        p = self.params
         obs = np.zeros(N_OBSERVABLES)
-        self.lists, self.time, self.time_since_build, self.max_disp, rebuilds = _advance(
-            self.x, self.y, self.moving, self.ids, self.d, self.fx, self.fy, self.scratch,
-            self.lists, self.time,
-            self.time_since_build, self.max_disp, n_steps, dt, p.box_length, self.shear_rate,
-            self.n_cells, self.h, self.rc, self.w0, p.mass, p.p0, p.rho0, p.gamma, self.eta0, obs)
+        self.lists, clock, rebuilds = _advance(
+            self.particles, self.lists, self.model, self.rc, self.n_cells,
+            (self.time, self.time_since_build, self.max_disp), n_steps, dt, obs)
+        self.time, self.time_since_build, self.max_disp = clock
         self.rebuilds += rebuilds
         self.steps += n_steps
         self._adapt_skin(n_steps, rebuilds)
@@ -271,24 +257,24 @@ class Integrator:
         """Raw observables of the current configuration (one force evaluation, no step)."""
         obs = np.zeros(N_OBSERVABLES)
         self.n_interacting = self._forces(obs)
-        accumulate_kinetic(self.y, self.vx, self.vy, self.d, self.shear_rate,
-                           self.params.box_length, obs)
+        accumulate_kinetic(self.particles, self.model, obs)
         return obs
 
     @property
     def n_pairs(self) -> int:
         """Pairs in the Verlet list (closer than h + skin at the last build)."""
-        return int(self.lists[0][-1])
+        return int(self.lists.first[-1])
 
     def listed_pairs(self) -> set:
         """The Verlet list as a set of (i, j), storage order, for tests."""
-        first, neighbours = self.lists[0], self.lists[1]
+        first, neighbours = self.lists.first, self.lists.neighbours
         return {(i, int(j)) for i in range(self.params.n_particles)
                 for j in neighbours[first[i]:first[i + 1]]}
 
     def closest_pair(self) -> tuple[float, int, int] | None:
         """(r, i, j) of the closest pair at the last force evaluation; None if none is inside h."""
-        compact_first, compact_j, compact_geo = self.lists[2], self.lists[3], self.lists[4]
+        compact_first, compact_j, compact_geo = (self.lists.compact_first, self.lists.compact_j,
+                                                 self.lists.compact_geo)
         n_compact = int(compact_first[-1])
         if n_compact == 0:
             return None
@@ -306,16 +292,17 @@ class Integrator:
         friction while dt <= 1 / this rate. On a lattice it is about 30 eta0 / h^2;
         particles in thinned regions (small d_i) raise it.
         """
-        compact_first, compact_j, compact_geo = self.lists[2], self.lists[3], self.lists[4]
+        compact_first, compact_j, compact_geo = (self.lists.compact_first, self.lists.compact_j,
+                                                 self.lists.compact_geo)
         n_compact = int(compact_first[-1])
         n = self.params.n_particles
         if n_compact == 0:
             return 0.0
         i = np.repeat(np.arange(n), np.diff(compact_first.astype(np.int64)))
         j = compact_j[:n_compact]
-        omq = 1.0 - compact_geo[2, :n_compact] / self.h
-        rate = (36.0 * self.eta0 * self.w0 / (self.h * self.h * self.params.mass)
-                * omq * omq / (self.d[i] * self.d[j]))
+        m = self.model
+        omq = 1.0 - compact_geo[2, :n_compact] / m.h
+        rate = 36.0 * m.eta0 * m.w0 / (m.h * m.h * m.mass) * omq * omq / (self.d[i] * self.d[j])
         return float((np.bincount(i, rate, n) + np.bincount(j, rate, n)).max())
 
     def by_id(self, values: np.ndarray) -> np.ndarray:
@@ -330,5 +317,5 @@ class Integrator:
 
     def peculiar_velocities(self):
         """(c_x, c_y): velocities less the streaming profile, storage order."""
-        return (self.vx - streaming_velocity(self.y, self.shear_rate, self.params.box_length),
+        return (self.vx - streaming_velocity(self.y, self.model.shear_rate, self.model.box_length),
                 self.vy.copy())

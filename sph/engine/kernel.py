@@ -4,8 +4,9 @@ w(r) = w0 (1 + 3q)(1 - q)^3 for q = r/h < 1, else 0, with w0 = 5/(pi h^2).
 h is the *support* of the kernel (not the usual smoothing length): with
 kappa = h/dx = 3 a particle on a square lattice has about 28 neighbours.
 
-The derivative used by the forces is w'(r) = -12 w0 (r/h^2)(1 - q)^2, and the
-pair forces need only w'(r)/r = -12 w0 (1 - q)^2 / h^2, which has no 1/r.
+The forces need only w'(r)/r = -12 w0 (1 - q)^2 / h^2, which has no 1/r. Both
+functions take q = min(r/h, 1): they vanish at q = 1, so a loop that clips q
+needs no branch for the support. The engine's loops inline them.
 """
 
 import math
@@ -25,20 +26,14 @@ def lucy_w0(h: float) -> float:
 
 
 @njit(cache=True, inline="always")
-def lucy_w(r, h, w0):
-    """w(r) [1/length^2]; zero at and beyond the support h."""
-    q = r / h
-    if q >= 1.0:
-        return 0.0
+def lucy_w(q, w0):
+    """w [1/length^2] at q = min(r/h, 1); zero at q = 1."""
     omq = 1.0 - q
     return w0 * (1.0 + 3.0 * q) * omq * omq * omq
 
 
 @njit(cache=True, inline="always")
-def lucy_dw(r, h, w0):
-    """w'(r) = dw/dr [1/length^3]; zero at and beyond the support h."""
-    q = r / h
-    if q >= 1.0:
-        return 0.0
+def lucy_dw_over_r(q, w0, h):
+    """w'(r)/r [1/length^4] at q = min(r/h, 1); zero at q = 1."""
     omq = 1.0 - q
-    return -12.0 * w0 * r * omq * omq / (h * h)
+    return -12.0 * w0 / (h * h) * omq * omq

@@ -22,6 +22,7 @@ from numba import njit
 
 from .box import separation
 
+
 @njit(cache=True, inline="always")
 def _cell(u, n_cells):
     """Cell index of coordinate u (in cell widths); a non-finite u (a run blowing
@@ -32,12 +33,13 @@ def _cell(u, n_cells):
 
 
 @njit(cache=True)
-def sort_by_cell(x, y, arrays, ids, box_length, n_cells):
-    """Reorder particles by cell (row-major); returns the cell start offsets.
+def sort_by_cell(particles, box_length, n_cells):
+    """Reorder the particles by cell (row-major); returns the cell start offsets.
 
-    ``arrays`` is a 2D float array of per-particle rows (positions,
-    velocities, ...) permuted along with x, y and ``ids``.
+    Positions, velocities, displacements and labels are permuted; densities and
+    forces are not (the caller recomputes them after a rebuild).
     """
+    x, y = particles.x, particles.y
     n = x.shape[0]
     cell_width = box_length / n_cells
     cell = np.empty(n, dtype=np.int64)
@@ -54,11 +56,9 @@ def sort_by_cell(x, y, arrays, ids, box_length, n_cells):
     for i in range(n):
         order[fill[cell[i]]] = i
         fill[cell[i]] += 1
-    x[:] = x[order]
-    y[:] = y[order]
-    ids[:] = ids[order]
-    for row in range(arrays.shape[0]):
-        arrays[row, :] = arrays[row, order]
+    for values in (x, y, particles.vx, particles.vy, particles.disp_x, particles.disp_y):
+        values[:] = values[order]
+    particles.ids[:] = particles.ids[order]
     return start
 
 

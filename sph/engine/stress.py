@@ -12,44 +12,49 @@ and is kept only as ``P_xy_diss_transposed`` to pin the convention down.
 Shear viscosity: eta = -<P_xy> / shear_rate (Eq. 8).
 
 The force loop and :func:`accumulate_kinetic` sum raw tensors into one array
-``obs``; :func:`observables` turns a window mean of it into named quantities.
+``obs`` (slots :data:`OBSERVABLES`); :func:`observables` turns a window mean of
+it into the named quantities of a series (:mod:`sph.data.contract`).
 """
 
 import numpy as np
 from numba import njit
 
+from .box import streaming_velocity
 from .kernel import FASTMATH
 
-#: Slots of the raw observable array: kinetic sum_i c^a c^b (no mass), conservative
-#: virial sum r^a F^b (symmetric), dissipative virial, dissipation rate, sum_i d_i.
+#: Slots of the raw observable array (module constants: compile-time constants in the
+#: loops): kinetic sum_i c^a c^b (no mass), conservative virial sum r^a F^b
+#: (symmetric), dissipative virial, dissipation rate D, sum_i d_i.
 OBSERVABLES = (
     "K_xx", "K_xy", "K_yy",
     "Wc_xx", "Wc_xy", "Wc_yy",
     "Wd_xx", "Wd_xy", "Wd_yx", "Wd_yy",
     "D", "sum_d",
 )
+(K_XX, K_XY, K_YY, WC_XX, WC_XY, WC_YY, WD_XX, WD_XY, WD_YX, WD_YY, D,
+ SUM_D) = range(len(OBSERVABLES))
 N_OBSERVABLES = len(OBSERVABLES)
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def accumulate_kinetic(y, vx, vy, d, shear_rate, box_length, obs):
+def accumulate_kinetic(particles, model, obs):
     """Add sum_i c^a c^b over the peculiar velocities, and sum_i d_i, to ``obs``."""
+    y, vx, vy, d = particles.y, particles.vx, particles.vy, particles.d
     kxx = 0.0
     kxy = 0.0
     kyy = 0.0
     sd = 0.0
-    half = 0.5 * box_length
     for i in range(y.shape[0]):
-        cx = vx[i] - shear_rate * (y[i] - half)
+        cx = vx[i] - streaming_velocity(y[i], model.shear_rate, model.box_length)
         cy = vy[i]
         kxx += cx * cx
         kxy += cx * cy
         kyy += cy * cy
         sd += d[i]
-    obs[0] += kxx
-    obs[1] += kxy
-    obs[2] += kyy
-    obs[11] += sd
+    obs[K_XX] += kxx
+    obs[K_XY] += kxy
+    obs[K_YY] += kyy
+    obs[SUM_D] += sd
 
 
 def observables(obs_mean: np.ndarray, mass: float, volume: float, n_particles: int) -> dict:

@@ -22,6 +22,9 @@ def positive_int(name, value, minimum=1):
     return int(value)
 
 
+BOUNDARIES = ("lees-edwards", "periodic")
+
+
 @dataclass(frozen=True)
 class Params:
     """Parameters of one SPH run.
@@ -37,6 +40,8 @@ class Params:
     dt          time step [time]; None chooses it (see :mod:`sph.timestep`)
     seed        seed of the initial perturbation
     skin        Verlet skin as a fraction of h
+    boundary    "lees-edwards" (sheared at shear_rate) or "periodic" (no shear: the
+                relaxation and the shear wave); c_s is set by shear_rate either way
     """
 
     n_side: int = 32
@@ -50,6 +55,7 @@ class Params:
     dt: float | None = None
     seed: int = 1
     skin: float = 0.1
+    boundary: str = "lees-edwards"
 
     def __post_init__(self):
         def need(name, ok, allowed):
@@ -74,12 +80,18 @@ class Params:
              f"1 < kappa < {max_kappa:g} (h + skin must stay below L/2 for n_side = {self.n_side})")
         need("dt", self.dt is None or (isinstance(self.dt, (int, float)) and math.isfinite(self.dt)
                                        and self.dt > 0), "dt must be > 0, or None to choose it")
+        need("boundary", self.boundary in BOUNDARIES, f"one of {', '.join(BOUNDARIES)}")
         need("seed", isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0,
              "an integer >= 0 is required")
 
     def replace(self, **changes) -> "Params":
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
+
+    @property
+    def imposed_shear_rate(self) -> float:
+        """The shear rate the boundary imposes [1/time]: 0 in a plain periodic box."""
+        return self.shear_rate if self.boundary == "lees-edwards" else 0.0
 
     @property
     def n_particles(self) -> int:
@@ -130,5 +142,6 @@ class Params:
             if name in attrs:
                 value = attrs[name]
                 value = value.item() if hasattr(value, "item") else value
-                kwargs[name] = int(value) if name in ("n_side", "seed") else float(value)
+                kwargs[name] = (int(value) if name in ("n_side", "seed") else
+                                str(value) if name == "boundary" else float(value))
         return cls(**kwargs)

@@ -48,7 +48,9 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
     started, wall = now(), time.perf_counter()
     step = choose_time_step(params, eta0=eta0)
     cycle = max(10, math.ceil(cycle_sound_times * params.spacing / (params.c_s * step.dt)))
-    model = {k: v for k, v in params.as_attrs().items() if k not in ("eta0", "dt")}
+    # the state records the model, not how it was relaxed (eta0, dt, boundary)
+    model = {k: v for k, v in params.as_attrs().items() if k not in ("eta0", "dt", "boundary")}
+    unsheared = params.replace(eta0=eta0, boundary="periodic")
     settings = {"relax_eta0": eta0, "relax_displacement": displacement,
                 "relax_order_tol": order_tol, "relax_calm_tol": calm_tol,
                 "relax_cycle_steps": cycle, "relax_max_steps": max_steps,
@@ -60,11 +62,11 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
     if saved is None:
         x, y = perturbed_lattice(params, displacement, np.random.default_rng(params.seed))
         zero = np.zeros_like(x)
-        engine = Integrator(params, x, y, zero, zero, eta0=eta0, shear_rate=0.0)
+        engine = Integrator(unsheared, x, y, zero, zero)
         history = {"lattice_order": [], "v_rms": []}
         earlier_wall = 0.0
     else:
-        engine = Integrator.restore(params, eta0, 0.0, saved)
+        engine = Integrator.restore(unsheared, saved)
         history = {k: list(saved[k]) for k in ("lattice_order", "v_rms")}
         started, earlier_wall = saved["time_start"], saved["wall_seconds"]
     report = Progress(max_steps, "relax", enabled=progress)

@@ -152,10 +152,10 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
         vx = state["vx"].values - state["vx"].values.mean()
         vy = state["vy"].values - state["vy"].values.mean()
         vx = vx + streaming_velocity(y, params.shear_rate, params.box_length)
-        engine = Integrator(params, x, y, vx, vy, eta0=params.eta0, shear_rate=params.shear_rate)
+        engine = Integrator(params, x, y, vx, vy)
         earlier_wall = 0.0
     else:
-        engine = Integrator.restore(params, params.eta0, params.shear_rate, saved)
+        engine = Integrator.restore(params, saved)
         started, earlier_wall = saved["time_start"], saved["wall_seconds"]
     rec = _Recorder(n_records, params.n_particles, PROFILE_BINS, saved)
     report = Progress(steps, f"shear eta0={params.eta0:g} Ma={params.mach:g}", enabled=progress)

@@ -48,7 +48,7 @@ def shear_wave(state: xr.Dataset, params: Params, *, amplitude: float = 0.01,
     vx = state["vx"].values - state["vx"].values.mean() + amplitude * params.c_s * np.sin(k * y)
     vx -= vx.mean()
     vy = state["vy"].values - state["vy"].values.mean()
-    engine = Integrator(params, x, y, vx, vy, eta0=params.eta0, shear_rate=0.0)
+    engine = Integrator(params.replace(boundary="periodic"), x, y, vx, vy)
     sin_amp, cos_amp = np.empty(n_records + 1), np.empty(n_records + 1)
 
     def project(i):

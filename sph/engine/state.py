@@ -1,0 +1,38 @@
+"""The named state that the compiled loops take: the model, the particles, the pair lists.
+
+Plain named tuples of numbers and arrays, which numba compiles to structs: the
+loops read ``model.eta0`` or ``particles.vx`` instead of long positional lists.
+
+- :class:`Model`: the constants of the physics [units of L, rho0, 1/shear rate];
+  ``shear_rate`` is the imposed one, 0 in a plain periodic box.
+- :class:`Particles`: per-particle arrays in storage order (sorted by cell at every
+  list rebuild; ``ids`` maps back to the particle labels). ``disp_x``, ``disp_y``
+  are the peculiar displacements since the last build; ``pressure_term`` (p/rho^2)
+  and ``inv_rho`` are scratch of the force pass.
+- :class:`PairLists`: the half Verlet list (pairs closer than rc at the build) and
+  the compact list of the pairs inside h with their geometry (dx, dy, r, image
+  sign), both in compressed rows (:func:`sph.engine.neighbours.build_pairs`).
+"""
+
+from collections import namedtuple
+
+import numpy as np
+
+Model = namedtuple("Model", "box_length shear_rate h w0 mass p0 rho0 gamma eta0")
+Particles = namedtuple("Particles", "x y vx vy disp_x disp_y ids d fx fy pressure_term inv_rho")
+PairLists = namedtuple("PairLists", "first neighbours compact_first compact_j compact_geo")
+
+
+def new_particles(n: int) -> Particles:
+    """Zeroed particle arrays for n particles, labels in order."""
+    def zeros():
+        return np.zeros(n)
+    return Particles(zeros(), zeros(), zeros(), zeros(), zeros(), zeros(),
+                     np.arange(n, dtype=np.int64), zeros(), zeros(), zeros(), zeros(), zeros())
+
+
+def new_pair_lists(n: int, capacity: int) -> PairLists:
+    """Empty pair lists for n particles with room for ``capacity`` pairs."""
+    return PairLists(np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
+                     np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
+                     np.zeros((4, capacity)))
