@@ -19,7 +19,7 @@ def _reference_and_small(points: xr.Dataset, dt_factor: float):
     return pick[0], pick[1]
 
 
-def timestep_check(points: xr.Dataset, dt_factor: float, n_sigma: float) -> xr.Dataset:
+def timestep_check(points: xr.Dataset, dt_factor: float, n_sigma: float = 2.0) -> xr.Dataset:
     """Verdict per (mach, eta0): do the runs at dt and at dt * dt_factor agree?
 
     For each seed and each of eta_kin, eta_pot, eta_diss, eta_total:

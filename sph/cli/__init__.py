@@ -13,6 +13,7 @@ fingerprints (:mod:`sph.data.fingerprint`) and a run does not load the plotting 
 
 import argparse
 import importlib
+import inspect
 import sys
 
 from ..errors import InputError, RunFailed, RunInterrupted
@@ -24,6 +25,12 @@ COMMANDS = {
     "resolution-summary": "analysis", "wave-summary": "analysis", "findings": "analysis",
     "figures": "figures", "info": "info",
 }
+
+
+def default_of(function, name: str):
+    """The default of keyword ``name`` of ``function``: the one source of a default that
+    the Python API and the command line share."""
+    return inspect.signature(function).parameters[name].default
 
 
 def parser(argv) -> argparse.ArgumentParser:

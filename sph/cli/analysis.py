@@ -11,6 +11,7 @@ from ..campaign.summary import open_points, resolution_summary, summarize, wave_
 from ..campaign.timestep_check import timestep_check, timestep_table
 from ..data.netcdf import read_dataset, write_dataset
 from ..data.provenance import provenance_attrs
+from . import default_of
 
 
 def register(sub) -> None:
@@ -20,15 +21,15 @@ def register(sub) -> None:
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     a.add_argument("series", help="series file written by 'sph shear'")
     a.add_argument("--out", required=True, help="point file to write (netCDF)")
-    a.add_argument("--bins", type=int, default=81, help="bins of the a_x / sigma histogram")
-    a.add_argument("--span", type=float, default=10.0, help="histogram range, +-span sigma")
+    a.add_argument("--bins", type=int, default=default_of(analyse_run, "bins"), help="bins of the a_x / sigma histogram")
+    a.add_argument("--span", type=float, default=default_of(analyse_run, "span"), help="histogram range, +-span sigma")
     a.set_defaults(handler=_analyse)
 
     t = sub.add_parser("timestep-check", help="compare the points at dt and at dt * factor",
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     t.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
     t.add_argument("--dt-factor", type=float, required=True, help="factor of the smaller dt")
-    t.add_argument("--n-sigma", type=float, default=2.0,
+    t.add_argument("--n-sigma", type=float, default=default_of(timestep_check, "n_sigma"),
                    help="pass if |difference| <= n_sigma * combined standard error")
     t.add_argument("--out", required=True, help="verdicts (netCDF)")
     t.add_argument("--csv", required=True, help="table of every comparison (CSV)")

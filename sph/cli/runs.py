@@ -5,6 +5,7 @@ import os
 import sys
 
 from ..data.netcdf import read_dataset, write_dataset
+from . import default_of
 from ..errors import SimulationError
 from ..run.checkpoint import Checkpointer
 from ..run.params import ParameterError, Params
@@ -33,14 +34,14 @@ def register(sub) -> None:
     r.add_argument("--shear-rate", type=float, default=_DEFAULTS.shear_rate,
                    help="shear rate of the later production run [1/time]; sets c_s with Ma")
     r.add_argument("--skin", type=float, default=_DEFAULTS.skin, help="Verlet skin [fraction of h]")
-    r.add_argument("--relax-eta0", type=float, default=0.1,
+    r.add_argument("--relax-eta0", type=float, default=default_of(relax, "eta0"),
                    help="viscosity of the relaxation [mass/(length time)]")
-    r.add_argument("--displacement", type=float, default=3.0,
+    r.add_argument("--displacement", type=float, default=default_of(relax, "displacement"),
                    help="initial random displacement of the lattice sites [spacings]")
-    r.add_argument("--order-tol", type=float, default=10.0,
+    r.add_argument("--order-tol", type=float, default=default_of(relax, "order_tol"),
                    help="disordered when lattice order S < order_tol / N")
-    r.add_argument("--calm-tol", type=float, default=1e-3, help="calm when v_rms < calm_tol c_s")
-    r.add_argument("--max-steps", type=int, default=200_000,
+    r.add_argument("--calm-tol", type=float, default=default_of(relax, "calm_tol"), help="calm when v_rms < calm_tol c_s")
+    r.add_argument("--max-steps", type=int, default=default_of(relax, "max_steps"),
                    help="step cap; the run fails if not relaxed by then")
     r.add_argument("--quiet", action="store_true", help="no progress on stderr")
     _checkpoint_options(r)
@@ -56,13 +57,13 @@ def register(sub) -> None:
     s.add_argument("--dt", type=float, default=None,
                    help="time step [time]; default: the paper's, checked against the sound "
                    "and viscous limits")
-    s.add_argument("--dt-factor", type=float, default=1.0,
+    s.add_argument("--dt-factor", type=float, default=default_of(shear, "dt_factor"),
                    help="multiply the chosen dt by this (0.5 for the time-step check)")
-    s.add_argument("--sample-every", type=int, default=100,
+    s.add_argument("--sample-every", type=int, default=default_of(shear, "sample_every"),
                    help="steps per record; each record is the mean over those steps")
-    s.add_argument("--accel-every", type=int, default=1000,
+    s.add_argument("--accel-every", type=int, default=default_of(shear, "accel_every"),
                    help="steps between samples of a_x of all particles (0: none)")
-    s.add_argument("--snapshot-every", type=int, default=0,
+    s.add_argument("--snapshot-every", type=int, default=default_of(shear, "snapshot_every"),
                    help="steps between field snapshots (0: none)")
     s.add_argument("--skin", type=float, default=None, help="Verlet skin [fraction of h]; "
                    "default: the state's")
@@ -80,11 +81,11 @@ def register(sub) -> None:
     w.add_argument("--eta0", type=float, required=True,
                    help="input shear viscosity eta0 [mass/(length time)]")
     w.add_argument("--out", required=True, help="wave file to write (netCDF)")
-    w.add_argument("--amplitude", type=float, default=0.01, help="initial amplitude [c_s]")
-    w.add_argument("--decay-times", type=float, default=1.5,
+    w.add_argument("--amplitude", type=float, default=default_of(shear_wave, "amplitude"), help="initial amplitude [c_s]")
+    w.add_argument("--decay-times", type=float, default=default_of(shear_wave, "decay_times"),
                    help="run length in decay times rho0 / (eta0 k^2)")
-    w.add_argument("--max-steps", type=int, default=40000, help="step cap")
-    w.add_argument("--sample-every", type=int, default=10, help="steps per amplitude record")
+    w.add_argument("--max-steps", type=int, default=default_of(shear_wave, "max_steps"), help="step cap")
+    w.add_argument("--sample-every", type=int, default=default_of(shear_wave, "sample_every"), help="steps per amplitude record")
     w.add_argument("--quiet", action="store_true", help="no progress on stderr")
     w.set_defaults(handler=_wave)
 

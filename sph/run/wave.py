@@ -27,7 +27,7 @@ from .progress import Progress
 
 
 def shear_wave(state: xr.Dataset, params: Params, *, amplitude: float = 0.01,
-               decay_times: float = 2.0, sample_every: int = 10, max_steps: int = 200_000,
+               decay_times: float = 1.5, sample_every: int = 10, max_steps: int = 40_000,
                progress: bool = True, inputs=()) -> xr.Dataset:
     """Let a transverse wave of amplitude ``amplitude`` c_s decay in a periodic box.
 
