@@ -6,15 +6,21 @@ larger of c_s and the velocity difference shear_rate L, dt = 0.025 h / max(c_s, 
 
 Limits, with h the kernel support:
 - sound:   dt <= 0.125 h / c_s (the usual 0.25 h_sml / c_s with h_sml = h / 2);
-- viscous: dt <= 0.035 rho0 h^2 / eta0 (half the limit of about 0.07 measured on
-  this model: the paper's Ma 3 step violates it for eta0 above about 0.13);
+- viscous: dt <= 0.0175 rho0 h^2 / eta0. The friction limit below is about
+  0.041 rho0 h^2 / eta0 on a lattice and 0.036 on a relaxed state, but where
+  particles cluster and thin out (Ma 3, large eta0, <rho> 1.13) it fell to
+  0.0205 over a 1.1e6-step run at Ma 3, eta0 = 1. Measured there (N = 32^2):
+  0.035 blew up at step 290,400 after dissipation bursts (max/median of D 1500);
+  0.025 and 0.0175 ran the full 1.1e6 steps with D = eta_total shear_rate^2 L^2
+  in every tenth and max/median of D 1.13 and 1.15. 0.0175 is the one below the
+  Gershgorin bound met there. The paper's Ma 3 step exceeds it for eta0 above
+  about 0.067, and the Ma 0.1 step for eta0 above about 0.67;
 - force:   dt <= 0.25 sqrt(h / |a|max), and
 - flow:    dt <= 0.125 h / |c|max (the peculiar velocity: in the kinetic regime
   it can exceed c_s), and
 - friction: dt <= 1 / max_i sum_j k_ij, the Gershgorin bound of the friction
   matrix of Eq. (5) on the actual configuration
-  (:meth:`sph.integrate.Integrator.friction_rate`; about 0.033 rho0 h^2 / eta0
-  on a lattice, smaller where particles thin out), all three known only at run
+  (:meth:`sph.engine.integrate.Integrator.friction_rate`), all three known only at run
   time: the runs record the smallest values met (``dt_limit_force_min``,
   ``dt_limit_flow_min``, ``dt_limit_friction_min``).
 A dt above the sound or viscous limit is replaced by the limit, and the
@@ -28,7 +34,7 @@ PAPER_DT = {0.1: 2.3e-4, 3.0: 2.3e-3}
 PAPER_H = 3.0 / 32.0
 COURANT = 0.025
 SOUND_LIMIT = 0.125
-VISCOUS_LIMIT = 0.035
+VISCOUS_LIMIT = 0.0175
 FORCE_LIMIT = 0.25
 
 
