@@ -36,6 +36,7 @@ def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3
                             profile(SLABS) + 1e-3 * rng.standard_normal((n, SLABS.size)))
     samples = 200
     data["accel_x"] = ("sample", rng.standard_normal(samples * 50))
+    data["velocity_x"] = ("sample", rng.standard_normal(samples * 50))
     data["sample_time"] = ("sample", np.repeat(np.linspace(time[0], time[-1], samples), 50))
     attrs = {"sph_kind": "series", "shear_rate": SHEAR_RATE, "box_length": 1.0, "mach": mach,
              "eta0": eta0, "dt_factor": dt_factor, "seed": 1, "dt": 1e-3 * dt_factor,
@@ -105,7 +106,7 @@ def test_timestep_check_and_summary():
     assert check["timestep_ok"].sel(mach=3.0, eta0=1e-2) == 0
     assert "eta_pot" in str(check["timestep_failed"].sel(mach=3.0, eta0=1e-2).values)
     table = timestep_table(points, check)
-    assert table.count("\n") == 1 + 2 * 4 and "FAIL" in table
+    assert table.count("\n") == 1 + 2 * 5 and "FAIL" in table
     summary = summarize(points, check, {"campaign": "test"})
     assert summary.attrs["sph_kind"] == "summary"
     assert summary["eta_total"].dims == ("mach", "eta0")
@@ -164,3 +165,63 @@ def test_a_blown_up_run_is_marked_failed_and_the_rest_is_drawn(tmp_path):
     for fig in (figures.fig1(summary), figures.fig3(summary), figures.fig_profile(summary),
                 figures.fig2(summary, 3.0, [1e-3, 1e-2])):
         figures.save(fig, [tmp_path / "f.png"])
+
+
+def test_a_drifting_run_is_not_stationary():
+    """eta_pot drifting linearly by 10% of eta_total over the run (4000 records, noise
+    se ~ 2e-5 per half) is flagged: the halves of the kept window differ by half the
+    drift over it (the transient cut may take part of the run), far beyond 3 standard
+    errors and 2%; the same series without drift passes."""
+    steady = analyse_run(fake_series((0.01, 0.02, 0.03)))
+    assert int(steady["stationary"].squeeze()) == 1
+    drifting = fake_series((0.01, 0.02, 0.03))
+    drifting["P_xy_pot"] -= 0.006 * np.linspace(-0.5, 0.5, drifting.sizes["time"])
+    point = analyse_run(drifting)
+    assert int(point["stationary"].squeeze()) == 0
+    kept = int(point["records_kept"].squeeze()) / drifting.sizes["time"]
+    assert float(point["drift_max_rel"].squeeze()) == pytest.approx(0.05 * kept, rel=0.1)
+
+
+def test_energy_balance_and_dissipation_bursts_are_flagged():
+    """A dissipation rate equal to the stress power passes the energy balance; one 30%
+    higher breaks it; 1% of the records 100 times the median are bursts (ratio 100
+    against the threshold 10)."""
+    point = analyse_run(fake_series((0.01, 0.02, 0.03)))
+    assert int(point["energy_balance_ok"].squeeze()) == 1
+    assert float(point["dissipation_burst_ratio"].squeeze()) == pytest.approx(1.0)
+    hot = fake_series((0.01, 0.02, 0.03))
+    hot["dissipation"] *= 1.3
+    assert int(analyse_run(hot)["energy_balance_ok"].squeeze()) == 0
+    bursts = fake_series((0.01, 0.02, 0.03))
+    bursts["dissipation"][::100] *= 100.0
+    assert float(analyse_run(bursts)["dissipation_burst_ratio"].squeeze()) == pytest.approx(100.0)
+
+
+def _pair(shift, *, bursts=False):
+    """Points at dt and dt/2 of one (mach, eta0); eta_pot at dt/2 shifted by ``shift``."""
+    runs = []
+    for factor in (1.0, 0.5):
+        series = fake_series((0.01, 0.02 + (shift if factor == 0.5 else 0.0), 0.03),
+                             seed=int(factor * 10), dt_factor=factor)
+        if bursts and factor == 0.5:
+            series["dissipation"][::100] *= 100.0
+        runs.append(analyse_run(series))
+    return xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
+
+
+def test_timestep_check_is_an_equivalence_test():
+    """Errors here are about 2e-5 (eta_total 0.06): a shift of 3e-4 (15 sigma, but 0.5%
+    of eta_total) is equivalent within the 1% tolerance; a shift of 1.2e-3 (2%) fails;
+    so do bursts of dissipation in one run, whatever the viscosities say."""
+    small = timestep_check(_pair(3e-4), dt_factor=0.5, n_sigma=2.0, rel_tol=0.01)
+    assert int(small["timestep_ok"].squeeze()) == 1
+    assert float(small["timestep_max_z"].squeeze()) > 5
+    large = timestep_check(_pair(1.2e-3), dt_factor=0.5, n_sigma=2.0, rel_tol=0.01)
+    assert int(large["timestep_ok"].squeeze()) == 0
+    assert float(large["timestep_max_rel"].squeeze()) == pytest.approx(0.02, rel=0.1)
+    assert "eta_pot" in str(large["timestep_failed"].squeeze().values)
+    burst = timestep_check(_pair(0.0, bursts=True), dt_factor=0.5)
+    assert int(burst["timestep_ok"].squeeze()) == 0
+    assert "dissipation bursts at small dt" in str(burst["timestep_failed"].squeeze().values)
+    table = timestep_table(_pair(1.2e-3), large)
+    assert "rel_diff" in table.splitlines()[0] and ",0.02" in table

@@ -21,6 +21,17 @@ from ..data.contract import (COMPONENTS, KURTOSIS_BLOCKS, MODEL_ATTRS, PROVENANC
                              RUN_DIMS, describe)
 from . import statistics as analysis
 
+#: a kept window is stationary when, for every component, its second half differs
+#: from its first by at most the larger of STATIONARY_SIGMA standard errors and
+#: STATIONARY_REL of |eta_total| (a drift of no practical size passes)
+STATIONARY_SIGMA, STATIONARY_REL = 3.0, 0.02
+#: the energy balance holds when |eta_energy - eta_total| is at most the larger of
+#: BALANCE_SIGMA combined standard errors and BALANCE_REL of |eta_total|
+BALANCE_SIGMA, BALANCE_REL = 3.0, 0.02
+#: dissipation bursts: the largest record of D over its median above this (clean runs
+#: stay below 2; the unstable time step of Ma 3, eta0 = 1 reached 1500)
+BURST_RATIO = 10.0
+
 
 def _kurtosis_with_error(samples: np.ndarray, times: np.ndarray) -> tuple[float, float]:
     """Kurtosis of all samples, and its jackknife error over blocks of sample times.
@@ -74,15 +85,33 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     profile = analysis.velocity_profile(series["vx_deviation"].values[kept],
                                         series["y_slab"].values, shear_rate, box_length)
     values["profile_shear_ratio"] = profile.shear_ratio
+    drifts = {}
+    for c in (*COMPONENTS, "total"):
+        parts = total if c == "total" else series[f"P_xy_{c}"].values
+        drifts[c] = analysis.half_difference(-parts[kept] / shear_rate)
+    scale = abs(values["eta_total"].mean)
+    drift_z = max(abs(d) / e if e > 0 else (0.0 if d == 0 else np.inf) for d, e in drifts.values())
+    drift_rel = max(abs(d) for d, _ in drifts.values()) / scale if scale > 0 else np.inf
+    stationary = all(abs(d) <= max(STATIONARY_SIGMA * e, STATIONARY_REL * scale)
+                     for d, e in drifts.values())
+    balance = abs(values["eta_energy"].mean - values["eta_total"].mean)
+    balance_ok = balance <= max(BALANCE_SIGMA * np.hypot(values["eta_energy"].stderr,
+                                                         values["eta_total"].stderr),
+                                BALANCE_REL * scale)
+    dissipation = series["dissipation"].values[kept]
+    median = float(np.median(dissipation))
+    burst_ratio = float(dissipation.max() / median) if median > 0 else np.inf
 
     accel = series["accel_x"].values.astype(float)
     accel_time = series["sample_time"].values
     after = accel_time > cut_time * (1 + 1e-12)
     if after.sum() >= 2 * bins:
         kurt, kurt_err = _kurtosis_with_error(accel[after], accel_time[after])
+        v_kurt, v_kurt_err = _kurtosis_with_error(
+            series["velocity_x"].values.astype(float)[after], accel_time[after])
         centers, pdf, pdf_err = analysis.scaled_pdf(accel[after], bins=bins, span=span)
     else:  # too few samples to say anything: NaN, never a made-up number
-        kurt = kurt_err = float("nan")
+        kurt = kurt_err = v_kurt = v_kurt_err = float("nan")
         centers = np.linspace(-span, span, bins + 1)
         centers = 0.5 * (centers[1:] + centers[:-1])
         pdf = pdf_err = np.full(bins, np.nan)
@@ -101,9 +130,16 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     data["dt_within_run_limits"] = (RUN_DIMS, grid(int(attrs.get("dt_within_run_limits", -1)),
                                                    np.int8))
     data["eta_total_plateau"] = (RUN_DIMS, grid(int(values["eta_total"].plateau), np.int8))
+    data["stationary"] = (RUN_DIMS, grid(int(stationary), np.int8))
+    data["drift_max_z"] = (RUN_DIMS, grid(drift_z))
+    data["drift_max_rel"] = (RUN_DIMS, grid(drift_rel))
+    data["energy_balance_ok"] = (RUN_DIMS, grid(int(balance_ok), np.int8))
+    data["dissipation_burst_ratio"] = (RUN_DIMS, grid(burst_ratio))
     data["eta_total_block_size"] = (RUN_DIMS, grid(values["eta_total"].block_size, np.int64))
     data["accel_kurtosis"] = (RUN_DIMS, grid(kurt))
     data["accel_kurtosis_stderr"] = (RUN_DIMS, grid(kurt_err))
+    data["velocity_kurtosis"] = (RUN_DIMS, grid(v_kurt))
+    data["velocity_kurtosis_stderr"] = (RUN_DIMS, grid(v_kurt_err))
     data["accel_samples"] = (RUN_DIMS, grid(int(after.sum()), np.int64))
     data["profile_rms_deviation"] = (RUN_DIMS, grid(profile.rms))
     data["profile_rms_noise"] = (RUN_DIMS, grid(profile.rms_noise))

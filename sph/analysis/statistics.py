@@ -145,6 +145,21 @@ def block_average(x: np.ndarray, min_blocks: int = 16) -> BlockAverage:
     )
 
 
+def half_difference(x: np.ndarray) -> tuple[float, float]:
+    """Mean of the second half of ``x`` minus that of the first, and its standard error.
+
+    A test for drift: each half's error comes from :func:`block_average`, and the
+    halves are taken as independent (they are, once each is many correlation
+    times long). NaN error for fewer than 4 samples.
+    """
+    series = _as_series(x, "x")
+    if series.size < 4:
+        return float("nan"), float("nan")
+    half = series.size // 2
+    first, second = block_average(series[:half]), block_average(series[-half:])
+    return second.mean - first.mean, float(np.hypot(first.stderr, second.stderr))
+
+
 def _autocorrelation(series: np.ndarray) -> np.ndarray:
     """Normalised autocorrelation rho(t), t = 0..n-1, by zero-padded FFT.
 

@@ -32,8 +32,8 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
     ref = points.sel(dt_factor=1.0).drop_vars("dt_factor")
     n_seeds = ref.sizes["seed"]
     out = xr.Dataset(coords={"mach": points["mach"].values, "eta0": points["eta0"].values})
-    for name in VISCOSITIES + ("rho_mean", "accel_kurtosis", "profile_shear_ratio",
-                               "profile_deviation"):
+    for name in VISCOSITIES + ("rho_mean", "accel_kurtosis", "velocity_kurtosis",
+                               "profile_shear_ratio", "profile_deviation"):
         out[name] = ref[name].mean("seed")
         out[f"{name}_stderr"] = np.sqrt((ref[f"{name}_stderr"] ** 2).sum("seed")) / n_seeds
     for name in ("profile_rms_deviation", "profile_rms_noise"):
@@ -48,9 +48,14 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
     out["dt_within_run_limits"] = points["dt_within_run_limits"].min(("seed", "dt_factor"))
     out["transient_cut_time"] = ref["transient_cut_time"].max("seed")
     out["transient_cut_step"] = ref["transient_cut_step"].max("seed")
-    for name in ("timestep_ok", "timestep_max_z", "timestep_failed"):
-        out[name] = check[name].reindex_like(out[["mach", "eta0"]])
+    for name in ("timestep_ok", "timestep_max_z", "timestep_max_rel", "timestep_failed"):
+        if name in check:
+            out[name] = check[name].reindex_like(out[["mach", "eta0"]])
     out["failed"] = ref["run_failed"].max("seed")
+    for name in ("stationary", "energy_balance_ok", "eta_total_plateau"):  # 1 only if every seed
+        out[name] = ref[name].min("seed")
+    out["drift_max_rel"] = ref["drift_max_rel"].max("seed")
+    out["dissipation_burst_ratio"] = ref["dissipation_burst_ratio"].max("seed")
     run_vars = [v for v in points.data_vars
                 if "a_bin" not in points[v].dims and "y_slab" not in points[v].dims]
     for name in run_vars:

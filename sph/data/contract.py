@@ -46,7 +46,7 @@ PROFILE_BINS = 16
 #: variables a file of each kind must have; checked on every read
 REQUIRED = {
     "state": ("x", "y", "vx", "vy"),
-    "series": (*SERIES_VARIABLES, "step", "accel_x", "sample_time", "vx_deviation"),
+    "series": (*SERIES_VARIABLES, "step", "accel_x", "velocity_x", "sample_time", "vx_deviation"),
     "point": (*VISCOSITIES, "rho_mean", "accel_kurtosis", "run_failed"),
     "summary": (*VISCOSITIES, "rho_mean", "accel_kurtosis", "failed", "timestep_ok"),
     "timestep_check": ("timestep_ok", "timestep_max_z", "timestep_failed", "timestep_z"),
@@ -64,6 +64,7 @@ DESCRIPTIONS = {
     "eta_energy": "energy-balance viscosity <D>/(shear_rate^2 L^2)",
     "rho_mean": "mean SPH density",
     "accel_kurtosis": "kurtosis <a^4>/<a^2>^2 of a_x about its mean (Gaussian 3)",
+    "velocity_kurtosis": "kurtosis of the peculiar velocity c_x about its mean (Gaussian 3)",
     "transient_cut_time": "time of the transient cut (end of the last discarded record)",
     "profile_shear_ratio": "slope of the mean profile <v_x>(y) over the imposed shear rate",
     "profile_rms_deviation": "rms over slabs of <v_x>(y) - shear_rate (y - L/2), over V0 = "
@@ -78,6 +79,15 @@ DESCRIPTIONS = {
     "eta_total_plateau": "1 if blocking found a plateau for eta_total (else its error is a "
                          "lower bound: the run is too short for its correlation time)",
     "transient_cut_index": "index of the first record kept",
+    "stationary": "1 if no component drifts over the kept window (second half against "
+                  "first: within 3 standard errors or 2% of |eta_total|)",
+    "drift_max_z": "largest |second-half minus first-half mean| over its standard error, "
+                   "over eta_kin, eta_pot, eta_diss, eta_total",
+    "drift_max_rel": "largest |second-half minus first-half mean| over |eta_total|",
+    "energy_balance_ok": "1 if |eta_energy - eta_total| is within 3 combined standard errors "
+                         "or 2% of |eta_total|",
+    "dissipation_burst_ratio": "largest record of the dissipation rate over its median, after "
+                               "the cut (bursts: above 10)",
     "run_failed": "1 if the run blew up (its values come from the records before the failure)",
     "failed": "1 if a run at the reference dt blew up: its values are not to be used",
     "failure": "diagnosis of the blow-up (empty: none)",
@@ -96,6 +106,6 @@ def describe(ds: xr.Dataset) -> None:
     if "eta_kin_stderr" in ds:
         for name in VISCOSITIES + ("rho_mean",):
             ds[f"{name}_stderr"].attrs["method"] = "Flyvbjerg-Petersen blocking after the transient cut"
-    if "accel_kurtosis_stderr" in ds:
-        ds["accel_kurtosis_stderr"].attrs["method"] = (
-            f"jackknife over up to {KURTOSIS_BLOCKS} blocks of sample times")
+    for name in ("accel_kurtosis_stderr", "velocity_kurtosis_stderr"):
+        if name in ds:
+            ds[name].attrs["method"] = f"jackknife over up to {KURTOSIS_BLOCKS} blocks of sample times"

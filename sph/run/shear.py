@@ -27,7 +27,7 @@ from .relax import state_params
 
 
 class _Recorder:
-    """The records of a sheared run: window means, a_x samples, snapshots."""
+    """The records of a sheared run: window means, a_x and c_x samples, snapshots."""
 
     def __init__(self, n_records: int, n_particles: int, profile_bins: int,
                  saved: dict | None = None):
@@ -35,7 +35,8 @@ class _Recorder:
         self.profile = np.full((n_records, profile_bins), np.nan)
         self.done = 0
         self.n_particles = n_particles
-        self.accel, self.accel_time, self.snapshots, self.snapshot_time = [], [], [], []
+        self.accel, self.velocity, self.accel_time = [], [], []
+        self.snapshots, self.snapshot_time = [], []
         self.dt_force_min = math.inf
         self.dt_flow_min = math.inf
         self.dt_friction_min = math.inf
@@ -45,6 +46,7 @@ class _Recorder:
             self.profile[:] = saved["record_profile"]
             self.done = int(saved["records_done"])
             self.accel = list(saved["accel"])
+            self.velocity = list(saved["velocity"])
             self.accel_time = list(saved["accel_time"])
             self.snapshots = list(saved["snapshots"])
             self.snapshot_time = list(saved["snapshot_time"])
@@ -54,14 +56,16 @@ class _Recorder:
 
     def _arrays(self):
         n, f = self.n_particles, len(SNAPSHOT_FIELDS)
-        return (np.array(self.accel, np.float32).reshape(-1, n), np.array(self.accel_time),
+        return (np.array(self.accel, np.float32).reshape(-1, n),
+                np.array(self.velocity, np.float32).reshape(-1, n), np.array(self.accel_time),
                 np.array(self.snapshots).reshape(-1, f, n), np.array(self.snapshot_time))
 
     def save(self) -> dict:
-        accel, accel_time, snapshots, snapshot_time = self._arrays()
+        accel, velocity, accel_time, snapshots, snapshot_time = self._arrays()
         return {**{f"record_{k}": v for k, v in self.series.items()},
                 "record_profile": self.profile, "records_done": self.done,
-                "accel": accel, "accel_time": accel_time, "snapshots": snapshots,
+                "accel": accel, "velocity": velocity, "accel_time": accel_time,
+                "snapshots": snapshots,
                 "snapshot_time": snapshot_time, "dt_force_min": self.dt_force_min,
                 "dt_flow_min": self.dt_flow_min, "dt_friction_min": self.dt_friction_min}
 
@@ -89,10 +93,13 @@ class _Recorder:
         ds["vx_deviation"] = (("time", "y_slab"), self.profile[:k], {
             "long_name": "mean of c_x = v_x - shear_rate (y - L/2) over the particles of a slab, "
                          "at the end of each record window", "units": "length time-1"})
-        accel, accel_time, snapshots, snapshot_time = self._arrays()
+        accel, velocity, accel_time, snapshots, snapshot_time = self._arrays()
         ds["accel_x"] = ("sample", accel.ravel(), {
             "long_name": "x acceleration of every particle, every accel_every steps",
             "units": "length time-2", "normalised": 0})
+        ds["velocity_x"] = ("sample", velocity.ravel(), {
+            "long_name": "peculiar velocity c_x = v_x - shear_rate (y - L/2) of every particle, "
+                         "every accel_every steps", "units": "length time-1", "normalised": 0})
         ds["sample_time"] = ("sample", np.repeat(accel_time, self.n_particles), {"units": "time"})
         if snapshot_time.size:
             for f, name in enumerate(SNAPSHOT_FIELDS):
@@ -197,6 +204,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
             rec.done += 1
             if accel_every and engine.steps % accel_every == 0:
                 rec.accel.append(engine.by_id(ax).astype(np.float32))
+                rec.velocity.append(engine.by_id(cx).astype(np.float32))
                 rec.accel_time.append(engine.time)
             if snapshot_every and engine.steps % snapshot_every == 0:
                 rec.snapshots.append(np.array([engine.by_id(v) for v in (
