@@ -157,7 +157,7 @@ def test_a_blown_up_run_is_marked_failed_and_the_rest_is_drawn(tmp_path):
     assert summary["failed"].sel(mach=3.0, eta0=1e-3) == 0
     verdicts = {f.claim: f.verdict for f in paper_findings(summary)}
     assert verdicts["Ma 3: eta_diss = eta0 over the whole range"].startswith("undecided")
-    assert "eta0 = 0.01)" in verdicts["Ma 3: eta_diss = eta0 over the whole range"]
+    assert "eta0 = 0.01: blew up" in verdicts["Ma 3: eta_diss = eta0 over the whole range"]
     assert verdicts["Ma 3: |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]"].startswith("undecided")
     healthy = summarize(points.where(points["eta0"] < 5e-3, drop=True),
                                  check.sel(eta0=[1e-3]), {})

@@ -1,6 +1,5 @@
 """The package's layers: what imports what, and the code fingerprints derived from it."""
 
-import ast
 from pathlib import Path
 
 import pytest

@@ -1,4 +1,5 @@
-"""Independent checks of the viscosity: shear-wave decay, and the paper's findings table."""
+"""Independent checks of the viscosity: shear-wave decay, and the resolution findings
+(the paper's other findings: tests/test_findings.py)."""
 
 import numpy as np
 import pytest
@@ -6,7 +7,7 @@ import xarray as xr
 
 import sph
 from sph.analysis.statistics import fit_decay
-from sph.analysis.findings import findings_html, paper_findings, resolution_findings
+from sph.analysis.findings import resolution_findings
 from sph.run.wave import shear_wave
 
 
@@ -39,43 +40,6 @@ def test_shear_wave_gives_the_input_viscosity_at_large_eta0():
     assert fit.valid, fit.reason
     eta_eff = params.rho0 * fit.rate / k**2
     assert 0.9 * params.eta0 < eta_eff < 1.35 * params.eta0
-
-
-def _summary(eta_kin, eta_pot, rho, kurt):
-    eta0 = np.array([1e-5, 1e-4, 2e-4, 1e-3, 1e-2, 0.1, 1.0])
-    mach = np.array([0.1, 3.0])
-    shape = (2, eta0.size)
-    ds = xr.Dataset(coords={"mach": mach, "eta0": eta0})
-    for name, ratio in (("eta_kin", eta_kin), ("eta_pot", eta_pot), ("eta_diss", np.ones(shape))):
-        ds[name] = (("mach", "eta0"), ratio * eta0)
-        ds[f"{name}_stderr"] = (("mach", "eta0"), 1e-3 * eta0 * np.ones(shape))
-    ds["rho_mean"] = (("mach", "eta0"), rho)
-    ds["rho_mean_stderr"] = (("mach", "eta0"), np.full(shape, 1e-4))
-    ds["accel_kurtosis"] = (("mach", "eta0"), kurt)
-    ds["accel_kurtosis_stderr"] = (("mach", "eta0"), np.full(shape, 0.05))
-    return ds
-
-
-def test_findings_are_computed_not_typed():
-    """A synthetic summary built to match the paper gets 'agrees' on every claim; one
-    with eta_kin small everywhere at Ma 3 gets 'disagrees' on the claims about it."""
-    e = np.array([1e-5, 1e-4, 2e-4, 1e-3, 1e-2, 0.1, 1.0])
-    kin = np.array([[0.5, 0.05, 0.02, 1e-3, 1e-4, 1e-4, 1e-4],
-                    [1e6, 4000, 50, 0.5, 1e-4, 1e-4, 1e-4]])
-    pot = np.array([[30, 8, 5, 1.2, 0.15, 0.12, 0.1],
-                    [60, 3, 1.2, 0.5, 0.2, 0.1, 0.08]])
-    pot[0, 3] = 0.9  # crosses 1 between 2e-4 and 1e-3 at Ma 0.1
-    rho = np.array([[1.004] * 7, [1.3, 1.15, 1.02, 1.005, 1.004, 1.004, 1.004]])
-    kurt = np.array([[3.0] * 7, [20, 15, 5, 3.0, 3.0, 3.0, 3.0]])
-    good = paper_findings(_summary(kin, pot, rho, kurt))
-    assert all(f.verdict.startswith("agrees") for f in good), [(f.claim, f.ours, f.verdict) for f in good]
-    kin_low = kin.copy()
-    kin_low[1] = 1e-4
-    bad = paper_findings(_summary(kin_low, pot, rho, kurt))
-    wrong = [f.claim for f in bad if f.verdict.startswith("disagrees")]
-    assert any("1000 eta0" in c for c in wrong) and any("kurtosis" in c for c in wrong)
-    table = findings_html(good, "Findings")
-    assert table.count("<tr>") == len(good) + 1 and "disagrees" not in table
 
 
 def _resolution(pot, diss):

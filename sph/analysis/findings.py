@@ -20,6 +20,33 @@ class Finding:
     verdict: str
 
 
+#: per-point flags of a summary: (variable, value that is good, what a bad value means)
+TRUST = (("failed", 0, "blew up"), ("timestep_ok", 1, "failed the time-step check"),
+         ("stationary", 1, "drifts"), ("eta_total_plateau", 1, "no blocking plateau"),
+         ("energy_balance_ok", 1, "energy balance broken"))
+
+
+def distrust(summary: xr.Dataset, mach: float) -> dict[float, list[str]]:
+    """eta0 -> why the point at (mach, eta0) cannot carry a verdict (empty: it can)."""
+    s = summary.sel(mach=mach)
+    reasons = {float(e): [] for e in s["eta0"].values}
+    for name, good, word in TRUST:
+        if name in s:
+            for e, value in zip(s["eta0"].values, s[name].values):
+                if value != good:
+                    reasons[float(e)].append(word)
+    return reasons
+
+
+def _decided(summary, mach, used, verdict: str) -> str:
+    """``verdict``, or "undecided" with the reasons if a point among ``used`` (a mask
+    over eta0) cannot carry a verdict."""
+    reasons = distrust(summary, mach)
+    bad = [f"eta0 = {e:g}: {', '.join(reasons[e])}"
+           for e, u in zip(reasons, np.asarray(used, dtype=bool)) if u and reasons[e]]
+    return verdict if not bad else "undecided (" + "; ".join(bad) + ")"
+
+
 def _ratio(summary, name, mach):
     s = summary.sel(mach=mach)
     return s[name].values / s["eta0"].values, s[f"{name}_stderr"].values / s["eta0"].values
@@ -35,15 +62,15 @@ def _crossing(eta0, ratio):
     return None
 
 
-def _decided(summary, mach, used, verdict: str) -> str:
-    """``verdict``, or "undecided" if a run at one of the ``used`` eta0 (a mask) blew up."""
-    if "failed" not in summary:
-        return verdict
-    failed = summary["failed"].sel(mach=mach).values == 1
-    bad = summary["eta0"].values[failed & np.asarray(used, dtype=bool)]
-    if bad.size == 0:
-        return verdict
-    return "undecided (the run blew up at eta0 = " + ", ".join(f"{e:g}" for e in bad) + ")"
+def density_transition(eta0, rho, err):
+    """(found, eta0 of the step, the step) of a transition in <rho> against eta0: the
+    largest step between neighbouring eta0 must exceed 10 combined standard errors and
+    hold at least half of the range <rho> spans over the grid (a jump, not a drift)."""
+    steps = np.abs(np.diff(rho))
+    k = int(np.argmax(steps))
+    significant = steps[k] > 10 * np.hypot(err[k], err[k + 1])
+    concentrated = steps[k] >= 0.5 * (rho.max() - rho.min())
+    return bool(significant and concentrated), float(np.sqrt(eta0[k] * eta0[k + 1])), float(steps[k])
 
 
 def _near(machs, value):
@@ -51,89 +78,144 @@ def _near(machs, value):
     return close[0] if close else None
 
 
+def _absent(claim: str, what: str) -> Finding:
+    return Finding(claim, f"needs {what}", "not in this grid")
+
+
 def paper_findings(summary: xr.Dataset) -> list[Finding]:
-    """The claims of Sec. IV with our value, its error bar and a verdict."""
+    """The claims of Sec. IV with our value, its error bar and a verdict.
+
+    Every claim gets a row: "not in this grid" when the summary lacks the points
+    it needs, "undecided" when one of them cannot carry a verdict (:data:`TRUST`).
+    """
     machs = summary["mach"].values
     eta0 = summary["eta0"].values
+    big = (eta0 >= 1e-2 - 1e-12) & (eta0 <= 1 + 1e-12)
+    everywhere = np.ones(eta0.size, bool)
     out = []
+
+    def add(claim, mach, used, ours, ok, agrees="agrees", disagrees="disagrees"):
+        out.append(Finding(claim, ours, _decided(summary, mach, used, agrees if ok else disagrees)))
+
     # 1. eta_diss = eta0 throughout (paper: "in good agreement"); tolerance 5% plus 2 sigma
     for mach in machs:
         r, e = _ratio(summary, "eta_diss", mach)
-        worst = int(np.argmax(np.abs(r - 1)))
-        ok = np.all(np.abs(r - 1) <= 0.05 + 2 * e)
-        out.append(Finding(f"Ma {mach:g}: eta_diss = eta0 over the whole range",
-                           f"eta_diss/eta0 in [{r.min():.3f}, {r.max():.3f}]; furthest at "
-                           f"eta0 = {eta0[worst]:g}: {r[worst]:.3f} +- {e[worst]:.3f}",
-                           _decided(summary, mach, np.ones_like(r, bool),
-                                    "agrees" if ok else "disagrees (beyond 5% + 2 sigma)")))
+        worst = int(np.nanargmax(np.abs(r - 1)))
+        add(f"Ma {mach:g}: eta_diss = eta0 over the whole range", mach, everywhere,
+            f"eta_diss/eta0 in [{np.nanmin(r):.3f}, {np.nanmax(r):.3f}]; furthest at "
+            f"eta0 = {eta0[worst]:g}: {r[worst]:.3f} +- {e[worst]:.3f}",
+            np.all(np.abs(r - 1) <= 0.05 + 2 * e), disagrees="disagrees (beyond 5% + 2 sigma)")
     # 2. |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]
-    big = (eta0 >= 1e-2 - 1e-12) & (eta0 <= 1 + 1e-12)
     for mach in machs:
-        r, e = _ratio(summary, "eta_kin", mach)
+        claim = f"Ma {mach:g}: |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]"
         if not big.any():
-            out.append(Finding(f"Ma {mach:g}: |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]",
-                               "-", "not in this grid"))
+            out.append(_absent(claim, "eta0 in [1e-2, 1]"))
             continue
-        worst = np.abs(r[big]).max()
-        out.append(Finding(f"Ma {mach:g}: |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]",
-                           f"max |eta_kin|/eta0 = {worst:.2g}",
-                           _decided(summary, mach, big, "agrees" if np.all(
-                               np.abs(r[big]) - 2 * e[big] < 1e-3) else "disagrees")))
+        r, e = _ratio(summary, "eta_kin", mach)
+        add(claim, mach, big, f"max |eta_kin|/eta0 = {np.abs(r[big]).max():.2g}",
+            np.all(np.abs(r[big]) - 2 * e[big] < 1e-3))
     # 3. eta_pot about 10% of eta0 at Ma 0.1 for large eta0 (read: 5% to 20%)
+    claim = "Ma 0.1: eta_pot about 10% of eta0 for eta0 in [1e-2, 1]"
     low = _near(machs, 0.1)
-    if low is not None and big.any():
-        r, e = _ratio(summary, "eta_pot", low)
-        out.append(Finding("Ma 0.1: eta_pot about 10% of eta0 for eta0 in [1e-2, 1]",
-                           f"eta_pot/eta0 from {r[big].min():.3f} to {r[big].max():.3f}",
-                           _decided(summary, low, big, "agrees" if np.all(
-                               (r[big] > 0.05) & (r[big] < 0.2)) else "disagrees")))
-    # 4. eta_pot/eta0 crosses 1 near 1e-3 (Ma 0.1) and 2e-4 (Ma 3): within a factor 3
-    for mach, paper in ((0.1, 1e-3), (3.0, 2e-4)):
-        m = _near(machs, mach)
-        if m is None:
+    if low is None or not big.any():
+        out.append(_absent(claim, "Ma 0.1 and eta0 in [1e-2, 1]"))
+    else:
+        r, _ = _ratio(summary, "eta_pot", low)
+        add(claim, low, big, f"eta_pot/eta0 from {r[big].min():.3f} to {r[big].max():.3f}",
+            np.all((r[big] > 0.05) & (r[big] < 0.2)))
+    # 4. |eta_pot|/eta0 (as Fig. 1 plots it) crosses 1 near 1e-3 (Ma 0.1) and 2e-4 (Ma 3)
+    for value, paper in ((0.1, 1e-3), (3.0, 2e-4)):
+        claim = f"Ma {value:g}: |eta_pot|/eta0 crosses 1 at eta0 near {paper:g}"
+        mach = _near(machs, value)
+        if mach is None or eta0.size < 2:
+            out.append(_absent(claim, f"Ma {value:g} and two eta0"))
             continue
-        r, _ = _ratio(summary, "eta_pot", m)
-        cross = _crossing(eta0, r)
-        ok = cross is not None and paper / 3 <= cross <= paper * 3
-        out.append(Finding(f"Ma {mach:g}: eta_pot/eta0 crosses 1 at eta0 near {paper:g}",
-                           f"crosses at eta0 = {cross:.2g}" if cross else "does not cross 1",
-                           _decided(summary, m, np.ones_like(r, bool),
-                                    "agrees (within a factor 3)" if ok else "disagrees")))
+        r, _ = _ratio(summary, "eta_pot", mach)
+        cross = _crossing(eta0, np.abs(r))
+        add(claim, mach, everywhere, f"crosses at eta0 = {cross:.2g}" if cross else "does not cross 1",
+            cross is not None and paper / 3 <= cross <= paper * 3,
+            agrees="agrees (within a factor 3)")
     # 5. eta_kin > 1000 eta0 near eta0 = 1e-4 at Ma 3
+    claim = "Ma 3: eta_kin more than 1000 eta0 at eta0 = 1e-4"
     high = _near(machs, 3.0)
-    if high is not None and np.any(np.isclose(eta0, 1e-4)):
+    at = np.isclose(eta0, 1e-4)
+    if high is None or not at.any():
+        out.append(_absent(claim, "Ma 3 and eta0 = 1e-4"))
+    else:
         r, e = _ratio(summary, "eta_kin", high)
-        i = int(np.flatnonzero(np.isclose(eta0, 1e-4))[0])
-        out.append(Finding("Ma 3: eta_kin more than 1000 eta0 at eta0 = 1e-4",
-                           f"eta_kin/eta0 = {r[i]:.3g} +- {e[i]:.2g}",
-                           _decided(summary, high, np.arange(r.size) == i,
-                                    "agrees" if r[i] - 2 * e[i] > 1000 else "disagrees")))
-    # 6. density transition at Ma 3 (and none at Ma 0.1): <rho> at the smallest eta0
-    #    against eta0 = 1e-2, compared with 10 standard errors
+        i = int(np.flatnonzero(at)[0])
+        add(claim, high, at, f"eta_kin/eta0 = {r[i]:.3g} +- {e[i]:.2g}", r[i] - 2 * e[i] > 1000)
+    # 6. the kinetic part dominates at the smallest eta0
+    smallest = eta0 == eta0.min()
     for mach in machs:
-        s = summary.sel(mach=mach)
-        rho, err = s["rho_mean"].values, s["rho_mean_stderr"].values
-        i0, i1 = int(np.argmin(eta0)), int(np.argmin(np.abs(np.log(eta0 / 1e-2))))
-        jump = rho[i0] - rho[i1]
-        seen = jump > 0.01 and jump > 10 * np.hypot(err[i0], err[i1])
+        s = summary.sel(mach=mach, eta0=eta0.min())
+        kin, kin_err = float(s["eta_kin"]), float(s["eta_kin_stderr"])
+        others = {n: abs(float(s[n])) + 2 * float(s[f"{n}_stderr"]) for n in ("eta_pot", "eta_diss")}
+        add(f"Ma {mach:g}: eta_kin dominates at the smallest eta0", mach, smallest,
+            f"at eta0 = {eta0.min():g}: eta_kin/eta0 = {kin / eta0.min():.3g}, eta_pot/eta0 = "
+            f"{float(s['eta_pot']) / eta0.min():.3g}, eta_diss/eta0 = "
+            f"{float(s['eta_diss']) / eta0.min():.3g}",
+            all(kin - 2 * kin_err > v for v in others.values()))
+    # 7. a density transition at Ma 3 and none at Ma 0.1
+    for mach in machs:
         expected = bool(np.isclose(mach, 3.0))
-        out.append(Finding(f"Ma {mach:g}: " + ("a transition in <rho> at small eta0" if expected
-                                               else "no transition in <rho>"),
-                           f"<rho>({eta0[i0]:g}) - <rho>({eta0[i1]:g}) = {jump:.4f}",
-                           _decided(summary, mach, np.isin(np.arange(eta0.size), [i0, i1]),
-                                    "agrees" if seen == expected else "disagrees")))
-    # 7. kurtosis above 3 only in the kinetic regime (eta_kin > eta0)
+        claim = f"Ma {mach:g}: " + ("a transition in <rho> at small eta0" if expected
+                                    else "no transition in <rho>")
+        if eta0.size < 3:
+            out.append(_absent(claim, "three eta0"))
+            continue
+        s = summary.sel(mach=mach)
+        found, where, step = density_transition(eta0, s["rho_mean"].values,
+                                                s["rho_mean_stderr"].values)
+        add(claim, mach, everywhere,
+            f"largest step of <rho> {step:.4f} near eta0 = {where:.2g}"
+            f" ({'a jump' if found else 'no jump'}: > 10 sigma and half the range)",
+            found == expected)
+    # 8. the kinetic regime sets in near eta0 = 1e-4 at Ma 3 (within a factor 3)
+    claim = "Ma 3: the kinetic regime (eta_kin > eta0) sets in near eta0 = 1e-4"
+    if high is None or eta0.size < 2:
+        out.append(_absent(claim, "Ma 3 and two eta0"))
+    else:
+        r, e = _ratio(summary, "eta_kin", high)
+        kinetic = r - 2 * e > 1
+        onset = float(eta0[kinetic].max()) if kinetic.any() else None
+        add(claim, high, everywhere,
+            f"eta_kin > eta0 up to eta0 = {onset:g}" if onset else "eta_kin < eta0 everywhere",
+            onset is not None and 1e-4 / 3 <= onset <= 3e-4, agrees="agrees (within a factor 3)")
+    # 9. stretched tails in the PDF of a_x "exclusively in the kinetic regime at Ma 3":
+    #    kurtosis > 3.3 (beyond 2 sigma) exactly where eta_kin > eta0 at Ma 3, nowhere at Ma 0.1
     for mach in machs:
         s = summary.sel(mach=mach)
         kurt, kerr = s["accel_kurtosis"].values, s["accel_kurtosis_stderr"].values
         kinetic = s["eta_kin"].values > s["eta0"].values
         above = kurt - 2 * np.nan_to_num(kerr) > 3.3
-        ok = np.array_equal(above, kinetic)
-        out.append(Finding(f"Ma {mach:g}: kurtosis above 3 only where eta_kin > eta0",
-                           f"kurtosis > 3.3 at eta0 = {', '.join(f'{e:g}' for e in eta0[above]) or 'none'};"
-                           f" eta_kin > eta0 at {', '.join(f'{e:g}' for e in eta0[kinetic]) or 'none'}",
-                           _decided(summary, mach, np.ones_like(above, bool),
-                                    "agrees" if ok else "disagrees")))
+        expected = kinetic if np.isclose(mach, 3.0) else np.zeros_like(kinetic)
+        claim = (f"Ma {mach:g}: stretched tails in the PDF of a_x (kurtosis > 3) exactly where "
+                 "eta_kin > eta0" if np.isclose(mach, 3.0) else
+                 f"Ma {mach:g}: no stretched tails in the PDF of a_x (kurtosis 3)")
+        ours = (f"kurtosis > 3.3 at eta0 = {', '.join(f'{e:g}' for e in eta0[above]) or 'none'};"
+                f" eta_kin > eta0 at {', '.join(f'{e:g}' for e in eta0[kinetic]) or 'none'}")
+        if np.isnan(kurt).any():
+            out.append(Finding(claim, ours, "undecided (no kurtosis at eta0 = " + ", ".join(
+                f"{e:g}" for e in eta0[np.isnan(kurt)]) + ": too few samples)"))
+            continue
+        add(claim, mach, everywhere, ours, np.array_equal(above, expected))
+    # 10. the velocity PDF is Gaussian at both Mach numbers (kurtosis 3 within 10% + 2 sigma)
+    for mach in machs:
+        claim = f"Ma {mach:g}: the velocity PDF is Gaussian"
+        if "velocity_kurtosis" not in summary:
+            out.append(_absent(claim, "velocity samples"))
+            continue
+        s = summary.sel(mach=mach)
+        kurt, kerr = s["velocity_kurtosis"].values, s["velocity_kurtosis_stderr"].values
+        if np.isnan(kurt).any():
+            out.append(Finding(claim, "-", "undecided (too few velocity samples)"))
+            continue
+        worst = int(np.argmax(np.abs(kurt - 3)))
+        add(claim, mach, everywhere,
+            f"kurtosis of c_x in [{kurt.min():.2f}, {kurt.max():.2f}]; furthest at eta0 = "
+            f"{eta0[worst]:g}: {kurt[worst]:.2f} +- {kerr[worst]:.2f}",
+            np.all(np.abs(kurt - 3) <= 0.3 + 2 * kerr), agrees="agrees (within 10% + 2 sigma)")
     return out
 
 
