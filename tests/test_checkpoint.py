@@ -140,22 +140,27 @@ def test_blow_up_is_diagnosed_and_the_partial_series_kept(state_file, tmp_path, 
     assert "non-finite" in capsys.readouterr().err
 
 
-def test_diagnosis_names_nan_particle_and_keeps_partial_series(state_file, tmp_path, capsys,
-                                                               monkeypatch):
-    """A NaN that appears during a run (here: injected into one particle's
-    velocity after the first records) is caught at the next record; the CLI
-    writes OUT.failed.nc with status 'failed' and exits 1."""
+@pytest.fixture
+def poisoned(monkeypatch):
+    """Runs in which particle 5's velocity turns NaN at the third block of steps."""
     from sph.engine.integrate import Integrator
     original = Integrator.advance
     calls = {"n": 0}
 
-    def poisoned(self, n_steps, dt):
+    def advance(self, n_steps, dt):
         calls["n"] += 1
         if calls["n"] == 3:
             self.vx[5] = np.nan
         return original(self, n_steps, dt)
 
-    monkeypatch.setattr(Integrator, "advance", poisoned)
+    monkeypatch.setattr(Integrator, "advance", advance)
+
+
+def test_diagnosis_names_nan_particle_and_keeps_partial_series(state_file, tmp_path, capsys,
+                                                               poisoned):
+    """A NaN that appears during a run (here: injected into one particle's
+    velocity after the first records) is caught at the next record; the CLI
+    writes OUT.failed.nc with status 'failed' and exits 1."""
     out = tmp_path / "s.nc"
     assert main(["shear", str(state_file), "--eta0", "1e-3", "--steps", "500",
                          "--sample-every", "50", "--out", str(out), "--quiet"]) == 1
@@ -167,21 +172,10 @@ def test_diagnosis_names_nan_particle_and_keeps_partial_series(state_file, tmp_p
 
 
 def test_on_failure_record_writes_the_partial_series_as_the_output(state_file, tmp_path,
-                                                                  capsys, monkeypatch):
+                                                                  capsys, poisoned):
     """With --on-failure record (what the campaign uses) a run that blows up writes its
     partial series to OUT, marked status = failed with the diagnosis, leaves no
     checkpoint and exits 0, so that the campaign goes on and marks the point."""
-    from sph.engine.integrate import Integrator
-    original = Integrator.advance
-    calls = {"n": 0}
-
-    def poisoned(self, n_steps, dt):
-        calls["n"] += 1
-        if calls["n"] == 3:
-            self.vx[5] = np.nan
-        return original(self, n_steps, dt)
-
-    monkeypatch.setattr(Integrator, "advance", poisoned)
     out = tmp_path / "s.nc"
     assert main(["shear", str(state_file), "--eta0", "1e-3", "--steps", "500",
                  "--sample-every", "50", "--checkpoint-every", "50", "--on-failure", "record",

@@ -29,42 +29,32 @@ def register(sub) -> None:
                    help="kernel support over lattice spacing, h = kappa L / n_side")
     r.add_argument("--gamma", type=float, default=_DEFAULTS.gamma, help="EOS exponent (Eq. 6)")
     r.add_argument("--seed", type=int, default=_DEFAULTS.seed, help="seed of the perturbation")
-    r.add_argument("--rho0", type=float, default=_DEFAULTS.rho0, help="reference density [mass/length^2]")
+    r.add_argument("--rho0", type=float, default=_DEFAULTS.rho0,
+                   help="reference density [mass/length^2]")
     r.add_argument("--box-length", type=float, default=_DEFAULTS.box_length, help="L [length]")
     r.add_argument("--shear-rate", type=float, default=_DEFAULTS.shear_rate,
                    help="shear rate of the later production run [1/time]; sets c_s with Ma")
     r.add_argument("--skin", type=float, default=_DEFAULTS.skin, help="Verlet skin [fraction of h]")
-    r.add_argument("--relax-eta0", type=float, default=default_of(relax, "eta0"),
-                   help="viscosity of the relaxation [mass/(length time)]")
-    r.add_argument("--displacement", type=float, default=default_of(relax, "displacement"),
-                   help="initial random displacement of the lattice sites [spacings]")
-    r.add_argument("--order-tol", type=float, default=default_of(relax, "order_tol"),
-                   help="disordered when lattice order S < order_tol / N")
-    r.add_argument("--calm-tol", type=float, default=default_of(relax, "calm_tol"), help="calm when v_rms < calm_tol c_s")
-    r.add_argument("--max-steps", type=int, default=default_of(relax, "max_steps"),
-                   help="step cap; the run fails if not relaxed by then")
+    _keyword_options(r, relax, (
+        ("--relax-eta0", float, "viscosity of the relaxation [mass/(length time)]", "eta0"),
+        ("--displacement", float, "initial random displacement of the lattice sites [spacings]"),
+        ("--order-tol", float, "disordered when lattice order S < order_tol / N"),
+        ("--calm-tol", float, "calm when v_rms < calm_tol c_s"),
+        ("--max-steps", int, "step cap; the run fails if not relaxed by then")))
     r.add_argument("--quiet", action="store_true", help="no progress on stderr")
     _checkpoint_options(r)
     r.set_defaults(handler=_relax)
 
-    s = sub.add_parser("shear", help="sheared production run from a state file",
-                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    s.add_argument("state", help="state file written by 'sph relax'")
-    s.add_argument("--eta0", type=float, required=True,
-                   help="input shear viscosity eta0 [mass/(length time)]")
+    s = _from_state(sub, "shear", "sheared production run from a state file", "series")
     s.add_argument("--steps", type=int, required=True, help="number of time steps")
-    s.add_argument("--out", required=True, help="series file to write (netCDF)")
     s.add_argument("--dt", type=float, default=None,
                    help="time step [time]; default: the paper's, checked against the sound "
                    "and viscous limits")
-    s.add_argument("--dt-factor", type=float, default=default_of(shear, "dt_factor"),
-                   help="multiply the chosen dt by this (0.5 for the time-step check)")
-    s.add_argument("--sample-every", type=int, default=default_of(shear, "sample_every"),
-                   help="steps per record; each record is the mean over those steps")
-    s.add_argument("--accel-every", type=int, default=default_of(shear, "accel_every"),
-                   help="steps between samples of a_x of all particles (0: none)")
-    s.add_argument("--snapshot-every", type=int, default=default_of(shear, "snapshot_every"),
-                   help="steps between field snapshots (0: none)")
+    _keyword_options(s, shear, (
+        ("--dt-factor", float, "multiply the chosen dt by this (0.5 for the time-step check)"),
+        ("--sample-every", int, "steps per record; each record is the mean over those steps"),
+        ("--accel-every", int, "steps between samples of a_x and c_x of all particles (0: none)"),
+        ("--snapshot-every", int, "steps between field snapshots (0: none)")))
     s.add_argument("--skin", type=float, default=None, help="Verlet skin [fraction of h]; "
                    "default: the state's")
     s.add_argument("--on-failure", choices=["stop", "record"], default="stop",
@@ -75,19 +65,33 @@ def register(sub) -> None:
     _checkpoint_options(s)
     s.set_defaults(handler=_shear)
 
-    w = sub.add_parser("wave", help="shear-wave decay in a periodic box from a state file",
-                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    w.add_argument("state", help="state file written by 'sph relax'")
-    w.add_argument("--eta0", type=float, required=True,
-                   help="input shear viscosity eta0 [mass/(length time)]")
-    w.add_argument("--out", required=True, help="wave file to write (netCDF)")
-    w.add_argument("--amplitude", type=float, default=default_of(shear_wave, "amplitude"), help="initial amplitude [c_s]")
-    w.add_argument("--decay-times", type=float, default=default_of(shear_wave, "decay_times"),
-                   help="run length in decay times rho0 / (eta0 k^2)")
-    w.add_argument("--max-steps", type=int, default=default_of(shear_wave, "max_steps"), help="step cap")
-    w.add_argument("--sample-every", type=int, default=default_of(shear_wave, "sample_every"), help="steps per amplitude record")
+    w = _from_state(sub, "wave", "shear-wave decay in a periodic box from a state file", "wave")
+    _keyword_options(w, shear_wave, (
+        ("--amplitude", float, "initial amplitude [c_s]"),
+        ("--decay-times", float, "run length in decay times rho0 / (eta0 k^2)"),
+        ("--max-steps", int, "step cap"),
+        ("--sample-every", int, "steps per amplitude record")))
     w.add_argument("--quiet", action="store_true", help="no progress on stderr")
     w.set_defaults(handler=_wave)
+
+
+def _keyword_options(parser, function, options) -> None:
+    """Options (flag, type, help[, keyword]) whose defaults are those of ``function``'s
+    keywords (the keyword is the flag's name with underscores unless given)."""
+    for flag, kind, about, *keyword in options:
+        name = keyword[0] if keyword else flag.lstrip("-").replace("-", "_")
+        parser.add_argument(flag, type=kind, default=default_of(function, name), help=about)
+
+
+def _from_state(sub, name: str, about: str, kind: str):
+    """A run command that starts from a state file at a given eta0 and writes OUT."""
+    parser = sub.add_parser(name, help=about,
+                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("state", help="state file written by 'sph relax'")
+    parser.add_argument("--eta0", type=float, required=True,
+                        help="input shear viscosity eta0 [mass/(length time)]")
+    parser.add_argument("--out", required=True, help=f"{kind} file to write (netCDF)")
+    return parser
 
 
 def _checkpoint_options(parser) -> None:
