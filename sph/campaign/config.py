@@ -69,6 +69,12 @@ def _in_grid(value, grid) -> bool:
     return any(math.isclose(value, g, rel_tol=1e-9) for g in grid)
 
 
+def steps_at(config: dict, factor: float) -> int:
+    """Steps of a shear run at dt times ``factor``: the same physical time as
+    ``shear.steps`` at the reference dt (the time-step check compares like with like)."""
+    return round(config["shear"]["steps"] / float(factor))
+
+
 def check_config(config: dict) -> None:
     """Rules a schema cannot state; raises :class:`ConfigError` naming the key."""
     shear = config["shear"]
@@ -76,6 +82,13 @@ def check_config(config: dict) -> None:
         if shear[key] % shear["sample_every"]:
             raise ConfigError(f"config error: shear.{key} = {shear[key]} is not allowed: it must be "
                               f"a multiple of shear.sample_every = {shear['sample_every']}")
+    factor = config["timestep_check"]["dt_factor"]
+    steps = shear["steps"] / factor
+    if not math.isclose(steps, round(steps), abs_tol=1e-6) or round(steps) % shear["sample_every"]:
+        raise ConfigError(f"config error: timestep_check.dt_factor = {factor!r} is not allowed: "
+                          f"the run at dt times it makes shear.steps / dt_factor = {steps:g} "
+                          "steps (the same physical time), which must be a whole multiple of "
+                          f"shear.sample_every = {shear['sample_every']}")
     if shear["steps"] // shear["sample_every"] < 20:
         raise ConfigError(f"config error: shear.steps = {shear['steps']} is not allowed: it must "
                           f"give at least 20 records of shear.sample_every = {shear['sample_every']}"

@@ -15,8 +15,8 @@ fig_profile: the deviation of the mean velocity profile <v_x>(y) from the
 fig_kappa: the resolution study, eta_pot / eta0 (and eta_diss, eta_kin)
       against kappa.
 fig_wave: the shear-wave viscosity against eta0 beside the stress's.
-Points that failed the time-step check are circled in red and listed under
-the plot; points whose run blew up (``failed`` in the summary) are not drawn
+Points that failed the time-step check are circled in red, points whose kept
+window drifts are boxed in orange, both listed under the plot; points whose run blew up (``failed`` in the summary) are not drawn
 and are listed under the plot in grey, with a grey line at their eta0.
 """
 
@@ -49,19 +49,27 @@ def _against_eta0(ax, ylabel: str, legend_size: float) -> None:
     ax.legend(fontsize=legend_size)
 
 
-def _failed(summary: xr.Dataset, mach: float) -> list[float]:
-    if "timestep_ok" not in summary:
+def _flagged(summary: xr.Dataset, mach: float, name: str, bad: int) -> list[float]:
+    """eta0 of the points at ``mach`` whose flag ``name`` is ``bad``."""
+    if name not in summary:
         return []
-    ok = summary["timestep_ok"].sel(mach=mach)
-    return [float(e) for e, v in zip(ok["eta0"].values, ok.values) if v == 0]
+    flag = summary[name].sel(mach=mach)
+    return [float(e) for e, v in zip(flag["eta0"].values, flag.values) if v == bad]
 
 
-def _blown_up(summary: xr.Dataset, mach: float) -> list[float]:
-    """eta0 of the points at ``mach`` whose run at the reference dt blew up."""
-    if "failed" not in summary:
-        return []
-    bad = summary["failed"].sel(mach=mach)
-    return [float(e) for e, v in zip(bad["eta0"].values, bad.values) if v == 1]
+#: points marked around their value: flag, bad value, marker, colour, footnote
+MARKED = (("timestep_ok", 0, "o", "C3", "red circles: failed the time-step check"),
+          ("stationary", 0, "s", "C1", "orange squares: the kept window drifts"))
+
+
+def _mark(ax, summary: xr.Dataset, mach: float, y, inverse: bool = False) -> None:
+    """Mark the flagged points at ``mach``; ``y(eta0)`` is where the point is drawn."""
+    for name, bad, marker, colour, _ in MARKED:
+        for e in _flagged(summary, mach, name, bad):
+            ax.plot([1 / e if inverse else e], [y(e)], marker, ms=13, mfc="none", mec=colour,
+                    mew=1.5)
+
+
 
 
 def _usable(summary: xr.Dataset) -> xr.Dataset:
@@ -75,17 +83,18 @@ def _usable(summary: xr.Dataset) -> xr.Dataset:
 
 
 def _mark_blown_up(ax, summary: xr.Dataset, mach: float, inverse: bool = False) -> None:
-    for e in _blown_up(summary, mach):
+    for e in _flagged(summary, mach, "failed", 1):
         ax.axvline(1 / e if inverse else e, color="0.6", lw=1, ls=":")
 
 
 def _footnote(fig, summary: xr.Dataset) -> None:
-    for check, what, colour, height in (
-            (_failed, "red circles: failed the time-step check", "C3", 0.005),
-            (_blown_up, "not drawn (grey lines): the run blew up", "0.4", 0.02)):
+    notes = [(name, bad, what, colour) for name, bad, _, colour, what in MARKED]
+    notes.append(("failed", 1, "not drawn (grey lines): the run blew up", "0.4"))
+    for k, (name, bad_value, what, colour) in enumerate(notes):
+        height = 0.005 + 0.015 * k
         parts = []
         for mach in summary["mach"].values:
-            bad = check(summary, mach)
+            bad = _flagged(summary, mach, name, bad_value)
             if bad:
                 parts.append(f"Ma={mach:g}: eta0 = " + ", ".join(f"{e:g}" for e in bad))
         if parts:
@@ -118,9 +127,7 @@ def fig1(summary: xr.Dataset, title: str = "", quick_look: bool = False):
         top.axhline(1.0, color="0.5", lw=0.8, ls="--")
         for ax in (top, bottom):
             _mark_blown_up(ax, marks, mach)
-        for e in _failed(summary, mach):
-            top.plot([e], [abs(float(point["eta_total"].sel(eta0=e))) / e], "o", ms=14,
-                     mfc="none", mec="C3", mew=1.5)
+        _mark(top, summary, mach, lambda e: abs(float(point["eta_total"].sel(eta0=e))) / e)
         top.set_xscale("log")
         top.set_yscale("log")
         top.set_title(f"Ma = {mach:g}")
@@ -133,7 +140,7 @@ def fig1(summary: xr.Dataset, title: str = "", quick_look: bool = False):
         bottom.set_ylabel(r"$\langle\rho\rangle$")
     _title(fig, title, quick_look)
     _footnote(fig, marks)
-    fig.tight_layout(rect=(0, 0.035, 1, 0.96))
+    fig.tight_layout(rect=(0, 0.05, 1, 0.96))
     return fig
 
 
@@ -172,7 +179,7 @@ def fig2(summary: xr.Dataset, mach: float, eta0_values, title: str = "", quick_l
     ax.legend(fontsize=7)
     _title(fig, title, quick_look)
     _footnote(fig, marks)
-    fig.tight_layout(rect=(0, 0.035, 1, 0.95))
+    fig.tight_layout(rect=(0, 0.05, 1, 0.95))
     return fig
 
 
@@ -187,9 +194,7 @@ def fig3(summary: xr.Dataset, title: str = "", quick_look: bool = False):
         ax.errorbar(inverse, point["accel_kurtosis"].values,
                     yerr=point["accel_kurtosis_stderr"].values, fmt="o-", ms=4, capsize=2,
                     color=f"C{k}", label=f"Ma = {mach:g}")
-        for e in _failed(summary, mach):
-            ax.plot([1 / e], [float(point["accel_kurtosis"].sel(eta0=e))], "o", ms=12,
-                    mfc="none", mec="C3", mew=1.5)
+        _mark(ax, summary, mach, lambda e: float(point["accel_kurtosis"].sel(eta0=e)), inverse=True)
     ax.axhline(3.0, color="0.4", ls="--", lw=0.8, label="Gaussian (3)")
     ax.set_xscale("log")
     ax.set_xlabel(r"$1 / \eta_0$")
@@ -197,7 +202,7 @@ def fig3(summary: xr.Dataset, title: str = "", quick_look: bool = False):
     ax.legend(fontsize=8)
     _title(fig, title, quick_look)
     _footnote(fig, marks)
-    fig.tight_layout(rect=(0, 0.045, 1, 0.95))
+    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
     return fig
 
 
@@ -295,7 +300,7 @@ def fig_profile(summary: xr.Dataset, title: str = "", quick_look: bool = False):
     _against_eta0(ax, r"rms deviation / $V_0$", legend_size=6)
     _title(fig, title, quick_look)
     _footnote(fig, marks)
-    fig.tight_layout(rect=(0, 0.05, 1, 0.92))
+    fig.tight_layout(rect=(0, 0.07, 1, 0.92))
     return fig
 
 
