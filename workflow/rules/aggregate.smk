@@ -16,10 +16,8 @@ rule analyse:
         f"{LOGS}/analyse/{RUN}.log",
     benchmark:
         f"{BENCH}/analyse/{RUN}.tsv"
-    threads: 1
     resources:
-        mem_mb=shear_mem_mb,
-        runtime=10,
+        **job_resources(mem_mb=shear_mem_mb),
     shell:
         "sph analyse {input.series} --bins {params.bins} --span {params.span} "
         "--out {output.point} > {log} 2>&1"
@@ -39,10 +37,8 @@ rule summarize:
         f"{LOGS}/summarize.log",
     benchmark:
         f"{BENCH}/summarize.tsv"
-    threads: 1
     resources:
-        mem_mb=2000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(mem_mb=2000 + IN_JOB_SNAKEMAKE_MB),
     shell:
         "sph summarize {input.points} --timestep {input.check} --config-json {params.config:q} "
         "--out {output.summary} > {log} 2>&1"

@@ -34,6 +34,13 @@ PARTICLE_STEPS_PER_SECOND = 2.5e6
 # second one; each holds about 150 MB of its own (230 MB RSS, measured) besides shared
 # libraries. Every rule's mem_mb includes this, so that a memory limit (cgroups) fits.
 IN_JOB_SNAKEMAKE_MB = 400
+# The resources of every job, mem_mb [MB] (IN_JOB_SNAKEMAKE_MB included) and runtime
+# [min], where its rule does not say otherwise through job_resources. No rule declares
+# threads: each runs one single-threaded process, Snakemake's default of 1 thread, which
+# NUMBA_NUM_THREADS follows.
+DEFAULT_RESOURCES = {"mem_mb": 1000 + IN_JOB_SNAKEMAKE_MB, "runtime": 10}
+# Memory [MB] of a job that runs the engine: the interpreter and numba, and Snakemake.
+ENGINE_MEM_MB = 600 + IN_JOB_SNAKEMAKE_MB
 
 
 wildcard_constraints:
@@ -111,4 +118,14 @@ def shear_mem_mb(wildcards):
     samples = shear["steps"] // shear["accel_every"] * N_PARTICLES * 12 * 3
     every = snapshot_every(wildcards)
     snaps = (shear["steps"] // every if every else 0) * N_PARTICLES * 7 * 8 * 3
-    return IN_JOB_SNAKEMAKE_MB + 600 + math.ceil((samples + snaps) / 1e6)
+    return ENGINE_MEM_MB + math.ceil((samples + snaps) / 1e6)
+
+
+def job_resources(**overrides):
+    """DEFAULT_RESOURCES with ``overrides`` (values, or functions of the wildcards), for
+    the resources directive of every rule: each states its own, so that the fallbacks of
+    a profile (default-resources in profiles/slurm) never apply."""
+    unknown = set(overrides) - set(DEFAULT_RESOURCES)
+    if unknown:
+        raise ValueError(f"job_resources: unknown resource {', '.join(sorted(unknown))}")
+    return {**DEFAULT_RESOURCES, **overrides}

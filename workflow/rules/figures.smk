@@ -15,10 +15,8 @@ rule figure_viscosity:
         f"{LOGS}/figures/fig1.log",
     benchmark:
         f"{BENCH}/figures/fig1.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph figures fig1 --summary {input.summary} --out {output.png} {output.pdf} "
         "{params.style} > {log} 2>&1"
@@ -40,10 +38,8 @@ rule figure_accel_pdf:
         f"{LOGS}/figures/fig2.log",
     benchmark:
         f"{BENCH}/figures/fig2.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph figures fig2 --summary {input.summary} --pdf-mach {params.mach} "
         "--pdf-eta0 {params.eta0} --out {output.png} {output.pdf} {params.style} > {log} 2>&1"
@@ -63,10 +59,8 @@ rule figure_kurtosis:
         f"{LOGS}/figures/fig3.log",
     benchmark:
         f"{BENCH}/figures/fig3.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph figures fig3 --summary {input.summary} --out {output.png} {output.pdf} "
         "{params.style} > {log} 2>&1"
@@ -86,10 +80,8 @@ rule figure_snapshots:
         f"{LOGS}/figures/fig4.log",
     benchmark:
         f"{BENCH}/figures/fig4.tsv"
-    threads: 1
     resources:
-        mem_mb=2000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(mem_mb=2000 + IN_JOB_SNAKEMAKE_MB),
     shell:
         "sph figures fig4 --series {input.series} --out {output.png} {output.pdf} "
         "{params.style} > {log} 2>&1"
@@ -109,10 +101,8 @@ rule figure_profile:
         f"{LOGS}/figures/fig_profile.log",
     benchmark:
         f"{BENCH}/figures/fig_profile.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph figures profile --summary {input.summary} --out {output.png} {output.pdf} "
         "{params.style} > {log} 2>&1"

@@ -16,10 +16,8 @@ rule warm_numba_cache:
         f"{LOGS}/warm_numba_cache.log",
     benchmark:
         f"{BENCH}/warm_numba_cache.tsv"
-    threads: 1
     resources:
-        mem_mb=600 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(mem_mb=ENGINE_MEM_MB),
     shell:
         "(export NUMBA_NUM_THREADS={threads}; "
         "sph relax --mach 3 --n-side 8 --kappa 2.5 --out {params.tmp}/state.nc --quiet && "
@@ -44,11 +42,12 @@ rule relax:
         f"{LOGS}/relax/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.log",
     benchmark:
         f"{BENCH}/relax/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.tsv"
-    threads: 1
     resources:
-        mem_mb=600 + IN_JOB_SNAKEMAKE_MB,
-        runtime=lambda wildcards: run_minutes(config["relax"]["max_steps"], margin=1.5,
-                                              kappa=wildcards.kappa),
+        **job_resources(
+            mem_mb=ENGINE_MEM_MB,
+            runtime=lambda wildcards: run_minutes(config["relax"]["max_steps"], margin=1.5,
+                                                  kappa=wildcards.kappa),
+        ),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "

@@ -14,10 +14,8 @@ rule resolution_summary:
         f"{LOGS}/resolution_summary.log",
     benchmark:
         f"{BENCH}/resolution_summary.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph resolution-summary {input.points} --config-json {params.config:q} "
         "--out {output.summary} > {log} 2>&1"
@@ -37,10 +35,8 @@ rule figure_kappa:
         f"{LOGS}/figures/fig_kappa.log",
     benchmark:
         f"{BENCH}/figures/fig_kappa.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph figures kappa --resolution {input.resolution} --out {output.png} {output.pdf} "
         "{params.style} > {log} 2>&1"

@@ -17,11 +17,12 @@ rule shear:
         f"{LOGS}/shear/{RUN}.log",
     benchmark:
         f"{BENCH}/shear/{RUN}.tsv"
-    threads: 1
     resources:
-        mem_mb=shear_mem_mb,
-        # the same number of steps at every dt factor (dt / 2 covers half the time)
-        runtime=lambda wildcards: run_minutes(config["shear"]["steps"], kappa=wildcards.kappa),
+        **job_resources(
+            mem_mb=shear_mem_mb,
+            # the same number of steps at every dt factor (dt / 2 covers half the time)
+            runtime=lambda wildcards: run_minutes(config["shear"]["steps"], kappa=wildcards.kappa),
+        ),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph shear {input.state} --eta0 {wildcards.eta0} --dt-factor {wildcards.factor} "

@@ -15,10 +15,8 @@ rule timestep_check:
         f"{LOGS}/timestep_check.log",
     benchmark:
         f"{BENCH}/timestep_check.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph timestep-check {input.points} --dt-factor {params.check[dt_factor]} "
         "--n-sigma {params.check[n_sigma]} --out {output.check} --csv {output.table} > {log} 2>&1"

@@ -16,10 +16,11 @@ rule wave:
         f"{LOGS}/wave/ma{{mach}}/eta{{eta0}}.log",
     benchmark:
         f"{BENCH}/wave/ma{{mach}}/eta{{eta0}}.tsv"
-    threads: 1
     resources:
-        mem_mb=600 + IN_JOB_SNAKEMAKE_MB,
-        runtime=run_minutes(config["wave"]["max_steps"], kappa=KAPPA),  # max_steps bounds it
+        **job_resources(
+            mem_mb=ENGINE_MEM_MB,
+            runtime=run_minutes(config["wave"]["max_steps"], kappa=KAPPA),  # max_steps bounds it
+        ),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph wave {input.state} --eta0 {wildcards.eta0} --decay-times {params.wave[decay_times]} "
@@ -38,10 +39,8 @@ rule wave_summary:
         f"{LOGS}/wave_summary.log",
     benchmark:
         f"{BENCH}/wave_summary.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph wave-summary {input.waves} --out {output.summary} > {log} 2>&1"
 
@@ -61,10 +60,8 @@ rule figure_wave:
         f"{LOGS}/figures/fig_wave.log",
     benchmark:
         f"{BENCH}/figures/fig_wave.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph figures wave --waves {input.waves} --summary {input.summary} "
         "--out {output.png} {output.pdf} {params.style} > {log} 2>&1"
@@ -88,10 +85,8 @@ rule findings:
         f"{LOGS}/findings.log",
     benchmark:
         f"{BENCH}/findings.tsv"
-    threads: 1
     resources:
-        mem_mb=1000 + IN_JOB_SNAKEMAKE_MB,
-        runtime=10,
+        **job_resources(),
     shell:
         "sph findings {input.summary} --title {params.title:q} --out {output.html} "
         "{params.resolution} > {log} 2>&1"
