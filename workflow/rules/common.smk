@@ -72,27 +72,17 @@ TIMESTEP_TABLE = f"{RESULTS}/timestep_check.csv"
 SUMMARY = f"{RESULTS}/summary.nc"
 SNAPSHOT_SERIES = [SERIES.format(kappa=KAPPA, mach=m, eta0=e, factor=format_value(1.0),
                                  seed=SEEDS[0]) for m, e in SNAPSHOT_POINTS]
-FIGURES = ["fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis", "fig_profile"]
-if SNAPSHOT_POINTS:
-    FIGURES.append("fig4_snapshots")
-ALL_FIGURES = expand(f"{REPORTS}/{{fig}}.{{ext}}", fig=FIGURES, ext=["png", "pdf"])
 
 WAVE_MACHS, WAVE_ETA0S = fmt(config["wave"]["mach"]), fmt(config["wave"]["eta0"])
 WAVE = f"{RESULTS}/wave/ma{{mach}}/eta{{eta0}}.nc"
 WAVE_SUMMARY = f"{RESULTS}/wave_summary.nc"
 FINDINGS = f"{REPORTS}/findings.html"
 ALL_WAVES = expand(WAVE, mach=WAVE_MACHS, eta0=WAVE_ETA0S)
-if ALL_WAVES:
-    ALL_FIGURES += expand(f"{REPORTS}/fig_wave.{{ext}}", ext=["png", "pdf"])
 
 STUDY = config["resolution"]
 RESOLUTION_POINTS = expand(POINT, kappa=fmt(STUDY["kappa"]), mach=fmt(STUDY["mach"]),
                            eta0=fmt(STUDY["eta0"]), factor=format_value(1.0), seed=SEEDS[0])
 RESOLUTION = f"{RESULTS}/resolution_summary.nc"
-if STUDY["kappa"]:
-    ALL_FIGURES += expand(f"{REPORTS}/fig_kappa.{{ext}}", ext=["png", "pdf"])
-
-FIGURE_STYLE = f"--title {shlex.quote(config['title'])}{' --quick-look' if config['quick_look'] else ''}"
 
 
 def snapshot_every(wildcards):

@@ -1,108 +1,72 @@
-"""Stage 4: the paper's Figs. 1-4 (PNG and PDF) from the summary and the snapshot runs."""
+"""Stage 4: the figures (PNG and PDF) in reports/<campaign>/, one rule per row of FIGURES:
+the paper's Figs. 1-4 from the summary and the snapshot runs, and the validation figures."""
 
+FIGURE_STYLE = f"--title {shlex.quote(config['title'])}{' --quick-look' if config['quick_look'] else ''}"
 
-rule figure_viscosity:
-    input:
-        summary=SUMMARY,
-    output:
-        png=report(f"{REPORTS}/fig1_viscosity.png", caption="../report/fig1.rst",
-                   category="Figures", labels={"figure": "Fig. 1"}),
-        pdf=f"{REPORTS}/fig1_viscosity.pdf",
-    params:
-        code=CODE["figures"],
-        style=FIGURE_STYLE,
-    log:
-        f"{LOGS}/figures/fig1.log",
-    benchmark:
-        f"{BENCH}/figures/fig1.tsv"
-    resources:
-        **job_resources(),
-    shell:
-        "sph figures fig1 --summary {input.summary} --out {output.png} {output.pdf} "
-        "{params.style} > {log} 2>&1"
+# One row per figure. "command": the subcommand of `sph figures`; "stem": the outputs
+# reports/<campaign>/<stem>.png and .pdf; "caption": workflow/report/<caption>.rst, also
+# the name of the log and the benchmark under figures/; "category", "label": where the
+# report shows it; "inputs": each passed as --<name> <path(s)>, in this order; "options"
+# (optional): further options of the subcommand, --<name> <value>; "drawn" (optional,
+# default true): whether `all` asks for it; "resources" (optional): what differs from
+# DEFAULT_RESOURCES.
+FIGURES = [
+    {"rule": "figure_viscosity", "command": "fig1", "stem": "fig1_viscosity",
+     "caption": "fig1", "category": "Figures", "label": "Fig. 1",
+     "inputs": {"summary": SUMMARY}},
+    {"rule": "figure_accel_pdf", "command": "fig2", "stem": "fig2_accel_pdf",
+     "caption": "fig2", "category": "Figures", "label": "Fig. 2",
+     "inputs": {"summary": SUMMARY},
+     "options": {"pdf-mach": config["figures"]["pdf_mach"],
+                 "pdf-eta0": " ".join(fmt(config["figures"]["pdf_eta0"]))}},
+    {"rule": "figure_kurtosis", "command": "fig3", "stem": "fig3_kurtosis",
+     "caption": "fig3", "category": "Figures", "label": "Fig. 3",
+     "inputs": {"summary": SUMMARY}},
+    {"rule": "figure_snapshots", "command": "fig4", "stem": "fig4_snapshots",
+     "caption": "fig4", "category": "Figures", "label": "Fig. 4",
+     "inputs": {"series": SNAPSHOT_SERIES}, "drawn": bool(SNAPSHOT_POINTS),
+     "resources": {"mem_mb": 2000 + IN_JOB_SNAKEMAKE_MB}},
+    {"rule": "figure_profile", "command": "profile", "stem": "fig_profile",
+     "caption": "fig_profile", "category": "Validation", "label": "velocity profile",
+     "inputs": {"summary": SUMMARY}},
+    {"rule": "figure_wave", "command": "wave", "stem": "fig_wave",
+     "caption": "fig_wave", "category": "Validation", "label": "shear wave",
+     "inputs": {"waves": WAVE_SUMMARY, "summary": SUMMARY}, "drawn": bool(ALL_WAVES)},
+    {"rule": "figure_kappa", "command": "kappa", "stem": "fig_kappa",
+     "caption": "fig_kappa", "category": "Validation", "label": "resolution",
+     "inputs": {"resolution": RESOLUTION}, "drawn": bool(STUDY["kappa"])},
+]
+ALL_FIGURES = [f"{REPORTS}/{fig['stem']}.{ext}" for fig in FIGURES if fig.get("drawn", True)
+               for ext in ("png", "pdf")]
 
+# The shell command is the same text in every rule, and what differs between the figures
+# is in the params: Snakemake evaluates the shell expression again when a job runs, by
+# which time a loop variable holds its last value (snakemake/snakemake#2832, 9.27.1 too).
+for fig in FIGURES:
 
-rule figure_accel_pdf:
-    input:
-        summary=SUMMARY,
-    output:
-        png=report(f"{REPORTS}/fig2_accel_pdf.png", caption="../report/fig2.rst",
-                   category="Figures", labels={"figure": "Fig. 2"}),
-        pdf=f"{REPORTS}/fig2_accel_pdf.pdf",
-    params:
-        code=CODE["figures"],
-        style=FIGURE_STYLE,
-        mach=config["figures"]["pdf_mach"],
-        eta0=" ".join(fmt(config["figures"]["pdf_eta0"])),
-    log:
-        f"{LOGS}/figures/fig2.log",
-    benchmark:
-        f"{BENCH}/figures/fig2.tsv"
-    resources:
-        **job_resources(),
-    shell:
-        "sph figures fig2 --summary {input.summary} --pdf-mach {params.mach} "
-        "--pdf-eta0 {params.eta0} --out {output.png} {output.pdf} {params.style} > {log} 2>&1"
-
-
-rule figure_kurtosis:
-    input:
-        summary=SUMMARY,
-    output:
-        png=report(f"{REPORTS}/fig3_kurtosis.png", caption="../report/fig3.rst",
-                   category="Figures", labels={"figure": "Fig. 3"}),
-        pdf=f"{REPORTS}/fig3_kurtosis.pdf",
-    params:
-        code=CODE["figures"],
-        style=FIGURE_STYLE,
-    log:
-        f"{LOGS}/figures/fig3.log",
-    benchmark:
-        f"{BENCH}/figures/fig3.tsv"
-    resources:
-        **job_resources(),
-    shell:
-        "sph figures fig3 --summary {input.summary} --out {output.png} {output.pdf} "
-        "{params.style} > {log} 2>&1"
-
-
-rule figure_snapshots:
-    input:
-        series=SNAPSHOT_SERIES,
-    output:
-        png=report(f"{REPORTS}/fig4_snapshots.png", caption="../report/fig4.rst",
-                   category="Figures", labels={"figure": "Fig. 4"}),
-        pdf=f"{REPORTS}/fig4_snapshots.pdf",
-    params:
-        code=CODE["figures"],
-        style=FIGURE_STYLE,
-    log:
-        f"{LOGS}/figures/fig4.log",
-    benchmark:
-        f"{BENCH}/figures/fig4.tsv"
-    resources:
-        **job_resources(mem_mb=2000 + IN_JOB_SNAKEMAKE_MB),
-    shell:
-        "sph figures fig4 --series {input.series} --out {output.png} {output.pdf} "
-        "{params.style} > {log} 2>&1"
-
-
-rule figure_profile:
-    input:
-        summary=SUMMARY,
-    output:
-        png=report(f"{REPORTS}/fig_profile.png", caption="../report/fig_profile.rst",
-                   category="Validation", labels={"figure": "velocity profile"}),
-        pdf=f"{REPORTS}/fig_profile.pdf",
-    params:
-        code=CODE["figures"],
-        style=FIGURE_STYLE,
-    log:
-        f"{LOGS}/figures/fig_profile.log",
-    benchmark:
-        f"{BENCH}/figures/fig_profile.tsv"
-    resources:
-        **job_resources(),
-    shell:
-        "sph figures profile --summary {input.summary} --out {output.png} {output.pdf} "
-        "{params.style} > {log} 2>&1"
+    rule:
+        name:
+            fig["rule"]
+        input:
+            **fig["inputs"],
+        output:
+            png=report(f"{REPORTS}/{fig['stem']}.png", caption=f"../report/{fig['caption']}.rst",
+                       category=fig["category"], labels={"figure": fig["label"]}),
+            pdf=f"{REPORTS}/{fig['stem']}.pdf",
+        params:
+            code=CODE["figures"],
+            style=FIGURE_STYLE,
+            command=fig["command"],
+            # the inputs and options as `sph figures` takes them
+            args=" ".join(
+                [f"--{key} {' '.join(value) if isinstance(value, list) else value}"
+                 for key, value in {**fig["inputs"], **fig.get("options", {})}.items()]),
+        log:
+            f"{LOGS}/figures/{fig['caption']}.log",
+        benchmark:
+            f"{BENCH}/figures/{fig['caption']}.tsv"
+        resources:
+            **job_resources(**fig.get("resources", {})),
+        shell:
+            "sph figures {params.command} {params.args} --out {output.png} {output.pdf} "
+            "{params.style} > {log} 2>&1"

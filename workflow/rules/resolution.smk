@@ -19,24 +19,3 @@ rule resolution_summary:
     shell:
         "sph resolution-summary {input.points} --config-json {params.config:q} "
         "--out {output.summary} > {log} 2>&1"
-
-
-rule figure_kappa:
-    input:
-        resolution=RESOLUTION,
-    output:
-        png=report(f"{REPORTS}/fig_kappa.png", caption="../report/fig_kappa.rst",
-                   category="Validation", labels={"figure": "resolution"}),
-        pdf=f"{REPORTS}/fig_kappa.pdf",
-    params:
-        code=CODE["figures"],
-        style=FIGURE_STYLE,
-    log:
-        f"{LOGS}/figures/fig_kappa.log",
-    benchmark:
-        f"{BENCH}/figures/fig_kappa.tsv"
-    resources:
-        **job_resources(),
-    shell:
-        "sph figures kappa --resolution {input.resolution} --out {output.png} {output.pdf} "
-        "{params.style} > {log} 2>&1"

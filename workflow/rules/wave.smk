@@ -45,28 +45,6 @@ rule wave_summary:
         "sph wave-summary {input.waves} --out {output.summary} > {log} 2>&1"
 
 
-rule figure_wave:
-    input:
-        waves=WAVE_SUMMARY,
-        summary=SUMMARY,
-    output:
-        png=report(f"{REPORTS}/fig_wave.png", caption="../report/fig_wave.rst",
-                   category="Validation", labels={"figure": "shear wave"}),
-        pdf=f"{REPORTS}/fig_wave.pdf",
-    params:
-        code=CODE["figures"],
-        style=FIGURE_STYLE,
-    log:
-        f"{LOGS}/figures/fig_wave.log",
-    benchmark:
-        f"{BENCH}/figures/fig_wave.tsv"
-    resources:
-        **job_resources(),
-    shell:
-        "sph figures wave --waves {input.waves} --summary {input.summary} "
-        "--out {output.png} {output.pdf} {params.style} > {log} 2>&1"
-
-
 rule findings:
     """The paper's stated findings (Sec. IV), each with our value and a verdict,
     computed from the summary (sph.analysis.findings)."""
