@@ -39,8 +39,9 @@ resolution:             # beyond the paper: eta_pot against kappa = h / dx at fi
   kappa: [2.5, 3.0, 4.0, 5.0]
   mach: [0.1]
   eta0: [0.1, 1.0e-2]
+analysis:               # sph analyse of each run: the PDF of a_x (Fig. 2)
+  pdf_bins: 81
+  pdf_span: 10.0
 figures:
   pdf_mach: 3.0
   pdf_eta0: [1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]
-  pdf_bins: 81
-  pdf_span: 10.0

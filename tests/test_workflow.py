@@ -151,6 +151,7 @@ BAD_CONFIGS = {
     "eta0 <= 0": ("eta0: [0.1, -1.0e-3]\n", "eta0[1]"),
     "empty grid": ("eta0: []\n", "eta0"),
     "not in grid": ("figures: {pdf_eta0: [5.0e-5]}\n", "figures.pdf_eta0[0]"),
+    "key moved to analysis": ("figures: {pdf_bins: 81}\n", "figures.pdf_bins"),
 }
 
 

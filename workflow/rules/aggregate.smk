@@ -10,8 +10,8 @@ rule analyse:
         point=POINT,
     params:
         code=CODE["analysis"],
-        bins=config["figures"]["pdf_bins"],
-        span=config["figures"]["pdf_span"],
+        bins=config["analysis"]["pdf_bins"],
+        span=config["analysis"]["pdf_span"],
     log:
         f"{LOGS}/analyse/{RUN}.log",
     benchmark:

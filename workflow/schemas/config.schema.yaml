@@ -182,7 +182,24 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         default: [0.1]
+  analysis:
+    description: options of sph analyse (rule analyse, one job per run) - the PDF of a_x / sigma after the transient cut, pooled over the seeds in the summary and drawn in Fig. 2
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      pdf_bins:
+        description: number of bins of the PDF of a_x / sigma
+        type: integer
+        minimum: 5
+        default: 81
+      pdf_span:
+        description: the PDF covers -span..span standard deviations
+        type: number
+        exclusiveMinimum: 0
+        default: 10.0
   figures:
+    description: what the figures show (the PDF's bins and range are analysis.pdf_bins and analysis.pdf_span)
     type: object
     additionalProperties: false
     default: {}
@@ -198,12 +215,3 @@ properties:
         items: {type: number, exclusiveMinimum: 0}
         minItems: 1
         default: [1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2]
-      pdf_bins:
-        type: integer
-        minimum: 5
-        default: 81
-      pdf_span:
-        description: the PDF covers -span..span standard deviations
-        type: number
-        exclusiveMinimum: 0
-        default: 10.0
