@@ -25,6 +25,7 @@ shear:
 timestep_check:
   dt_factor: 0.5        # every point again at dt / 2 ("repeated with reduced time steps")
   n_sigma: 2.0
+  rel_tol: 0.01         # equivalent within max(n_sigma combined errors, 1% of |eta_total|)
 snapshots:
   points:
     - {mach: 3.0, eta0: 1.0e-4}

@@ -63,3 +63,30 @@ def test_every_import_in_a_function_counts(tmp_path):
                     "    from .runs import register\n")
     assert fingerprint._imported("sph.cli.lazy", path) == {
         "sph.analysis", "sph.analysis.point", "sph.cli.runs"}
+
+
+def test_the_schema_defaults_are_the_functions_defaults():
+    """A default is stated once in the code (the keyword of the function that uses it;
+    the CLI reads it from there) and the config schema must say the same."""
+    import yaml
+
+    from sph.analysis.point import analyse_run
+    from sph.campaign.timestep_check import timestep_check
+    from sph.cli import default_of
+    from sph.run.relax import relax
+    from sph.run.shear import shear
+    from sph.run.wave import shear_wave
+
+    schema = yaml.safe_load((PACKAGE_DIR.parent / "workflow/schemas/config.schema.yaml").read_text())
+    pairs = [("relax", "eta0", relax, "eta0"), ("relax", "max_steps", relax, "max_steps"),
+             ("shear", "sample_every", shear, "sample_every"),
+             ("shear", "accel_every", shear, "accel_every"),
+             ("wave", "decay_times", shear_wave, "decay_times"),
+             ("wave", "max_steps", shear_wave, "max_steps"),
+             ("timestep_check", "n_sigma", timestep_check, "n_sigma"),
+             ("timestep_check", "rel_tol", timestep_check, "rel_tol"),
+             ("analysis", "pdf_bins", analyse_run, "bins"),
+             ("analysis", "pdf_span", analyse_run, "span")]
+    for section, key, function, keyword in pairs:
+        stated = schema["properties"][section]["properties"][key]["default"]
+        assert stated == default_of(function, keyword), (section, key)

@@ -6,7 +6,7 @@ import os
 import shlex
 import sys
 
-from sph.campaign.config import format_value
+from sph.campaign.config import format_value, steps_at
 from sph.data.fingerprint import stage_fingerprint
 
 CAMPAIGN = config["campaign"]
@@ -103,9 +103,9 @@ def run_minutes(steps, margin=8.0, kappa=3.0):
 
 
 def shear_mem_mb(wildcards):
-    """Memory [MB]: interpreter and numba, plus the acceleration samples and snapshots."""
+    """Memory [MB]: interpreter and numba, plus the a_x and c_x samples and snapshots."""
     shear = config["shear"]
-    samples = shear["steps"] // shear["accel_every"] * N_PARTICLES * 12 * 3
+    samples = steps_at(config, wildcards.factor) // shear["accel_every"] * N_PARTICLES * 16 * 3
     every = snapshot_every(wildcards)
     snaps = (shear["steps"] // every if every else 0) * N_PARTICLES * 7 * 8 * 3
     return ENGINE_MEM_MB + math.ceil((samples + snaps) / 1e6)

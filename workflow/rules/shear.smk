@@ -3,7 +3,8 @@
 
 rule shear:
     """Lees-Edwards production run from a relaxed state; dt is the engine's default
-    (the paper's where it applies) times the dt factor."""
+    (the paper's where it applies) times the dt factor, and the run covers the same
+    physical time at every dt factor (shear.steps / dt factor steps)."""
     input:
         warm=WARMUP,
         state=STATE,
@@ -13,6 +14,7 @@ rule shear:
         code=CODE["run"],
         shear=config["shear"],
         snapshot_every=snapshot_every,
+        steps=lambda wildcards: steps_at(config, wildcards.factor),
     log:
         f"{LOGS}/shear/{RUN}.log",
     benchmark:
@@ -20,13 +22,13 @@ rule shear:
     resources:
         **job_resources(
             mem_mb=shear_mem_mb,
-            # the same number of steps at every dt factor (dt / 2 covers half the time)
-            runtime=lambda wildcards: run_minutes(config["shear"]["steps"], kappa=wildcards.kappa),
+            runtime=lambda wildcards: run_minutes(steps_at(config, wildcards.factor),
+                                                  kappa=wildcards.kappa),
         ),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph shear {input.state} --eta0 {wildcards.eta0} --dt-factor {wildcards.factor} "
-        "--steps {params.shear[steps]} --sample-every {params.shear[sample_every]} "
+        "--steps {params.steps} --sample-every {params.shear[sample_every]} "
         "--accel-every {params.shear[accel_every]} --snapshot-every {params.snapshot_every} "
         "--on-failure record "
         "--out {output.series} > {log} 2>&1"

@@ -1,4 +1,5 @@
-"""Stage 3b: every point at dt against dt * dt_factor; failing points are flagged, never dropped."""
+"""Stage 3b: every point at dt against dt * dt_factor over the same physical time, an
+equivalence test (sph.campaign.timestep_check); failing points are flagged, never dropped."""
 
 
 rule timestep_check:
@@ -19,4 +20,5 @@ rule timestep_check:
         **job_resources(),
     shell:
         "sph timestep-check {input.points} --dt-factor {params.check[dt_factor]} "
-        "--n-sigma {params.check[n_sigma]} --out {output.check} --csv {output.table} > {log} 2>&1"
+        "--n-sigma {params.check[n_sigma]} --rel-tol {params.check[rel_tol]} "
+        "--out {output.check} --csv {output.table} > {log} 2>&1"

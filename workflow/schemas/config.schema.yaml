@@ -99,7 +99,7 @@ properties:
         minimum: 1
         default: 1000
   timestep_check:
-    description: every point is run again at dt times dt_factor; the viscosities must agree within n_sigma combined standard errors
+    description: every point is run again at dt times dt_factor over the same physical time (shear.steps / dt_factor steps); the viscosities must be equivalent, within the larger of n_sigma combined standard errors and rel_tol of |eta_total|
     type: object
     additionalProperties: false
     default: {}
@@ -114,6 +114,11 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 2.0
+      rel_tol:
+        description: pass also if |eta(dt) - eta(dt factor)| <= rel_tol |eta_total(dt)| (a difference of no practical size)
+        type: number
+        minimum: 0
+        default: 0.01
   snapshots:
     description: field snapshots (Fig. 4) are recorded in the reference-dt runs of these points
     type: object
