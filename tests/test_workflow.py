@@ -59,9 +59,13 @@ def check_summary(where: Path) -> None:
             assert s[f"{name}_stderr"].dims == ("mach", "eta0"), name
             assert np.all(np.isfinite(s[name])), name
             assert np.all(s[f"{name}_stderr"] >= 0), name
-        for name in ("rho_mean", "accel_kurtosis", "timestep_ok", "transient_cut_time",
-                     "profile_shear_ratio", "profile_rms_deviation", "profile_rms_noise"):
+        for name in ("rho_mean", "accel_kurtosis", "velocity_kurtosis", "timestep_ok",
+                     "transient_cut_time", "profile_shear_ratio", "profile_rms_deviation",
+                     "profile_rms_noise", "failed", "stationary", "energy_balance_ok",
+                     "eta_total_plateau", "drift_max_rel", "dissipation_burst_ratio"):
             assert s[name].dims == ("mach", "eta0"), name
+        for name in ("failed", "stationary", "energy_balance_ok", "eta_total_plateau"):
+            assert set(np.unique(s[name])) <= {0, 1}, name
         assert s["profile_deviation"].dims == ("mach", "eta0", "y_slab")
         # the imposed shear is followed within 2% even in 2000 steps at N = 256
         assert np.all(np.abs(s["profile_shear_ratio"] - 1) < 0.02), s["profile_shear_ratio"].values
@@ -100,10 +104,15 @@ def check_runs_and_points(where: Path) -> None:
     with xr.open_dataset(series[0]) as ds:
         assert ds.attrs["sph_kind"] == "series" and "input_0_sha256" in ds.attrs
         assert ds["vx_deviation"].dims == ("time", "y_slab")
+    # the run at dt/2 covers the same physical time as the one at dt
+    run = results / "shear/kappa3/ma0.1/eta0.01"
+    with xr.open_dataset(run / "dt1_seed1.nc") as full, xr.open_dataset(run / "dt0.5_seed1.nc") as half:
+        assert half.attrs["steps"] == 2 * full.attrs["steps"]
+        assert half["time"].values[-1] == pytest.approx(full["time"].values[-1], rel=1e-9)
     assert len(sorted((results / "points").rglob("*.nc"))) == 9
     lines = (results / "timestep_check.csv").read_text().splitlines()
     assert lines[0].startswith("mach,eta0,seed,component")
-    assert len(lines) == 1 + 2 * 2 * 4
+    assert len(lines) == 1 + 2 * 2 * 5
     assert all(line.endswith((",pass", ",FAIL")) for line in lines[1:])
     assert len(list((results / "logs").rglob("*.log"))) >= 8 + 8 + 2 + 4
     assert len(list((results / "benchmarks").rglob("*.tsv"))) >= 8 + 8 + 2 + 4
