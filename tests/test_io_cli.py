@@ -81,6 +81,56 @@ def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
     assert not (tmp_path / "x.nc").exists()
 
 
+#: outputs that would destroy data or cannot be written: argv (with {state}, {series}, {tmp}
+#: and {copy}, a copy of the state to overwrite), words of the one-line refusal
+NEVER_LOST = [
+    (["shear", "{copy}", "--eta0", "1e-2", "--steps", "20", "--sample-every", "10",
+      "--checkpoint", "{tmp}/c1.nc", "--out", "{tmp}/c1.nc"], "--out and --checkpoint are the same"),
+    (["shear", "{copy}", "--eta0", "1e-2", "--steps", "20", "--sample-every", "10",
+      "--out", "{copy}"], "is also the input state"),
+    (["analyse", "{copy}", "--out", "{copy}"], "is also the input series"),
+    (["relax", "--mach", "3", "--n-side", "8", "--out", "{copy}/x.nc"], "is a file, not a folder"),
+    (["relax", "--mach", "3", "--n-side", "8", "--out", "{tmp}"], "is a folder"),
+]
+
+
+@pytest.mark.parametrize("argv, words", NEVER_LOST)
+def test_no_output_overwrites_an_input_or_goes_nowhere(files, tmp_path, capsys, argv, words):
+    """Each is refused before any work with exit 2 and one line that names the option,
+    no traceback, and the input byte for byte unchanged."""
+    state, series = files
+    copy = tmp_path / "copy.nc"
+    copy.write_bytes(state.read_bytes())
+    argv = [a.format(state=state, series=series, tmp=tmp_path, copy=copy) for a in argv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err and err.count("\n") == 1, err
+    assert copy.read_bytes() == state.read_bytes()
+    assert not (tmp_path / "c1.nc").exists()
+
+
+def test_a_second_run_on_the_same_output_is_refused_naming_the_first(files, tmp_path):
+    """While one run writes OUT, another with the same OUT is refused with the holder's
+    process named; once the first is done, OUT is free again."""
+    state, _ = files
+    out = tmp_path / "same.nc"
+    command = [sys.executable, "-m", "sph", "shear", str(state), "--eta0", "1e-2",
+               "--sample-every", "20", "--quiet", "--out", str(out), "--steps"]
+    first = subprocess.Popen(command + ["40000"])
+    try:
+        for _ in range(600):  # the lock is taken before the run starts
+            if (tmp_path / "same.nc.lock").exists() and (tmp_path / "same.nc.lock").read_text():
+                break
+            subprocess.run(["sleep", "0.05"])
+        second = subprocess.run(command + ["20"], capture_output=True, text=True)
+        assert second.returncode == 2
+        assert f"being written by process {first.pid}" in second.stderr
+    finally:
+        first.terminate()
+        first.wait(timeout=60)
+    assert not (tmp_path / "same.nc.lock").exists()
+
+
 def test_unreadable_state_is_refused(tmp_path, capsys):
     bad = tmp_path / "bad.nc"
     bad.write_bytes(b"not netcdf at all")

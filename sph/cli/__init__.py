@@ -16,7 +16,12 @@ import importlib
 import inspect
 import sys
 
+from ..data.outputs import claimed
 from ..errors import InputError, RunFailed, RunInterrupted
+
+#: command-line arguments that name files a command reads, and files it writes
+INPUTS = ("state", "series", "points", "summary", "timestep", "resolution", "waves", "file")
+OUTPUTS = ("out", "csv")
 
 #: the module of each command
 COMMANDS = {
@@ -31,6 +36,20 @@ def default_of(function, name: str):
     """The default of keyword ``name`` of ``function``: the one source of a default that
     the Python API and the command line share."""
     return inspect.signature(function).parameters[name].default
+
+
+def _files(args, names) -> dict:
+    """Option name -> path of the file arguments ``names`` that ``args`` has."""
+    files = {}
+    for name in names:
+        value = getattr(args, name, None)
+        flag = name if name in ("state", "series", "points", "file", "waves") else f"--{name}"
+        for k, path in enumerate(value if isinstance(value, list) else [value]):
+            if path is not None:
+                files[f"{flag}[{k}]" if isinstance(value, list) and len(value) > 1 else flag] = path
+    if names is OUTPUTS and not getattr(args, "no_checkpoint", True):
+        files["--checkpoint"] = args.checkpoint or f"{args.out}.checkpoint"
+    return files
 
 
 def parser(argv) -> argparse.ArgumentParser:
@@ -51,7 +70,8 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser(argv).parse_args(argv)
     try:
-        args.handler(args)
+        with claimed(_files(args, OUTPUTS), _files(args, INPUTS)):
+            args.handler(args)
     except InputError as err:
         print(f"sph {args.command}: error: {err}", file=sys.stderr)
         return 2
