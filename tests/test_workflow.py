@@ -161,6 +161,9 @@ BAD_CONFIGS = {
     "empty grid": ("eta0: []\n", "eta0"),
     "not in grid": ("figures: {pdf_eta0: [5.0e-5]}\n", "figures.pdf_eta0[0]"),
     "key moved to analysis": ("figures: {pdf_bins: 81}\n", "figures.pdf_bins"),
+    "title of two lines": ('title: "x\\n.. raw:: html"\n', "title"),
+    "dt factor with no whole number of records": ("timestep_check: {dt_factor: 0.3}\n",
+                                                  "timestep_check.dt_factor"),
 }
 
 
@@ -176,6 +179,27 @@ def test_bad_config_is_refused_before_any_job(tmp_path, case):
     message = run.stdout + run.stderr
     assert "config error" in message and key in message, message[-2000:]
     assert not (where / "results").exists()
+
+
+@pytest.mark.workflow
+def test_a_hostile_title_breaks_nothing(smoke, tmp_path):
+    """A title starting with "-", with braces and with mathtext: the figure and findings
+    jobs run (a dry run schedules them without a wildcard error; the commands they run
+    draw and write), the HTML escapes it, and the report shows it as a literal."""
+    title = "-{x} $x^$ <script>"
+    (smoke / "hostile.yaml").write_text(f"title: '{title}'\n")
+    jobs = dry_run_jobs(smoke, "config/smoke.yaml", "hostile.yaml")
+    assert "findings" in jobs and "figure_viscosity" in jobs
+    run = snakemake(smoke, "--cores", "2", "--configfile", "config/smoke.yaml", "hostile.yaml")
+    assert run.returncode == 0, run.stderr[-3000:]
+    findings = (smoke / "reports/smoke/findings.html").read_text()
+    assert "&lt;script&gt;" in findings and "<script>" not in findings
+    run = snakemake(smoke, "--configfile", "config/smoke.yaml", "hostile.yaml", "--report",
+                    str(tmp_path / "report.html"))
+    assert run.returncode == 0, run.stderr[-3000:]
+    # put the smoke campaign back as the other tests expect it
+    run = snakemake(smoke, "--cores", "2", "--configfile", "config/smoke.yaml")
+    assert run.returncode == 0, run.stderr[-3000:]
 
 
 def dry_run_jobs(where: Path, *configs: str, env=None) -> dict[str, int]:

@@ -37,7 +37,8 @@ MARKERS = {"eta_kin": ("o", "C0", r"$\eta_{\rm kin}$"), "eta_pot": ("s", "C1", r
 
 def _title(fig, title: str, quick_look: bool) -> None:
     text = title + ("\n[QUICK LOOK: short runs, not the paper's statistics]" if quick_look else "")
-    fig.suptitle(text, fontsize=9, color="C3" if quick_look else "k")
+    # parse_math=False: a title is the user's text, never mathtext ("$x^$" must not fail)
+    fig.suptitle(text, fontsize=9, color="C3" if quick_look else "k", parse_math=False)
 
 
 def _against_eta0(ax, ylabel: str, legend_size: float) -> None:

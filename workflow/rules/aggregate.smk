@@ -32,7 +32,7 @@ rule summarize:
         summary=SUMMARY,
     params:
         code=CODE["analysis"],
-        config=json.dumps(config, sort_keys=True),
+        config=lambda wildcards: CONFIG_JSON,
     log:
         f"{LOGS}/summarize.log",
     benchmark:

@@ -10,6 +10,9 @@ from sph.campaign.config import format_value, steps_at
 from sph.data.fingerprint import stage_fingerprint
 
 CAMPAIGN = config["campaign"]
+# the resolved config for the provenance of the summaries; given to params through a
+# function, so that Snakemake does not read braces in it (a title's) as wildcards
+CONFIG_JSON = json.dumps(config, sort_keys=True)
 RESULTS = f"results/{CAMPAIGN}"
 REPORTS = f"reports/{CAMPAIGN}"
 LOGS = f"{RESULTS}/logs"

@@ -1,7 +1,10 @@
 """Stage 4: the figures (PNG and PDF) in reports/<campaign>/, one rule per row of FIGURES:
 the paper's Figs. 1-4 from the summary and the snapshot runs, and the validation figures."""
 
-FIGURE_STYLE = f"--title {shlex.quote(config['title'])}{' --quick-look' if config['quick_look'] else ''}"
+# "--title=..." keeps a title that starts with "-" an argument; a function keeps Snakemake
+# from reading braces in it as wildcards
+FIGURE_STYLE = (f"--title={shlex.quote(config['title'])}"
+                f"{' --quick-look' if config['quick_look'] else ''}")
 
 # One row per figure. "command": the subcommand of `sph figures`; "stem": the outputs
 # reports/<campaign>/<stem>.png and .pdf; "caption": workflow/report/<caption>.rst, also
@@ -55,7 +58,7 @@ for fig in FIGURES:
             pdf=f"{REPORTS}/{fig['stem']}.pdf",
         params:
             code=CODE["figures"],
-            style=FIGURE_STYLE,
+            style=lambda wildcards: FIGURE_STYLE,
             command=fig["command"],
             # the inputs and options as `sph figures` takes them
             args=" ".join(

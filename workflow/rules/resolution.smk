@@ -9,7 +9,7 @@ rule resolution_summary:
         summary=RESOLUTION,
     params:
         code=CODE["analysis"],
-        config=json.dumps(config, sort_keys=True),
+        config=lambda wildcards: CONFIG_JSON,
     log:
         f"{LOGS}/resolution_summary.log",
     benchmark:

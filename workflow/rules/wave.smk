@@ -56,7 +56,7 @@ rule findings:
                     labels={"figure": "findings"}),
     params:
         code=CODE["analysis"],
-        title=config["title"],
+        title=lambda wildcards: shlex.quote(f"--title={config['title']}"),
         resolution=lambda wildcards, input: (f"--resolution {input.resolution[0]}"
                                              if input.resolution else ""),
     log:
@@ -66,5 +66,5 @@ rule findings:
     resources:
         **job_resources(),
     shell:
-        "sph findings {input.summary} --title {params.title:q} --out {output.html} "
+        "sph findings {input.summary} {params.title} --out {output.html} "
         "{params.resolution} > {log} 2>&1"

@@ -13,8 +13,10 @@ properties:
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
     default: paper
   title:
-    description: one-line label printed on every figure and in the report
+    description: one-line label printed on every figure and in the report (no line breaks, at most 200 characters)
     type: string
+    pattern: "^[^\\n\\r]*$"
+    maxLength: 200
     default: "Ellero, Espanol & Adams (2010) campaign"
   quick_look:
     description: true for short runs; figures and captions then say they are a quick look, not the paper's statistics
