@@ -72,13 +72,36 @@ def test_info_prints_parameters_and_provenance(files, capsys):
     (["relax", "--mach", "1", "--n-side", "3", "--out", "{tmp}/x.nc"], "n_side = 3"),
     (["relax", "--mach", "1", "--kappa", "9", "--n-side", "12", "--out", "{tmp}/x.nc"],
      "kappa = 9.0"),
+    *[(["shear", "{state}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",
+        "--dt-factor", f, "--out", "{tmp}/x.nc"], "dt_factor") for f in ("0", "-1", "nan", "2")],
+    (["timestep-check", "{point}", "--dt-factor", "0.5", "--out", "{tmp}/x.nc", "--csv",
+      "{tmp}/x.csv"], "no runs at dt_factor = 0.5"),
+    (["summarize", "{point}", "--timestep", "{point}", "--out", "{tmp}/x.nc"],
+     "expected a timestep_check file"),
+    (["resolution-summary", "{point}", "--config-json", "{{bad", "--out", "{tmp}/x.nc"],
+     "--config-json is not valid JSON"),
+    (["figures", "fig1", "--summary", "{point}", "--out", "{tmp}/x.xyz"], "one of"),
+    (["shear", "{edited}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10", "--out",
+      "{tmp}/x.nc"], "model attributes are not valid"),
+    (["shear", "{few}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10", "--out",
+      "{tmp}/x.nc"], "needs 144"),
 ])
 def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
+    """Exit 2, one line naming what is wrong, no traceback, no output."""
     state, series = files
-    argv = [a.format(state=state, series=series, tmp=tmp_path) for a in argv]
+    point = tmp_path / "point.nc"
+    assert main(["analyse", str(series), "--out", str(point)]) == 0
+    ds = sph.read_dataset(state)
+    edited, few = tmp_path / "edited.nc", tmp_path / "few.nc"
+    ds.assign_attrs(n_side="abc").to_netcdf(edited)
+    ds.isel(particle=slice(0, 100)).to_netcdf(few)
+    capsys.readouterr()
+    argv = [a.format(state=state, series=series, tmp=tmp_path, point=point, edited=edited,
+                     few=few) for a in argv]
     assert main(argv) == 2
-    assert words in capsys.readouterr().err
-    assert not (tmp_path / "x.nc").exists()
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err and err.count("\n") == 1, err
+    assert not (tmp_path / "x.nc").exists() and not (tmp_path / "x.csv").exists()
 
 
 #: outputs that would destroy data or cannot be written: argv (with {state}, {series}, {tmp}

@@ -25,6 +25,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.backend_bases import FigureCanvasBase  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
@@ -341,6 +342,10 @@ def fig_kappa(resolution: xr.Dataset, title: str = "", quick_look: bool = False)
     _title(fig, title, quick_look)
     fig.tight_layout(rect=(0, 0, 1, 0.92))
     return fig
+
+
+#: file formats figures can be saved in (by suffix)
+FORMATS = frozenset(FigureCanvasBase.get_supported_filetypes())
 
 
 def save(fig, paths) -> None:

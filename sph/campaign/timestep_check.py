@@ -17,6 +17,7 @@ import numpy as np
 import xarray as xr
 
 from ..analysis.point import BURST_RATIO
+from ..errors import ParameterError
 from .config import format_value
 
 CHECKED = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy")
@@ -29,7 +30,8 @@ def _reference_and_small(points: xr.Dataset, dt_factor: float):
     factors = points["dt_factor"].values
     for wanted in (1.0, dt_factor):
         if not np.any(np.isclose(factors, wanted)):
-            raise ValueError(f"no runs at dt_factor = {wanted:g} (found {list(factors)})")
+            raise ParameterError(f"--dt-factor {dt_factor:g}: the points given have no runs at "
+                                 f"dt_factor = {wanted:g} (they have {', '.join(f'{f:g}' for f in factors)})")
     pick = [points.sel(dt_factor=factors[np.isclose(factors, f)][0]).drop_vars("dt_factor")
             for f in (1.0, dt_factor)]
     return pick[0], pick[1]

@@ -72,6 +72,11 @@ def main(argv=None) -> int:
     try:
         with claimed(_files(args, OUTPUTS), _files(args, INPUTS)):
             args.handler(args)
+    except BrokenPipeError:  # the reader went away (sph info F | head): not an error
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except InputError as err:
         print(f"sph {args.command}: error: {err}", file=sys.stderr)
         return 2

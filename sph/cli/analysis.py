@@ -11,6 +11,7 @@ from ..campaign.summary import open_points, resolution_summary, summarize, wave_
 from ..campaign.timestep_check import timestep_check, timestep_table
 from ..data.netcdf import read_dataset, write_dataset
 from ..data.provenance import provenance_attrs
+from ..errors import ParameterError
 from . import default_of
 
 
@@ -67,6 +68,17 @@ def register(sub) -> None:
     fd.set_defaults(handler=_findings)
 
 
+def _config(text: str) -> dict:
+    """The --config-json option as a mapping."""
+    try:
+        config = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise ParameterError(f"--config-json is not valid JSON ({err})") from None
+    if not isinstance(config, dict):
+        raise ParameterError(f"--config-json = {text[:40]!r} is not allowed: a JSON object")
+    return config
+
+
 def _analyse(args) -> None:
     point = analyse_run(read_dataset(args.series, kind="series"), bins=args.bins, span=args.span)
     point.attrs.update(provenance_attrs({"bins": args.bins, "span": args.span},
@@ -83,7 +95,7 @@ def _timestep_check(args) -> None:
 
 def _summarize(args) -> None:
     check = read_dataset(args.timestep, kind="timestep_check")
-    summary = summarize(open_points(args.points), check, json.loads(args.config_json),
+    summary = summarize(open_points(args.points), check, _config(args.config_json),
                         inputs=[*args.points, args.timestep])
     write_dataset(summary, args.out)
 
@@ -95,7 +107,7 @@ def _wave_summary(args) -> None:
 
 def _resolution_summary(args) -> None:
     write_dataset(resolution_summary([read_dataset(p, kind="point") for p in args.points],
-                                     json.loads(args.config_json), inputs=args.points), args.out)
+                                     _config(args.config_json), inputs=args.points), args.out)
 
 
 def _findings(args) -> None:

@@ -23,6 +23,11 @@ def register(sub) -> None:
 
 
 def _figures(args) -> None:
+    for path in args.out:
+        suffix = path.rpartition(".")[2].lower() if "." in path else ""
+        if suffix not in figures.FORMATS:
+            raise ParameterError(f"--out {path}: the format is read from the suffix, one of "
+                                 f"{', '.join(sorted(figures.FORMATS))}")
     style = {"title": args.title, "quick_look": args.quick_look}
     if args.figure == "wave":
         if not (args.waves and args.summary):

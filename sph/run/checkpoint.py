@@ -88,7 +88,10 @@ class Checkpointer:
     def load(self) -> dict | None:
         if self.path is None or not self.path.is_file():
             return None
-        ds = read_dataset(self.path, kind="checkpoint")
+        try:
+            ds = read_dataset(self.path, kind="checkpoint")
+        except FileContractError as err:
+            raise FileContractError(f"the checkpoint {err}; delete it to start the run afresh") from None
         if ds.attrs.get("run_identity") != self.identity:
             raise FileContractError(
                 f"{self.path}: checkpoint of another run (its configuration or input differs); "
@@ -96,6 +99,17 @@ class Checkpointer:
         payload = _from_dataset(ds)
         self._last_step = int(payload.get("steps", 0))
         return payload
+
+    @contextlib.contextmanager
+    def reading(self):
+        """Around the code that resumes from :meth:`load`'s payload: a payload that lacks
+        what the run needs is a damaged checkpoint, said in one line."""
+        try:
+            yield
+        except (KeyError, ValueError, IndexError, TypeError) as err:
+            raise FileContractError(f"{self.path}: the checkpoint is incomplete or damaged "
+                                    f"({type(err).__name__}: {err}); delete it to start the "
+                                    "run afresh") from None
 
     def due(self, steps: int) -> bool:
         if self.path is None:

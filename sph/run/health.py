@@ -45,6 +45,13 @@ def diagnose(engine: Integrator, step: TimeStep, limits: HealthLimits,
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             return f"{where}: {name} of particle {engine.ids[bad[0]]} is {values[bad[0]]}; {cause}"
+    for name, values in (("x", engine.x), ("y", engine.y)):
+        # the wrap moves a particle back by one box length: one that crossed more in a
+        # step is left outside
+        bad = np.flatnonzero((values < 0) | (values >= p.box_length))
+        if bad.size:
+            return (f"{where}: particle {engine.ids[bad[0]]} moved farther than the box in one "
+                    f"step ({name} = {values[bad[0]]:.3g}, L = {p.box_length:g}); {cause}")
     rho = p.mass * engine.d / p.rho0
     for i, bound, word in ((int(np.argmin(rho)), limits.density[0], "below"),
                            (int(np.argmax(rho)), limits.density[1], "above")):

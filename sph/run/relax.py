@@ -11,7 +11,8 @@ import xarray as xr
 from ..data.provenance import now, provenance_attrs
 from ..engine.integrate import Integrator
 from ..engine.timestep import choose_time_step
-from ..errors import ParameterError, RelaxationError, RunInterrupted, SimulationError
+from ..errors import (FileContractError, ParameterError, RelaxationError, RunInterrupted,
+                      SimulationError)
 from .checkpoint import Checkpointer, deferred_signals, run_identity
 from .health import HealthLimits, diagnose
 from .lattice import lattice_order, perturbed_lattice
@@ -66,9 +67,10 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
         history = {"lattice_order": [], "v_rms": []}
         earlier_wall = 0.0
     else:
-        engine = Integrator.restore(unsheared, saved)
-        history = {k: list(saved[k]) for k in ("lattice_order", "v_rms")}
-        started, earlier_wall = saved["time_start"], saved["wall_seconds"]
+        with checkpoint.reading():
+            engine = Integrator.restore(unsheared, saved)
+            history = {k: list(saved[k]) for k in ("lattice_order", "v_rms")}
+            started, earlier_wall = saved["time_start"], saved["wall_seconds"]
     report = Progress(max_steps, "relax", enabled=progress)
     with deferred_signals() as stop:
         while not (history["v_rms"] and history["lattice_order"][-1] * n < order_tol
@@ -120,4 +122,10 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
 
 def state_params(state: xr.Dataset, **changes) -> Params:
     """The model parameters a state was relaxed with, with ``changes`` applied."""
-    return Params.from_attrs(state.attrs).replace(**changes)
+    try:
+        own = Params.from_attrs(state.attrs)
+    except (TypeError, ValueError) as err:  # a hand-edited attribute: not a number
+        if isinstance(err, ParameterError):
+            raise
+        raise FileContractError(f"the state's model attributes are not valid: {err}") from None
+    return own.replace(**changes)

@@ -18,7 +18,7 @@ from ..engine.box import streaming_velocity
 from ..engine.integrate import Integrator
 from ..engine.stress import observables
 from ..engine.timestep import choose_time_step, flow_limit, force_limit, friction_limit
-from ..errors import ParameterError, RunInterrupted, SimulationError
+from ..errors import FileContractError, ParameterError, RunInterrupted, SimulationError
 from .checkpoint import Checkpointer, deferred_signals, run_identity
 from .health import HealthLimits, diagnose
 from .params import Params, positive_int
@@ -146,6 +146,11 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
             raise ParameterError(f"{name} = {getattr(params, name)!r} does not match the state's "
                                  f"{getattr(own, name)!r}: relax a state with these parameters")
     started, wall = now(), time.perf_counter()
+    if not (math.isfinite(dt_factor) and 0 < dt_factor <= 1):
+        raise ParameterError(f"dt_factor = {dt_factor!r} is not allowed: 0 < dt_factor <= 1")
+    if not all(state[v].size == params.n_particles for v in ("x", "y", "vx", "vy")):
+        raise FileContractError(f"the state has {state['x'].size} particles, but its n_side = "
+                                f"{params.n_side} needs {params.n_particles}")
     step = choose_time_step(params, factor=dt_factor)
     run = {"steps": steps, "sample_every": sample_every, "accel_every": accel_every,
            "snapshot_every": snapshot_every, "dt_factor": dt_factor}
@@ -162,9 +167,11 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
         engine = Integrator(params, x, y, vx, vy)
         earlier_wall = 0.0
     else:
-        engine = Integrator.restore(params, saved)
-        started, earlier_wall = saved["time_start"], saved["wall_seconds"]
-    rec = _Recorder(n_records, params.n_particles, PROFILE_BINS, saved)
+        with checkpoint.reading():
+            engine = Integrator.restore(params, saved)
+            started, earlier_wall = saved["time_start"], saved["wall_seconds"]
+    with checkpoint.reading():
+        rec = _Recorder(n_records, params.n_particles, PROFILE_BINS, saved)
     report = Progress(steps, f"shear eta0={params.eta0:g} Ma={params.mach:g}", enabled=progress)
 
     def finished(status: str, **extra) -> xr.Dataset:
