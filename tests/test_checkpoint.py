@@ -98,6 +98,25 @@ def test_checkpoint_of_another_run_is_refused(state_file, tmp_path, capsys):
                   progress=False, checkpoint=ckpt)
 
 
+def test_a_damaged_checkpoint_is_named_with_the_way_out(state_file, tmp_path):
+    """A checkpoint without one of its variables, or truncated, is refused in one line
+    that says it is the checkpoint and that deleting it starts afresh."""
+    state = sph.read_dataset(state_file)
+    params = sph.state_params(state, eta0=1e-3)
+    path = tmp_path / "c.nc"
+    sph.shear(state, params, steps=200, sample_every=50, progress=False,
+              checkpoint=Checkpointer(path, every_steps=100))
+    saved = sph.read_dataset(path)
+    saved.drop_vars("x").to_netcdf(tmp_path / "dropped.nc")
+    with pytest.raises(sph.FileContractError, match="incomplete or damaged.*delete it"):
+        sph.shear(state, params, steps=200, sample_every=50, progress=False,
+                  checkpoint=Checkpointer(tmp_path / "dropped.nc"))
+    (tmp_path / "cut.nc").write_bytes(path.read_bytes()[:1000])
+    with pytest.raises(sph.FileContractError, match="^the checkpoint .*delete it to start"):
+        sph.shear(state, params, steps=200, sample_every=50, progress=False,
+                  checkpoint=Checkpointer(tmp_path / "cut.nc"))
+
+
 def test_relaxation_interrupted_and_resumed_equals_uninterrupted(tmp_path):
     """The prerun, stopped by SIGTERM between cycles and resumed from its
     checkpoint, gives the same state to the bit."""
