@@ -1,10 +1,11 @@
 # The paper's campaign (Ellero, Espanol & Adams, PRE 82, 046702, 2010, Sec. IV) and the
 # default. Every key is described in workflow/schemas/config.schema.yaml.
 # Numbers in exponent form need a dot in YAML: 1.0e-5, not 1e-5.
-# Cost: 2 Mach x 12 eta0 x 2 time steps = 48 runs of 1.1e6 steps at N = 1024: about
-# 7.5 min each on one core, but about 35 min for the 10 runs in the kinetic regime
-# (Ma 3, eta0 <= 3e-4), and 6 more runs of the resolution study (kappa 2.5, 4, 5; their
-# cost grows as kappa^2): roughly 6-7 hours on 2 cores.
+# Cost: 2 Mach x 12 eta0 = 24 runs of 1.1e6 steps at N = 1024 and the same 24 again at
+# dt/2 with 2.2e6 steps (the same physical time): about 7.5 min a million steps on one
+# core, but about 35 min for the runs in the kinetic regime (Ma 3, eta0 <= 3e-4), and 6
+# more runs of the resolution study (kappa 2.5, 4, 5; their cost grows as kappa^2):
+# roughly 10 hours on 2 cores (projected).
 campaign: paper
 title: "Ellero, Espanol & Adams (2010): N = 32^2, kappa = 3, 1.1e6 steps"
 quick_look: false
