@@ -1,7 +1,7 @@
 """SPH shear-viscosity campaign after Ellero, Espanol & Adams, PRE 82, 046702 (2010).
 
     snakemake --cores 2                                   # the paper's campaign (config/config.yaml)
-    snakemake --cores 2 --configfile config/quick.yaml    # the same grid, short runs (~30 min)
+    snakemake --cores 2 --configfile config/quick.yaml    # the same grid, short runs (~40 min)
     snakemake --cores 2 --configfile config/smoke.yaml    # CI smoke test (1-3 min)
     snakemake --report reports/report.html [--configfile ...]
 
