@@ -29,7 +29,7 @@ STATIONARY_SIGMA, STATIONARY_REL = 3.0, 0.02
 #: BALANCE_SIGMA combined standard errors and BALANCE_REL of |eta_total|
 BALANCE_SIGMA, BALANCE_REL = 3.0, 0.02
 #: dissipation bursts: the largest record of D over its median above this (clean runs
-#: stay below 2; the unstable time step of Ma 3, eta0 = 1 reached 1500)
+#: measured 1.02-1.42; unstable time steps at Ma 3 reached 72, 151 and 1500)
 BURST_RATIO = 10.0
 
 
@@ -60,11 +60,11 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     ``run_failed`` = 1 with its diagnosis in ``failure``; the summary, the
     figures and the findings then mark the point failed instead of using it.
 
-    The transient is cut by :func:`sph.analysis.equilibration_cut` on the
+    The transient is cut by :func:`sph.analysis.statistics.equilibration_cut` on the
     total P_xy; records from the cut on, and acceleration samples taken after
     the end of the last discarded record window, are used. Standard errors
-    come from blocking (:func:`sph.analysis.block_average`). The PDF of a_x is
-    scaled to unit variance (:func:`sph.analysis.scaled_pdf`, ``bins`` bins
+    come from blocking (:func:`sph.analysis.statistics.block_average`). The PDF of a_x is
+    scaled to unit variance (:func:`sph.analysis.statistics.scaled_pdf`, ``bins`` bins
     over +-``span`` standard deviations).
     """
     attrs = series.attrs
@@ -171,6 +171,7 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     describe(point)
     model = {k: attrs[k].item() if hasattr(attrs[k], "item") else attrs[k] for k in MODEL_ATTRS}
     point.attrs = {"sph_kind": "point", **model,
-                   "transient_criterion": "sph.analysis.equilibration_cut on P_xy_kin + P_xy_pot "
-                                          "+ P_xy_diss (max effective samples, Chodera 2016)"}
+                   "transient_criterion": "sph.analysis.statistics.equilibration_cut on "
+                                          "P_xy_kin + P_xy_pot + P_xy_diss (max effective "
+                                          "samples, Chodera 2016)"}
     return point

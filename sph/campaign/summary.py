@@ -100,7 +100,7 @@ def wave_summary(waves: list[xr.Dataset], inputs=()) -> xr.Dataset:
     """Decay fits of shear-wave runs over (mach, eta0): eta_eff = rho0 rate / k^2.
 
     The noise level of each amplitude is the rms of its out-of-phase (cosine)
-    projection; :func:`sph.analysis.fit_decay` flags runs that ring or do not
+    projection; :func:`sph.analysis.statistics.fit_decay` flags runs that ring or do not
     decay exponentially, and their eta_eff is kept but marked invalid.
     """
     rows = []

@@ -1,7 +1,7 @@
 """Verlet pair list with a skin, built from a cell list that sees sheared images.
 
 The list holds every pair (i < j) closer than rc = h + skin under the
-Lees-Edwards minimum image (:func:`sph.box.separation`). It stores indices
+Lees-Edwards minimum image (:func:`sph.engine.box.separation`). It stores indices
 only: the geometry is recomputed at each step, so a particle crossing the box
 edge does not invalidate it. Building is O(N): particles are sorted by cell
 (which also keeps neighbours close in memory), and for each particle the
@@ -79,7 +79,7 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
     particles (y by 0 or +-L with x by +-offset; x by a multiple of L) is known
     per cell and the inner loop needs no minimum-image arithmetic. Returns
     ``neighbours``, a larger copy when it overflowed. With fewer than 4 cells a
-    side every pair is tested with :func:`sph.box.separation` (small boxes).
+    side every pair is tested with :func:`sph.engine.box.separation` (small boxes).
     """
     n = x.shape[0]
     rc2 = rc * rc

@@ -37,7 +37,7 @@ class Params:
     shear_rate  imposed shear rate [1/time]
     rho0        reference density [mass/length^2]
     box_length  L [length]
-    dt          time step [time]; None chooses it (see :mod:`sph.timestep`)
+    dt          time step [time]; None chooses it (see :mod:`sph.engine.timestep`)
     seed        seed of the initial perturbation
     skin        Verlet skin as a fraction of h
     boundary    "lees-edwards" (sheared at shear_rate) or "periodic" (no shear: the

@@ -126,7 +126,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     a_x of all particles; every ``snapshot_every`` steps (0: never) the fields.
     ``inputs`` are paths whose sha256 goes into the provenance (the state file).
     With a ``checkpoint``, the run saves itself periodically and on SIGTERM or
-    SIGINT (then raises :class:`~sph.checkpoint.RunInterrupted`), and resumes
+    SIGINT (then raises :class:`~sph.errors.RunInterrupted`), and resumes
     from it bit for bit. A run that leaves ``limits`` (or produces NaN) raises
     :class:`SimulationError` with a diagnosis and the partial series.
     """

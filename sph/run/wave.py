@@ -9,7 +9,7 @@ A(t) = (2/N) sum_i v_x,i sin(k y_i) (and its cosine partner, which shows a
 drift of the phase). Where the particle arrangement responds elastically
 (small eta0: the background pressure from the self term gives it a shear
 modulus) the amplitude oscillates instead of decaying;
-:func:`sph.analysis.fit_decay` detects that and says where the fit is valid.
+:func:`sph.analysis.statistics.fit_decay` detects that and says where the fit is valid.
 """
 
 import math
