@@ -82,11 +82,13 @@ def density_pass(particles, lists, model, offset):
     return n_compact
 
 
-@njit(cache=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def force_pass(particles, lists, model, obs):
     """Pair forces into ``particles.fx``, ``fy`` [mass length/time^2]; virials into ``obs``.
 
     ``particles.pressure_term`` and ``inv_rho`` are scratch (p/rho^2 and 1/rho).
+    ``error_model="numpy"``: a division by r^2 = 0 (coincident particles) gives
+    inf, which the health check reports, instead of a test and branch every pair.
     """
     vx, vy, d, fx, fy = particles.vx, particles.vy, particles.d, particles.fx, particles.fy
     pressure_term, inv_rho = particles.pressure_term, particles.inv_rho

@@ -101,35 +101,44 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
     most = 0
     for c in range(n_cells * n_cells):
         most = max(most, start[c + 1] - start[c])
+    # the (at most 12) cells around a cell, with the shift of i into their image
+    scanned = np.empty(12, dtype=np.int64)
+    x_shift = np.empty(12)
+    y_shift = np.empty(12)
     for cy in range(n_cells):
         for cx in range(n_cells):
+            n_scanned = 0
+            for sy in range(-1, 2):
+                row = cy + sy
+                if row == n_cells:  # image above: x + offset, y + L
+                    row, image, col0, width = 0, 1, int(math.floor(cx - shift)) - 1, 4
+                elif row < 0:  # image below: x - offset, y - L
+                    row, image, col0, width = n_cells - 1, -1, int(math.floor(cx + shift)) - 1, 4
+                else:
+                    image, col0, width = 0, cx - 1, 3
+                for k in range(width):
+                    col = col0 + k
+                    wraps = (col + 2 * n_cells) // n_cells - 2  # col0 >= -n_cells - 1
+                    scanned[n_scanned] = row * n_cells + col - wraps * n_cells
+                    x_shift[n_scanned] = image * offset + wraps * box_length
+                    y_shift[n_scanned] = image * box_length
+                    n_scanned += 1
             c = cy * n_cells + cx
             for i in range(start[c], start[c + 1]):  # i ascends: cells are in storage order
                 first[i] = n_pairs
-                if n_pairs + 12 * most > neighbours.shape[0]:  # at most 12 cells are scanned
+                if n_pairs + 12 * most > neighbours.shape[0]:
                     neighbours = _grown(neighbours, n_pairs + 12 * most)
-                xi = x[i]
-                yi = y[i]
-                for sy in range(-1, 2):
-                    row = cy + sy
-                    if row == n_cells:  # image above: x + offset, y + L
-                        row, image, col0, width = 0, 1, int(math.floor(cx - shift)) - 1, 4
-                    elif row < 0:  # image below: x - offset, y - L
-                        row, image, col0, width = n_cells - 1, -1, int(math.floor(cx + shift)) - 1, 4
-                    else:
-                        image, col0, width = 0, cx - 1, 3
-                    y_image = yi - image * box_length
-                    for k in range(width):
-                        col = col0 + k
-                        wraps = (col + 2 * n_cells) // n_cells - 2  # col0 >= -n_cells - 1
-                        cj = row * n_cells + col - wraps * n_cells
-                        x_image = xi - image * offset - wraps * box_length
-                        for j in range(max(start[cj], i + 1), start[cj + 1]):
-                            dx = x_image - x[j]
-                            dy = y_image - y[j]
-                            if dx * dx + dy * dy < rc2:
-                                neighbours[n_pairs] = j
-                                n_pairs += 1
+                for m in range(n_scanned):
+                    cj = scanned[m]
+                    x_image = x[i] - x_shift[m]
+                    y_image = y[i] - y_shift[m]
+                    for j in range(max(start[cj], i + 1), start[cj + 1]):
+                        # branch-free: about a third of the candidates pass, a branch
+                        # the CPU cannot predict
+                        dx = x_image - x[j]
+                        dy = y_image - y[j]
+                        neighbours[n_pairs] = j
+                        n_pairs += dx * dx + dy * dy < rc2
     first[n] = n_pairs
     return neighbours
 
