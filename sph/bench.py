@@ -1,12 +1,18 @@
 """Speed benchmark of the engine: ``python -m sph.bench [--sizes 32 64 128 256]``.
 
 For each N = n_side^2 at kappa = 3 (single thread, after JIT warm-up, in a
-fresh process per size so that peak memory is that size's own): a disordered
-configuration (lattice sites moved by up to 3 spacings, particle order
-shuffled as a flow would) is sheared at Ma 0.1, eta0 = 0.1 with the paper's
-dt; after a warm-up it runs ``--repeats`` blocks of steps and prints the
-median wall time per step, particle-steps per second, pairs per step (inside
-h, and in the Verlet list), rebuilds, and peak resident memory.
+fresh process per size and regime so that peak memory is that case's own): a
+disordered configuration (lattice sites moved by up to 3 spacings, particle
+order shuffled as a flow would) is sheared with the paper's dt, in two regimes:
+
+- calm: Ma 0.1, eta0 = 0.1, the particles at the streaming velocity;
+- kinetic: Ma 3, eta0 = 1e-5, with random peculiar velocities of rms c_s in
+  each direction, as in the kinetic regime of the paper's Fig. 1, where the
+  Verlet list lasts only a few steps.
+
+After a warm-up it runs ``--repeats`` blocks of steps and prints the median wall
+time per step, particle-steps per second, pairs per step (inside h, and in the
+Verlet list), steps per list rebuild, and peak resident memory.
 """
 
 import argparse
@@ -19,22 +25,27 @@ import time
 import numpy as np
 
 
-def measure(n_side: int, repeats: int, particle_steps: float) -> dict:
-    """One size, in this process."""
+#: (mach, eta0, rms peculiar velocity / c_s) of each regime
+REGIMES = {"calm": (0.1, 0.1, 0.0), "kinetic": (3.0, 1e-5, 1.0)}
+
+
+def measure(n_side: int, regime: str, repeats: int, particle_steps: float) -> dict:
+    """One size in one regime, in this process."""
     from .engine.box import streaming_velocity
     from .engine.integrate import Integrator
     from .engine.timestep import choose_time_step
     from .run.lattice import perturbed_lattice
     from .run.params import Params
 
-    p = Params(n_side=n_side, mach=0.1, eta0=0.1)
+    mach, eta0, thermal = REGIMES[regime]
+    p = Params(n_side=n_side, mach=mach, eta0=eta0)
     dt = choose_time_step(p).dt
     rng = np.random.default_rng(1)
     x, y = perturbed_lattice(p, 3.0, rng)
     order = rng.permutation(p.n_particles)
     x, y = x[order], y[order]
-    engine = Integrator(p, x, y, streaming_velocity(y, p.shear_rate, p.box_length),
-                        np.zeros_like(y))
+    cx, cy = thermal * p.c_s * rng.standard_normal((2, p.n_particles))
+    engine = Integrator(p, x, y, streaming_velocity(y, p.shear_rate, p.box_length) + cx, cy)
     steps = max(10, int(particle_steps / p.n_particles))
     engine.advance(steps, dt)  # warm-up: compile, settle the start-up
     rebuilds = engine.rebuilds
@@ -45,7 +56,7 @@ def measure(n_side: int, repeats: int, particle_steps: float) -> dict:
         times.append((time.perf_counter() - start) / steps)
     step = float(np.median(times))
     engine.measure()
-    return {"n_side": n_side, "N": p.n_particles, "seconds_per_step": step,
+    return {"regime": regime, "n_side": n_side, "N": p.n_particles, "seconds_per_step": step,
             "particle_steps_per_s": p.n_particles / step,
             "pairs_in_support": engine.n_interacting, "pairs_listed": engine.n_pairs,
             "steps_per_rebuild": repeats * steps / max(engine.rebuilds - rebuilds, 1),
@@ -58,33 +69,42 @@ def main(argv=None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--sizes", type=int, nargs="+", default=[32, 64, 128, 256],
                         help="n_side values (N = n_side^2)")
+    parser.add_argument("--regimes", nargs="+", choices=sorted(REGIMES), default=["calm", "kinetic"],
+                        help="flow regimes to time (default: both)")
     parser.add_argument("--repeats", type=int, default=7, help="timed blocks per size")
     parser.add_argument("--particle-steps", type=float, default=2e6,
                         help="particle-steps per timed block")
-    parser.add_argument("--one", type=int, help=argparse.SUPPRESS)  # a child process
+    parser.add_argument("--one", nargs=2, help=argparse.SUPPRESS)  # a child: n_side regime
     args = parser.parse_args(argv)
     if args.one:
-        print(json.dumps(measure(args.one, args.repeats, args.particle_steps)))
+        print(json.dumps(measure(int(args.one[0]), args.one[1], args.repeats, args.particle_steps)))
         return 0
     import os
     env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
-    print(f"{'N':>7} {'us/step':>10} {'Mp-steps/s':>11} {'ns/particle-step':>17} "
+    print(f"{'regime':>8} {'N':>7} {'us/step':>10} {'Mp-steps/s':>11} {'ns/particle-step':>17} "
           f"{'pairs<h':>9} {'listed':>9} {'steps/rebuild':>13} {'peak MB':>8} {'spread':>7}")
     rows = []
     for n_side in args.sizes:
-        out = subprocess.run([sys.executable, "-m", "sph.bench", "--one", str(n_side),
-                              "--repeats", str(args.repeats), "--particle-steps",
-                              str(args.particle_steps)], capture_output=True, text=True,
-                             env=env, check=True)
-        r = json.loads(out.stdout.strip().splitlines()[-1])
-        rows.append(r)
-        print(f"{r['N']:>7} {r['seconds_per_step'] * 1e6:>10.1f} "
+        for regime in args.regimes:
+            out = subprocess.run([sys.executable, "-m", "sph.bench", "--one", str(n_side), regime,
+                                  "--repeats", str(args.repeats), "--particle-steps",
+                                  str(args.particle_steps)], capture_output=True, text=True,
+                                 env=env, check=True)
+            r = json.loads(out.stdout.strip().splitlines()[-1])
+            rows.append(r)
+            print(f"{r['regime']:>8} {r['N']:>7} {r['seconds_per_step'] * 1e6:>10.1f} "
               f"{r['particle_steps_per_s'] / 1e6:>11.2f} "
-              f"{1e9 / r['particle_steps_per_s']:>17.1f} {r['pairs_in_support']:>9} "
-              f"{r['pairs_listed']:>9} {r['steps_per_rebuild']:>13.1f} {r['peak_rss_mb']:>8.0f} "
-              f"{r['spread']:>7.2f}", flush=True)
-    cost = [1 / r["particle_steps_per_s"] for r in rows]
-    print(f"cost per particle-step, largest/smallest over sizes: {max(cost) / min(cost):.2f}")
+                  f"{1e9 / r['particle_steps_per_s']:>17.1f} {r['pairs_in_support']:>9} "
+                  f"{r['pairs_listed']:>9} {r['steps_per_rebuild']:>13.1f} "
+                  f"{r['peak_rss_mb']:>8.0f} {r['spread']:>7.2f}", flush=True)
+    for regime in args.regimes:
+        cost = [1 / r["particle_steps_per_s"] for r in rows if r["regime"] == regime]
+        print(f"{regime}: cost per particle-step, largest/smallest over sizes: "
+              f"{max(cost) / min(cost):.2f}")
+    for n_side in args.sizes:
+        step = {r["regime"]: r["seconds_per_step"] for r in rows if r["n_side"] == n_side}
+        if len(step) == len(REGIMES):
+            print(f"N = {n_side ** 2}: kinetic / calm cost per step {step['kinetic'] / step['calm']:.2f}")
     return 0
 
 
