@@ -9,10 +9,13 @@ The config says what to compute and is checked against
 workflow/schemas/config.schema.yaml before any job starts.
 """
 
+import os
+
+import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
-from sph.campaign.config import check_config, config_error_message
+from sph.campaign.config import check_config, config_error_message, normalise_numbers
 from sph.errors import ConfigError
 
 min_version("9.0")
@@ -21,10 +24,13 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
+SCHEMA = "workflow/schemas/config.schema.yaml"
 try:
-    validate(config, schema="workflow/schemas/config.schema.yaml")  # also fills the defaults
+    validate(config, schema=SCHEMA)  # also fills the defaults
 except WorkflowError as err:
     raise ConfigError(config_error_message(err)) from None
+with open(os.path.join(workflow.basedir, SCHEMA)) as schema:
+    normalise_numbers(config, yaml.safe_load(schema))  # inf, nan; 2000.0 where an int is meant
 check_config(config)  # the rules a schema cannot state (points in the grid, multiples)
 
 

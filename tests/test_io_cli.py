@@ -85,6 +85,22 @@ def test_info_prints_parameters_and_provenance(files, capsys):
       "{tmp}/x.nc"], "model attributes are not valid"),
     (["shear", "{few}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10", "--out",
       "{tmp}/x.nc"], "needs 144"),
+    (["shear", "{nomach}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10", "--out",
+      "{tmp}/x.nc"], "the state has no attribute mach"),
+    (["shear", "{state}", "--eta0", "1e300", "--steps", "20", "--out", "{tmp}/x.nc"],
+     "eta0 = 1e+300"),
+    (["relax", "--mach", "1e-300", "--out", "{tmp}/x.nc"], "mach = 1e-300"),
+    (["relax", "--mach", "1e300", "--out", "{tmp}/x.nc"], "mach = 1e+300"),
+    (["relax", "--mach", "1", "--n-side", "100000", "--out", "{tmp}/x.nc"], "n_side = 100000"),
+    (["relax", "--mach", "3", "--n-side", "8", "--max-steps", "5", "--out", "{tmp}/x.nc"],
+     "max_steps = 5"),
+    (["shear", "{state}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",
+      "--checkpoint-minutes", "nan", "--out", "{tmp}/x.nc"], "--checkpoint-minutes = nan"),
+    (["shear", "{state}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",
+      "--checkpoint-every", "-1", "--out", "{tmp}/x.nc"], "--checkpoint-every = -1"),
+    (["analyse", "{series}", "--bins", "0", "--out", "{tmp}/x.nc"], "bins = 0"),
+    (["analyse", "{series}", "--span", "-1", "--out", "{tmp}/x.nc"], "span = -1.0"),
+    (["info", "{tmp}"], "is a folder, not a file"),
 ])
 def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
     """Exit 2, one line naming what is wrong, no traceback, no output."""
@@ -92,12 +108,14 @@ def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
     point = tmp_path / "point.nc"
     assert main(["analyse", str(series), "--out", str(point)]) == 0
     ds = sph.read_dataset(state)
-    edited, few = tmp_path / "edited.nc", tmp_path / "few.nc"
+    edited, few, nomach = tmp_path / "edited.nc", tmp_path / "few.nc", tmp_path / "nomach.nc"
     ds.assign_attrs(n_side="abc").to_netcdf(edited)
     ds.isel(particle=slice(0, 100)).to_netcdf(few)
+    ds.drop_attrs(deep=False).assign_attrs({k: v for k, v in ds.attrs.items()
+                                            if k != "mach"}).to_netcdf(nomach)
     capsys.readouterr()
     argv = [a.format(state=state, series=series, tmp=tmp_path, point=point, edited=edited,
-                     few=few) for a in argv]
+                     few=few, nomach=nomach) for a in argv]
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err and err.count("\n") == 1, err
@@ -152,6 +170,36 @@ def test_a_second_run_on_the_same_output_is_refused_naming_the_first(files, tmp_
         first.terminate()
         first.wait(timeout=60)
     assert not (tmp_path / "same.nc.lock").exists()
+
+
+def test_a_bad_checkpoint_interval_in_the_environment_is_refused_by_runs_only(
+        files, tmp_path, capsys, monkeypatch):
+    """SPH_CHECKPOINT_MINUTES=abc: --help still works, a run exits 2 naming the variable."""
+    state, _ = files
+    monkeypatch.setenv("SPH_CHECKPOINT_MINUTES", "abc")
+    with pytest.raises(SystemExit) as done:
+        main(["shear", "--help"])
+    assert done.value.code == 0
+    capsys.readouterr()
+    assert main(["shear", str(state), "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",
+                 "--out", str(tmp_path / "x.nc")]) == 2
+    err = capsys.readouterr().err
+    assert "SPH_CHECKPOINT_MINUTES = 'abc'" in err and err.count("\n") == 1, err
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_a_time_step_beyond_the_run_limits_is_a_loud_warning(tmp_path, capsys):
+    """--dt 0.04 at Ma 3, eta0 = 1e-5, N = 16^2: the flow speeds up until dt is hundreds of
+    times its flow limit; the run finishes, the file says so and stderr warns."""
+    state, out = tmp_path / "state.nc", tmp_path / "fast.nc"
+    assert main(["relax", "--mach", "3", "--n-side", "16", "--out", str(state), "--quiet"]) == 0
+    capsys.readouterr()
+    assert main(["shear", str(state), "--eta0", "1e-5", "--dt", "0.04", "--steps", "4000",
+                 "--sample-every", "20", "--out", str(out), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: dt = 0.04 exceeded the stability limits" in err, err
+    attrs = sph.read_dataset(out).attrs
+    assert attrs["dt_within_run_limits"] == 0 and attrs["dt_limit_flow_min"] < 0.04
 
 
 def test_unreadable_state_is_refused(tmp_path, capsys):

@@ -90,3 +90,14 @@ def test_the_schema_defaults_are_the_functions_defaults():
     for section, key, function, keyword in pairs:
         stated = schema["properties"][section]["properties"][key]["default"]
         assert stated == default_of(function, keyword), (section, key)
+
+
+def test_the_schema_bounds_are_the_engines_bounds():
+    """Bounds stated in the code and in the config schema agree: a config the schema
+    accepts is not refused later in a job."""
+    import yaml
+
+    from sph.analysis.point import MIN_PDF_BINS
+
+    schema = yaml.safe_load((PACKAGE_DIR.parent / "workflow/schemas/config.schema.yaml").read_text())
+    assert schema["properties"]["analysis"]["properties"]["pdf_bins"]["minimum"] == MIN_PDF_BINS

@@ -164,6 +164,17 @@ BAD_CONFIGS = {
     "title of two lines": ('title: "x\\n.. raw:: html"\n', "title"),
     "dt factor with no whole number of records": ("timestep_check: {dt_factor: 0.3}\n",
                                                   "timestep_check.dt_factor"),
+    "infinite eta0": ("eta0: [.inf]\n", "eta0[0] = inf"),
+    "nan eta0": ("eta0: [1.0e-2, .nan]\n", "eta0[1] = nan"),
+    "nan in a section": ("analysis: {pdf_span: .nan}\n", "analysis.pdf_span = nan"),
+    "values that share a file name": ("eta0: [1.0e-2, 1.0000001e-2]\n", "eta0[1]"),
+    "wave values that share a file name": ("wave: {eta0: [0.1, 0.10000001]}\n", "wave.eta0[1]"),
+    "Mach too small": ("mach: [1.0e-300]\n", "mach[0]"),
+    "Mach too large": ("mach: [1.0e+300]\n", "mach[0]"),
+    "eta0 too large": ("eta0: [1.0e+300]\n", "eta0[0]"),
+    "n_side too large": ("model: {n_side: 100000}\n", "n_side = 100000"),
+    "quoted number": ('eta0: ["0.1"]\n', "remove the quotes"),
+    "not a whole number of steps": ("shear: {steps: 2000.5}\n", "shear.steps"),
 }
 
 
@@ -179,6 +190,19 @@ def test_bad_config_is_refused_before_any_job(tmp_path, case):
     message = run.stdout + run.stderr
     assert "config error" in message and key in message, message[-2000:]
     assert not (where / "results").exists()
+
+
+def test_integral_floats_are_taken_as_the_integers_they_are(tmp_path):
+    """steps: 2000.0 (likewise a seed, a bin count) is the integer 2000 in every job's
+    command, not a text that fails in the job."""
+    where = workflow_copy(tmp_path)
+    (where / "floats.yaml").write_text("shear: {steps: 2000.0, sample_every: 100.0}\n"
+                                       "seeds: [1.0]\nanalysis: {pdf_bins: 81.0}\n")
+    run = snakemake(where, "--dry-run", "--printshellcmds", "--configfile", "config/smoke.yaml",
+                    "floats.yaml", timeout=300)
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "--steps 2000 " in run.stdout and "--bins 81 " in run.stdout, run.stdout[-3000:]
+    assert "2000.0" not in run.stdout and "seed1.0" not in run.stdout
 
 
 @pytest.mark.workflow

@@ -2,6 +2,7 @@
 in plain words (key, value, what is allowed)."""
 
 import math
+import re
 
 from ..errors import ConfigError, ParameterError
 from ..run.params import Params
@@ -27,7 +28,10 @@ def _allowed(error) -> str:
                  "boolean": "true or false", "array": "a list", "object": "a mapping of keys"}
         text = " or ".join(names.get(t, t) for t in ([limit] if isinstance(limit, str) else limit))
         if isinstance(error.instance, str) and limit in ("number", "integer"):
-            text += " (YAML reads 1e-5 as text: write 1.0e-5)"
+            if re.fullmatch(r"\s*[+-]?\d+[eE][+-]?\d+\s*", error.instance):
+                text += " (YAML reads 1e-5 as text: write 1.0e-5)"
+            elif re.fullmatch(r"\s*[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\s*", error.instance):
+                text += " (a quoted number is text in YAML: remove the quotes)"
         return text
     words = {"minimum": f">= {limit}", "maximum": f"<= {limit}",
              "exclusiveMinimum": f"> {limit}", "exclusiveMaximum": f"< {limit}",
@@ -65,6 +69,56 @@ def config_error_message(error) -> str:
             f"{_allowed(error)}" + (f" ({about})" if about else ""))
 
 
+def normalise_numbers(config: dict, schema: dict, path=()) -> None:
+    """Refuse a non-finite number anywhere in ``config`` (bounds in a schema let inf and
+    nan through), and turn an integral float where ``schema`` wants an integer (steps:
+    2000.0) into an int, in place, so that no job gets "2000.0" for a step count."""
+    def walk(value, schema, path):
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ConfigError(f"config error: {_key_path(path)} = {value!r} is not allowed: "
+                              "it must be a finite number")
+        if schema.get("type") == "integer" and isinstance(value, float) and value.is_integer():
+            return int(value)
+        if isinstance(value, dict):
+            properties = schema.get("properties", {})
+            for key in value:
+                value[key] = walk(value[key], properties.get(key, {}), path + (key,))
+        elif isinstance(value, list):
+            value[:] = [walk(v, schema.get("items", {}), path + (i,)) for i, v in enumerate(value)]
+        return value
+
+    walk(config, schema, tuple(path))
+
+
+#: grid lists whose values name files and wildcards (format_value), and the Params field
+#: that bounds them
+_GRIDS = (("mach", "mach"), ("eta0", "eta0"), ("wave.mach", "mach"), ("wave.eta0", "eta0"),
+          ("resolution.kappa", None), ("resolution.mach", "mach"), ("resolution.eta0", "eta0"))
+
+
+def _check_grids(config: dict) -> None:
+    """Each grid value within what the engine runs, and no two values of a grid with the
+    same text in file names (format_value keeps 6 significant digits)."""
+    for key, field in _GRIDS:
+        values = config
+        for part in key.split("."):
+            values = values[part]
+        seen = {}
+        for i, value in enumerate(values):
+            if field is not None:
+                try:
+                    Params(**{field: float(value)})
+                except ParameterError as err:
+                    raise ConfigError(f"config error: {key}[{i}]: {err}") from None
+            text = format_value(value)
+            if text in seen and values[seen[text]] != value:
+                raise ConfigError(
+                    f"config error: {key}[{i}] = {value!r} is not allowed next to "
+                    f"{key}[{seen[text]}] = {values[seen[text]]!r}: both are {text!r} in file "
+                    "names and wildcards (6 significant digits); make them differ there")
+            seen.setdefault(text, i)
+
+
 def _in_grid(value, grid) -> bool:
     return any(math.isclose(value, g, rel_tol=1e-9) for g in grid)
 
@@ -77,6 +131,7 @@ def steps_at(config: dict, factor: float) -> int:
 
 def check_config(config: dict) -> None:
     """Rules a schema cannot state; raises :class:`ConfigError` naming the key."""
+    _check_grids(config)
     shear = config["shear"]
     for key in ("steps", "accel_every"):
         if shear[key] % shear["sample_every"]:

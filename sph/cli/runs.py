@@ -1,6 +1,7 @@
 """Commands that run the engine: ``sph relax``, ``sph shear``, ``sph wave``."""
 
 import argparse
+import math
 import os
 import sys
 
@@ -102,22 +103,37 @@ def _checkpoint_options(parser) -> None:
                        help="checkpoint file (default: OUT.checkpoint; removed when done)")
     group.add_argument("--checkpoint-every", type=int, default=0,
                        help="steps between checkpoints (0: by time only)")
-    group.add_argument("--checkpoint-minutes", type=float,
-                       default=float(os.environ.get("SPH_CHECKPOINT_MINUTES", 10.0)),
+    group.add_argument("--checkpoint-minutes", type=float, default=None,
                        help="minutes between checkpoints (0: by steps only); default from "
                        "the environment variable SPH_CHECKPOINT_MINUTES, else 10")
     group.add_argument("--no-checkpoint", action="store_true", help="no checkpoints, no resume")
 
 
+def _checkpoint_minutes(args) -> float:
+    """--checkpoint-minutes, else SPH_CHECKPOINT_MINUTES, else 10: a finite number >= 0."""
+    if args.checkpoint_minutes is not None:
+        where, value = "--checkpoint-minutes", args.checkpoint_minutes
+    else:
+        where, value = "SPH_CHECKPOINT_MINUTES", os.environ.get("SPH_CHECKPOINT_MINUTES", "10")
+    try:
+        minutes = float(value)
+    except ValueError:
+        minutes = math.nan
+    if not (math.isfinite(minutes) and minutes >= 0):
+        raise ParameterError(f"{where} = {value!r} is not allowed: a number of minutes >= 0 "
+                             "(0: checkpoints by steps only)")
+    return minutes
+
+
 def _checkpointer(args) -> Checkpointer:
     if args.no_checkpoint:
         return Checkpointer()
-    if args.checkpoint_every < 0 or args.checkpoint_minutes < 0:
-        raise ParameterError(f"--checkpoint-every = {args.checkpoint_every}, --checkpoint-minutes"
-                             f" = {args.checkpoint_minutes} are not allowed: both must be >= 0")
+    minutes = _checkpoint_minutes(args)
+    if args.checkpoint_every < 0:
+        raise ParameterError(f"--checkpoint-every = {args.checkpoint_every} is not allowed: "
+                             "a number of steps >= 0 (0: checkpoints by time only)")
     return Checkpointer(args.checkpoint or f"{args.out}.checkpoint",
-                        every_steps=args.checkpoint_every,
-                        every_seconds=60.0 * args.checkpoint_minutes)
+                        every_steps=args.checkpoint_every, every_seconds=60.0 * minutes)
 
 
 def _relax(args) -> None:
@@ -153,6 +169,12 @@ def _shear(args) -> None:
         return
     write_dataset(series, args.out)
     checkpoint.remove()
+    if not series.attrs["dt_within_run_limits"]:
+        print(f"sph shear: warning: dt = {series.attrs['dt']:.4g} exceeded the stability limits "
+              f"the run met (flow {series.attrs['dt_limit_flow_min']:.3g}, force "
+              f"{series.attrs['dt_limit_force_min']:.3g}, friction "
+              f"{series.attrs['dt_limit_friction_min']:.3g}): {args.out} is marked "
+              "dt_within_run_limits = 0 and its points are not to be trusted", file=sys.stderr)
 
 
 def _wave(args) -> None:

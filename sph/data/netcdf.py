@@ -45,6 +45,8 @@ def write_dataset(ds: xr.Dataset, path) -> Path:
 def read_dataset(path, kind: str | None = None) -> xr.Dataset:
     """Load a file written by this package; check its ``sph_kind`` if given."""
     path = Path(path)
+    if path.is_dir():
+        raise FileContractError(f"{path}: is a folder, not a file")
     if not path.is_file():
         raise FileContractError(f"{path}: no such file")
     try:

@@ -25,6 +25,14 @@ def positive_int(name, value, minimum=1):
 BOUNDARIES = ("lees-edwards", "periodic")
 
 
+#: largest n_side: memory (about 1.5 kB a particle) of one node
+MAX_N_SIDE = 2048
+#: Mach numbers the engine can run: the paper's 0.1 and 3 with decades to spare
+MACH_RANGE = (1e-3, 100.0)
+#: largest eta0 in units of rho0 shear_rate L^2 (the paper sweeps 1e-5 ... 1)
+MAX_ETA0 = 100.0
+
+
 @dataclass(frozen=True)
 class Params:
     """Parameters of one SPH run.
@@ -68,8 +76,19 @@ class Params:
                  and math.isfinite(value), "a finite number is required")
         need("n_side", isinstance(self.n_side, int) and not isinstance(self.n_side, bool)
              and self.n_side >= 4, "an integer >= 4 is required")
-        need("mach", self.mach > 0, "Ma must be > 0")
+        need("n_side", self.n_side <= MAX_N_SIDE,
+             f"n_side <= {MAX_N_SIDE} (N = {MAX_N_SIDE**2:.2g}: the engine needs about 1.5 kB "
+             "a particle, so larger boxes do not fit in the memory of one node)")
+        need("mach", MACH_RANGE[0] <= self.mach <= MACH_RANGE[1],
+             f"{MACH_RANGE[0]:g} <= Ma <= {MACH_RANGE[1]:g} (the sound-limited dt grows as Ma: "
+             "below, a shear time takes more than 4e5 steps at n_side = 32; above, the pressure, as 1/Ma^2, "
+             "no longer keeps the particles apart)")
         need("eta0", self.eta0 > 0, "eta0 must be > 0")
+        max_eta0 = MAX_ETA0 * self.rho0 * self.shear_rate * self.box_length**2
+        need("eta0", self.eta0 <= max_eta0,
+             f"eta0 <= {max_eta0:g} ({MAX_ETA0:g} rho0 shear_rate L^2; the paper's largest "
+             "is 1): the viscous dt shrinks as 1/eta0, and at the bound a shear time already "
+             "takes about 6e5 steps at n_side = 32")
         need("gamma", self.gamma >= 1, "gamma must be >= 1")
         need("shear_rate", self.shear_rate > 0, "the shear rate must be > 0 (it also sets c_s)")
         need("rho0", self.rho0 > 0, "rho0 must be > 0")

@@ -8,6 +8,7 @@ import time
 import numpy as np
 import xarray as xr
 
+from ..data.contract import STATE_MODEL
 from ..data.provenance import now, provenance_attrs
 from ..engine.integrate import Integrator
 from ..engine.timestep import choose_time_step
@@ -49,6 +50,9 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
     started, wall = now(), time.perf_counter()
     step = choose_time_step(params, eta0=eta0)
     cycle = max(10, math.ceil(cycle_sound_times * params.spacing / (params.c_s * step.dt)))
+    if max_steps < cycle:
+        raise ParameterError(f"max_steps = {max_steps} is not allowed: the relaxation is judged "
+                             f"after each cycle of {cycle} steps, so at least {cycle} are needed")
     # the state records the model, not how it was relaxed (eta0, dt, boundary)
     model = {k: v for k, v in params.as_attrs().items() if k not in ("eta0", "dt", "boundary")}
     unsheared = params.replace(eta0=eta0, boundary="periodic")
@@ -78,10 +82,9 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
             if engine.steps + cycle > max_steps:
                 raise RelaxationError(
                     f"relaxation not reached in max_steps = {max_steps}: lattice order S N = "
-                    f"{history['lattice_order'][-1] * n if history['v_rms'] else math.nan:.3g}"
-                    f" (need < {order_tol:g}), v_rms / c_s = "
-                    f"{history['v_rms'][-1] / params.c_s if history['v_rms'] else math.nan:.3g}"
-                    f" (need < {calm_tol:g}); raise max_steps or eta0")
+                    f"{history['lattice_order'][-1] * n:.3g} (need < {order_tol:g}), v_rms / "
+                    f"c_s = {history['v_rms'][-1] / params.c_s:.3g} (need < {calm_tol:g}); "
+                    "raise max_steps or eta0")
             engine.vx[:] = 0.0
             engine.vy[:] = 0.0
             engine.advance(cycle, step.dt)
@@ -122,6 +125,10 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
 
 def state_params(state: xr.Dataset, **changes) -> Params:
     """The model parameters a state was relaxed with, with ``changes`` applied."""
+    missing = [name for name in STATE_MODEL if name not in state.attrs]
+    if missing:  # a default would run another model without a word
+        raise FileContractError(f"the state has no attribute {', '.join(missing)}: the model "
+                                f"of a state is fixed by {', '.join(STATE_MODEL)}")
     try:
         own = Params.from_attrs(state.attrs)
     except (TypeError, ValueError) as err:  # a hand-edited attribute: not a number
