@@ -11,10 +11,12 @@ database, so job states come from squeue), then checks the outputs with the loca
 run's own checks (tests/test_workflow.py), that every job went through SLURM, and that
 the jobs found the numba cache the ``warm_numba_cache`` job compiled. Afterwards it
 cancels the cluster's jobs and stops exactly the daemons it started (by their PIDs).
+A second test sends one shear run through sbatch with a 1-minute limit and checks that,
+stopped by the limit, it resumes from its checkpoint when submitted again.
 
 Needs root (slurmd starts each job as its user) and the two packages; without them the
 test is skipped, except under CI (CI=true), where it fails: `.ci/run` installs them.
-About 5-10 minutes on 2 cores.
+About 8-13 minutes on 2 cores.
 """
 
 import importlib.util
@@ -287,3 +289,61 @@ def test_slurm_jobs_found_the_warm_numba_cache(slurm_smoke):
     marker = slurm_smoke["where"] / "results/smoke/warmup/numba_cache.txt"
     late = [p for p in files if p.stat().st_mtime > marker.stat().st_mtime]
     assert not late, f"written after the warm-up, by a later job: {late}"
+
+
+def _sbatch(cluster, where: Path, minutes: int, command: str) -> str:
+    """Submit ``command`` as a batch job with a time limit; its job id."""
+    out = subprocess.run(["sbatch", "--parsable", f"--partition={PARTITION}", f"--time={minutes}",
+                          "--ntasks=1", "--mem=1000", f"--chdir={where}", "--output=job-%j.log",
+                          "--wrap", command], env=cluster["env"], capture_output=True, text=True,
+                         timeout=30, check=True)
+    return out.stdout.strip().split(";")[0]
+
+
+def _finished_state(cluster, job: str, timeout: float) -> str:
+    """JobState of ``job`` once it has left the queue (the test cluster keeps it in
+    scontrol for MinJobAge)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        shown = subprocess.run(["scontrol", "show", "job", job], env=cluster["env"],
+                               capture_output=True, text=True, timeout=20).stdout
+        state = re.search(r"JobState=(\w+)", shown)
+        if state and state.group(1) not in ("PENDING", "RUNNING", "CONFIGURING", "COMPLETING"):
+            return state.group(1)
+        time.sleep(2)
+    raise AssertionError(f"job {job} still queued after {timeout:.0f} s")
+
+
+def test_a_run_killed_at_its_time_limit_resumes_when_resubmitted(slurm_cluster, tmp_path):
+    """The path of a campaign job that outlives its runtime: SLURM stops the shear run at
+    its 1-minute limit (SIGTERM, then SIGKILL after KillWait = 30 s); the run checkpoints
+    on SIGTERM and exits 143, leaving no output. The same command submitted again, as
+    Snakemake's retry does, resumes from the checkpoint and completes the run. The run is
+    sized from a measured speed to need about 150 s, so that the first job must be
+    stopped (SLURM enforces the limit within about 30 s) and the second has work left."""
+    from sph import read_dataset
+    from sph.cli import main
+
+    state = tmp_path / "state.nc"
+    assert main(["relax", "--mach", "3", "--n-side", "16", "--out", str(state), "--quiet"]) == 0
+    started = time.monotonic()
+    assert main(["shear", str(state), "--eta0", "1e-2", "--steps", "20000", "--sample-every",
+                 "100", "--accel-every", "10000", "--no-checkpoint", "--quiet",
+                 "--out", str(tmp_path / "timing.nc")]) == 0
+    rate = 20000 / (time.monotonic() - started)
+    steps = int(150 * rate) // 10000 * 10000
+    out = tmp_path / "series.nc"
+    command = (f"{sys.executable} -m sph shear {state} --eta0 1e-2 --steps {steps} "
+               f"--sample-every 100 --accel-every 10000 --checkpoint-minutes 0.25 --quiet "
+               f"--out {out}")
+    first = _sbatch(slurm_cluster, tmp_path, 1, command)
+    assert _finished_state(slurm_cluster, first, timeout=240) == "TIMEOUT"
+    log = (tmp_path / f"job-{first}.log").read_text()
+    assert not out.exists() and (tmp_path / "series.nc.checkpoint").exists(), log
+    second = _sbatch(slurm_cluster, tmp_path, 5, command)
+    assert _finished_state(slurm_cluster, second, timeout=400) == "COMPLETED", \
+        (tmp_path / f"job-{second}.log").read_text()
+    attrs = read_dataset(out).attrs
+    assert attrs["resumed"] == 1 and attrs["steps"] == steps and attrs["status"] == "complete"
+    assert not (tmp_path / "series.nc.checkpoint").exists()
+
