@@ -101,12 +101,17 @@ def test_info_prints_parameters_and_provenance(files, capsys):
     (["analyse", "{series}", "--bins", "0", "--out", "{tmp}/x.nc"], "bins = 0"),
     (["analyse", "{series}", "--span", "-1", "--out", "{tmp}/x.nc"], "span = -1.0"),
     (["info", "{tmp}"], "is a folder, not a file"),
+    (["timestep-check", "{point}", "{series}", "--dt-factor", "0.5", "--out", "{tmp}/x.nc",
+      "--csv", "{tmp}/x.csv"], "expected a point file"),
+    (["timestep-check", "{point}", "{point2}", "--dt-factor", "0.5", "--out", "{tmp}/x.nc",
+      "--csv", "{tmp}/x.csv"], "do not combine into one grid"),
 ])
 def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
     """Exit 2, one line naming what is wrong, no traceback, no output."""
     state, series = files
-    point = tmp_path / "point.nc"
+    point, point2 = tmp_path / "point.nc", tmp_path / "point2.nc"
     assert main(["analyse", str(series), "--out", str(point)]) == 0
+    assert main(["analyse", str(series), "--bins", "41", "--out", str(point2)]) == 0
     ds = sph.read_dataset(state)
     edited, few, nomach = tmp_path / "edited.nc", tmp_path / "few.nc", tmp_path / "nomach.nc"
     ds.assign_attrs(n_side="abc").to_netcdf(edited)
@@ -114,8 +119,8 @@ def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
     ds.drop_attrs(deep=False).assign_attrs({k: v for k, v in ds.attrs.items()
                                             if k != "mach"}).to_netcdf(nomach)
     capsys.readouterr()
-    argv = [a.format(state=state, series=series, tmp=tmp_path, point=point, edited=edited,
-                     few=few, nomach=nomach) for a in argv]
+    argv = [a.format(state=state, series=series, tmp=tmp_path, point=point, point2=point2,
+                     edited=edited, few=few, nomach=nomach) for a in argv]
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err and err.count("\n") == 1, err

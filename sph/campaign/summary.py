@@ -11,14 +11,25 @@ import xarray as xr
 
 from ..analysis import statistics as analysis
 from ..data.contract import MODEL_ATTRS, PROVENANCE_VARIABLES, VISCOSITIES, describe
+from ..data.netcdf import read_dataset
 from ..data.provenance import provenance_attrs
+from ..errors import FileContractError
 
 
 def open_points(paths) -> xr.Dataset:
-    """All point files of a campaign as one dataset over (mach, eta0, dt_factor, seed)."""
-    with xr.open_mfdataset([str(p) for p in paths], combine="by_coords",
-                           combine_attrs="drop_conflicts", engine="netcdf4") as ds:
-        return ds.load()
+    """All point files of a campaign as one dataset over (mach, eta0, dt_factor, seed);
+    a file of another kind, or files that do not combine into one grid (the same point
+    twice with other values), are refused naming them."""
+    for path in paths:
+        read_dataset(path, kind="point")
+    try:
+        with xr.open_mfdataset([str(p) for p in paths], combine="by_coords", data_vars="all",
+                               combine_attrs="drop_conflicts", engine="netcdf4") as ds:
+            return ds.load()
+    except (xr.MergeError, ValueError) as err:
+        raise FileContractError(f"the point files {', '.join(map(str, paths))} do not combine "
+                                f"into one grid over (mach, eta0, dt_factor, seed): "
+                                f"{str(err).splitlines()[0]}") from None
 
 
 def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) -> xr.Dataset:
