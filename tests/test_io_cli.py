@@ -101,6 +101,12 @@ def test_info_prints_parameters_and_provenance(files, capsys):
     (["analyse", "{series}", "--bins", "0", "--out", "{tmp}/x.nc"], "bins = 0"),
     (["analyse", "{series}", "--span", "-1", "--out", "{tmp}/x.nc"], "span = -1.0"),
     (["info", "{tmp}"], "is a folder, not a file"),
+    (["wave", "{state}", "--eta0", "1e-2", "--max-steps", "0", "--out", "{tmp}/x.nc"],
+     "max_steps = 0"),
+    (["timestep-check", "{point}", "--dt-factor", "0.5", "--rel-tol", "-1", "--out",
+      "{tmp}/x.nc", "--csv", "{tmp}/x.csv"], "rel_tol = -1.0"),
+    (["timestep-check", "{point}", "--dt-factor", "0.5", "--n-sigma", "nan", "--out",
+      "{tmp}/x.nc", "--csv", "{tmp}/x.csv"], "n_sigma = nan"),
     (["timestep-check", "{point}", "{series}", "--dt-factor", "0.5", "--out", "{tmp}/x.nc",
       "--csv", "{tmp}/x.csv"], "expected a point file"),
     (["timestep-check", "{point}", "{point2}", "--dt-factor", "0.5", "--out", "{tmp}/x.nc",
@@ -235,3 +241,12 @@ def test_module_entry_point_and_help():
                          text=True, check=True).stdout
     for option in ("--eta0", "--steps", "--dt-factor", "--sample-every", "mass/(length time)"):
         assert option in out
+
+
+def test_a_reader_that_goes_away_is_not_an_error(files):
+    """sph info F | true: the reader is gone before the first line is written, so every
+    write meets a closed pipe; no BrokenPipeError traceback, and sph exits 0 (pipefail)."""
+    state, _ = files
+    run = subprocess.run(f"set -o pipefail; '{sys.executable}' -m sph info '{state}' | true",
+                         shell=True, capture_output=True, text=True, executable="/bin/bash")
+    assert run.returncode == 0 and "Traceback" not in run.stderr, run.stderr

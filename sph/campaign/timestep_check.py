@@ -13,6 +13,8 @@ blew up, broke its energy balance or had dissipation bursts (the signs of a step
 too large for the friction, :mod:`sph.analysis.point`).
 """
 
+import math
+
 import numpy as np
 import xarray as xr
 
@@ -65,6 +67,9 @@ def timestep_check(points: xr.Dataset, dt_factor: float, n_sigma: float = 2.0,
     differences in combined standard errors and ``timestep_rel`` as fractions of
     |eta_total(dt)|, per component and seed.
     """
+    for name, value in (("n_sigma", n_sigma), ("rel_tol", rel_tol)):
+        if not (math.isfinite(value) and value >= 0):
+            raise ParameterError(f"{name} = {value!r} is not allowed: a finite number >= 0")
     ref, small = _reference_and_small(points, dt_factor)
     scale = np.abs(ref["eta_total"])
     z, rel, within = {}, {}, {}

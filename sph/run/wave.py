@@ -22,7 +22,7 @@ from ..data.provenance import now, provenance_attrs
 from ..engine.integrate import Integrator
 from ..engine.timestep import choose_time_step
 from ..errors import ParameterError, SimulationError
-from .params import Params
+from .params import Params, positive_int
 from .progress import Progress
 
 
@@ -39,6 +39,8 @@ def shear_wave(state: xr.Dataset, params: Params, *, amplitude: float = 0.01,
         raise ParameterError(f"amplitude = {amplitude!r} is not allowed: 0 < amplitude < 1 (units of c_s)")
     if not (math.isfinite(decay_times) and decay_times > 0):
         raise ParameterError(f"decay_times = {decay_times!r} is not allowed: must be > 0")
+    sample_every = positive_int("sample_every", sample_every)
+    max_steps = positive_int("max_steps", max_steps, minimum=2 * sample_every)
     started, wall = now(), time.perf_counter()
     step = choose_time_step(params)
     k = 2 * math.pi / params.box_length

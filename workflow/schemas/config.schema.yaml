@@ -164,9 +164,9 @@ properties:
         exclusiveMinimum: 0
         default: 1.5
       max_steps:
-        description: step cap of a wave run (small eta0 decays slowly)
+        description: step cap of a wave run (small eta0 decays slowly); at least two amplitude records of 10 steps
         type: integer
-        minimum: 10
+        minimum: 20
         default: 40000
   resolution:
     description: resolution study, the potential viscosity against kappa = h / dx at fixed N (the paper - eta_pot tends to zero as kappa grows); runs at the reference dt and the first seed, shear.steps each; an empty kappa list runs none
