@@ -101,13 +101,15 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
     most = 0
     for c in range(n_cells * n_cells):
         most = max(most, start[c + 1] - start[c])
-    # the (at most 12) cells around a cell, with the shift of i into their image
-    scanned = np.empty(12, dtype=np.int64)
-    x_shift = np.empty(12)
-    y_shift = np.empty(12)
+    # the (at most 12) cells around a cell as runs of cells adjacent in storage (a row
+    # of one image, split where it wraps in x), with the shift of i into their image
+    run_first = np.empty(6, dtype=np.int64)
+    run_last = np.empty(6, dtype=np.int64)
+    x_shift = np.empty(6)
+    y_shift = np.empty(6)
     for cy in range(n_cells):
         for cx in range(n_cells):
-            n_scanned = 0
+            n_runs = 0
             for sy in range(-1, 2):
                 row = cy + sy
                 if row == n_cells:  # image above: x + offset, y + L
@@ -119,26 +121,35 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
                 for k in range(width):
                     col = col0 + k
                     wraps = (col + 2 * n_cells) // n_cells - 2  # col0 >= -n_cells - 1
-                    scanned[n_scanned] = row * n_cells + col - wraps * n_cells
-                    x_shift[n_scanned] = image * offset + wraps * box_length
-                    y_shift[n_scanned] = image * box_length
-                    n_scanned += 1
+                    cj = row * n_cells + col - wraps * n_cells
+                    shift_x = image * offset + wraps * box_length
+                    if k > 0 and cj == run_last[n_runs - 1] + 1 and shift_x == x_shift[n_runs - 1]:
+                        run_last[n_runs - 1] = cj
+                        continue
+                    run_first[n_runs] = cj
+                    run_last[n_runs] = cj
+                    x_shift[n_runs] = shift_x
+                    y_shift[n_runs] = image * box_length
+                    n_runs += 1
             c = cy * n_cells + cx
             for i in range(start[c], start[c + 1]):  # i ascends: cells are in storage order
                 first[i] = n_pairs
                 if n_pairs + 12 * most > neighbours.shape[0]:
                     neighbours = _grown(neighbours, n_pairs + 12 * most)
-                for m in range(n_scanned):
-                    cj = scanned[m]
+                # unsigned indices: numba checks a signed one for negative values
+                k = np.uint64(n_pairs)
+                for m in range(n_runs):
                     x_image = x[i] - x_shift[m]
                     y_image = y[i] - y_shift[m]
-                    for j in range(max(start[cj], i + 1), start[cj + 1]):
+                    for j in range(np.uint64(max(start[run_first[m]], i + 1)),
+                                   np.uint64(start[run_last[m] + 1])):
                         # branch-free: about a third of the candidates pass, a branch
                         # the CPU cannot predict
                         dx = x_image - x[j]
                         dy = y_image - y[j]
-                        neighbours[n_pairs] = j
-                        n_pairs += dx * dx + dy * dy < rc2
+                        neighbours[k] = j
+                        k += np.uint64(dx * dx + dy * dy < rc2)
+                n_pairs = np.int64(k)
     first[n] = n_pairs
     return neighbours
 
