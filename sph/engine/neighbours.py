@@ -4,9 +4,10 @@ The list holds every pair (i < j) closer than rc = h + skin under the
 Lees-Edwards minimum image (:func:`sph.engine.box.separation`). It stores indices
 only: the geometry is recomputed at each step, so a particle crossing the box
 edge does not invalidate it. Building is O(N): particles are sorted by cell
-(which also keeps neighbours close in memory), and for each particle the
-3 x 3 cells around it are scanned; in a row reached across the top or bottom
-edge the x range is shifted by the image offset and spans 4 cells.
+(which also keeps neighbours close in memory), and for each particle the cells
+within ``reach`` rows and columns are scanned (5 x 5 cells of at least rc/2, or
+3 x 3 of at least rc in small boxes); in a row reached across the top or bottom
+edge the x range is shifted by the image offset and spans one cell more.
 
 The list stays valid while no pair can have come from beyond rc to within h.
 With D = 2 max_i |peculiar displacement of i since the build| and the affine
@@ -74,17 +75,21 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
     """Half Verlet list in compressed rows: the j > i of particle i closer than rc
     are ``neighbours[first[i]:first[i + 1]]``.
 
-    Particles must be sorted by cell (``start`` from :func:`sort_by_cell`).
-    Each scanned cell is one image of the box, so the image shift of its
-    particles (y by 0 or +-L with x by +-offset; x by a multiple of L) is known
-    per cell and the inner loop needs no minimum-image arithmetic. Returns
-    ``neighbours``, a larger copy when it overflowed. With fewer than 4 cells a
-    side every pair is tested with :func:`sph.engine.box.separation` (small boxes).
+    Particles must be sorted by cell (``start`` from :func:`sort_by_cell`). Cells
+    are at least rc / reach wide, and the cells within ``reach`` rows and columns
+    are scanned (the finer the cells, the fewer candidates beyond rc). Each scanned
+    cell is one image of the box, so the image shift of its particles (y by 0 or
+    +-L with x by +-offset; x by a multiple of L) is known per cell and the inner
+    loop needs no minimum-image arithmetic. Returns ``neighbours``, a larger copy
+    when it overflowed. With fewer than 2 reach + 2 cells a side every pair is
+    tested with :func:`sph.engine.box.separation` (small boxes).
     """
     n = x.shape[0]
     rc2 = rc * rc
     n_pairs = 0
-    if n_cells < 4:
+    cell_width = box_length / n_cells
+    reach = max(1, int(math.ceil(rc / cell_width)))
+    if n_cells < 2 * reach + 2:
         for i in range(n):
             first[i] = n_pairs
             if n_pairs + n > neighbours.shape[0]:
@@ -96,46 +101,52 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
                     n_pairs += 1
         first[n] = n_pairs
         return neighbours
-    cell_width = box_length / n_cells
     shift = offset / cell_width
     most = 0
     for c in range(n_cells * n_cells):
         most = max(most, start[c + 1] - start[c])
-    # the (at most 12) cells around a cell as runs of cells adjacent in storage (a row
-    # of one image, split where it wraps in x), with the shift of i into their image
-    run_first = np.empty(6, dtype=np.int64)
-    run_last = np.empty(6, dtype=np.int64)
-    x_shift = np.empty(6)
-    y_shift = np.empty(6)
+    scanned_cells = (2 * reach + 1) * (2 * reach + 2)
+    # the cells around a cell as runs of cells adjacent in storage (a row of one image,
+    # split where it wraps in x), with the shift of i into their image
+    run_first = np.empty(2 * (2 * reach + 1), dtype=np.int64)
+    run_last = np.empty_like(run_first)
+    x_shift = np.empty(run_first.shape[0])
+    y_shift = np.empty(run_first.shape[0])
     for cy in range(n_cells):
         for cx in range(n_cells):
             n_runs = 0
-            for sy in range(-1, 2):
+            for sy in range(-reach, reach + 1):
                 row = cy + sy
-                if row == n_cells:  # image above: x + offset, y + L
-                    row, image, col0, width = 0, 1, int(math.floor(cx - shift)) - 1, 4
+                if row >= n_cells:  # image above: x + offset, y + L
+                    row, image = row - n_cells, 1
+                    col0, width = int(math.floor(cx - shift)) - reach, 2 * reach + 2
                 elif row < 0:  # image below: x - offset, y - L
-                    row, image, col0, width = n_cells - 1, -1, int(math.floor(cx + shift)) - 1, 4
+                    row, image = row + n_cells, -1
+                    col0, width = int(math.floor(cx + shift)) - reach, 2 * reach + 2
                 else:
-                    image, col0, width = 0, cx - 1, 3
+                    image, col0, width = 0, cx - reach, 2 * reach + 1
                 for k in range(width):
                     col = col0 + k
-                    wraps = (col + 2 * n_cells) // n_cells - 2  # col0 >= -n_cells - 1
+                    wraps = (col + 2 * n_cells) // n_cells - 2  # col0 >= -n_cells - reach
                     cj = row * n_cells + col - wraps * n_cells
                     shift_x = image * offset + wraps * box_length
                     if k > 0 and cj == run_last[n_runs - 1] + 1 and shift_x == x_shift[n_runs - 1]:
                         run_last[n_runs - 1] = cj
                         continue
+                    if k > 0 and run_last[n_runs - 1] < cy * n_cells + cx:
+                        n_runs -= 1  # all of the finished run is before this cell: no j > i
                     run_first[n_runs] = cj
                     run_last[n_runs] = cj
                     x_shift[n_runs] = shift_x
                     y_shift[n_runs] = image * box_length
                     n_runs += 1
+                if run_last[n_runs - 1] < cy * n_cells + cx:
+                    n_runs -= 1
             c = cy * n_cells + cx
             for i in range(start[c], start[c + 1]):  # i ascends: cells are in storage order
                 first[i] = n_pairs
-                if n_pairs + 12 * most > neighbours.shape[0]:
-                    neighbours = _grown(neighbours, n_pairs + 12 * most)
+                if n_pairs + scanned_cells * most > neighbours.shape[0]:
+                    neighbours = _grown(neighbours, n_pairs + scanned_cells * most)
                 # unsigned indices: numba checks a signed one for negative values
                 k = np.uint64(n_pairs)
                 for m in range(n_runs):
@@ -162,5 +173,8 @@ def list_still_valid(rc, h, shear_rate, max_displacement, time_since_build):
 
 
 def cells_per_side(box_length: float, rc: float) -> int:
-    """Largest number of cells a side with cells at least rc wide."""
-    return max(int(box_length / rc), 1)
+    """Cells a side for :func:`build_pairs`: at least rc/2 wide where the box has room
+    for the 6 a side that this needs, else at least rc wide. Half-width cells scan 5 x 5
+    cells of area (rc/2)^2 instead of 3 x 3 of rc^2: 30% fewer candidates beyond rc."""
+    fine = int(2.0 * box_length / rc)
+    return fine if fine >= 6 else max(int(box_length / rc), 1)

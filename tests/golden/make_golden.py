@@ -7,6 +7,10 @@ them, numpy and numba versions), so that tests/test_golden.py knows when it can
 demand the same bits.
 
     python -m tests.golden.make_golden      # only when behaviour is meant to change
+
+Made before the refactors of the layout; made again when the list build moved to cells
+of rc/2, which sorts the particles in another order: the relaxations took the same
+steps and every series agreed with the previous file to 4.8e-12 relative.
 """
 
 from pathlib import Path
