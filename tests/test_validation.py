@@ -42,22 +42,41 @@ def test_shear_wave_gives_the_input_viscosity_at_large_eta0():
     assert 0.9 * params.eta0 < eta_eff < 1.35 * params.eta0
 
 
-def _resolution(pot, diss):
+def _resolution(pot, diss, **flags):
+    """A resolution study over kappa 2.5 ... 5 at Ma 0.1, eta0 = 0.1 with errors 0.005 eta0;
+    ``flags`` (name: values over kappa) replace the all-good run flags."""
     kappa = np.array([2.5, 3.0, 4.0, 5.0])
     ds = xr.Dataset(coords={"kappa": kappa, "mach": [0.1], "eta0": [0.1]})
     for name, ratio in (("eta_pot", pot), ("eta_diss", diss)):
         ds[name] = (("kappa", "mach", "eta0"), 0.1 * np.asarray(ratio).reshape(-1, 1, 1))
         ds[f"{name}_stderr"] = (("kappa", "mach", "eta0"), np.full((4, 1, 1), 0.1 * 0.005))
-    ds["eta_total_plateau"] = (("kappa", "mach", "eta0"), np.array([0, 1, 1, 1]).reshape(-1, 1, 1))
+    good = {"eta_total_plateau": 1, "stationary": 1, "energy_balance_ok": 1, "run_failed": 0}
+    for name, value in good.items():
+        values = flags.get(name, [value] * 4)
+        ds[name] = (("kappa", "mach", "eta0"), np.array(values, np.int8).reshape(-1, 1, 1))
     return ds
+
+
+FALLING, FLAT = [0.2, 0.12, 0.08, 0.05], [0.98, 0.98, 0.99, 0.99]
 
 
 def test_resolution_findings_follow_the_study():
     """eta_pot/eta0 falling 0.2 -> 0.05 with kappa (errors 0.005) and eta_diss flat
-    agree with the paper; a flat eta_pot, or eta_diss moving by 10%, disagree; a run
-    without a blocking plateau is named."""
-    good = resolution_findings(_resolution([0.2, 0.12, 0.08, 0.05], [0.98, 0.98, 0.99, 0.99]))
+    agree with the paper; a flat eta_pot, or eta_diss moving by 10%, disagree."""
+    good = resolution_findings(_resolution(FALLING, FLAT))
     assert [f.verdict.startswith("agrees") for f in good] == [True, True], good
-    assert "no blocking plateau at kappa 2.5" in good[0].ours
     bad = resolution_findings(_resolution([0.12, 0.12, 0.125, 0.12], [0.9, 0.95, 0.98, 1.0]))
     assert [f.verdict.startswith("disagrees") for f in bad] == [True, True], bad
+
+
+@pytest.mark.parametrize("flag, values, words", [
+    ("eta_total_plateau", [0, 1, 1, 1], "kappa = 2.5: no blocking plateau"),
+    ("stationary", [1, 1, 0, 1], "kappa = 4: drifts"),
+    ("energy_balance_ok", [1, 0, 1, 1], "kappa = 3: energy balance broken"),
+    ("run_failed", [1, 1, 1, 0], "kappa = 2.5: blew up; kappa = 3: blew up; kappa = 4: blew up"),
+])
+def test_a_run_that_cannot_be_trusted_makes_the_resolution_findings_undecided(flag, values, words):
+    """The same study that agrees, with one run flagged: both of its findings are
+    undecided and name the kappa and the reason."""
+    for finding in resolution_findings(_resolution(FALLING, FLAT, **{flag: values})):
+        assert finding.verdict.startswith("undecided") and words in finding.verdict, finding

@@ -26,16 +26,21 @@ TRUST = (("failed", 0, "blew up"), ("timestep_ok", 1, "failed the time-step chec
          ("energy_balance_ok", 1, "energy balance broken"))
 
 
+def _distrusted(line: xr.Dataset, dim: str) -> dict[float, list[str]]:
+    """Value of ``dim`` -> why the point there cannot carry a verdict (empty: it can),
+    for a dataset along ``dim`` only, from the :data:`TRUST` flags it has."""
+    reasons = {float(v): [] for v in line[dim].values}
+    for name, good, word in TRUST:
+        if name in line:
+            for v, value in zip(line[dim].values, line[name].values):
+                if value != good:
+                    reasons[float(v)].append(word)
+    return reasons
+
+
 def distrust(summary: xr.Dataset, mach: float) -> dict[float, list[str]]:
     """eta0 -> why the point at (mach, eta0) cannot carry a verdict (empty: it can)."""
-    s = summary.sel(mach=mach)
-    reasons = {float(e): [] for e in s["eta0"].values}
-    for name, good, word in TRUST:
-        if name in s:
-            for e, value in zip(s["eta0"].values, s[name].values):
-                if value != good:
-                    reasons[float(e)].append(word)
-    return reasons
+    return _distrusted(summary.sel(mach=mach), "eta0")
 
 
 def _decided(summary, mach, used, verdict: str) -> str:
@@ -221,31 +226,30 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
 
 def resolution_findings(resolution: xr.Dataset) -> list[Finding]:
     """The paper's resolution claims against a resolution study (dims kappa, mach, eta0):
-    eta_pot tends to zero as h grows, eta_diss does not depend on the resolution."""
+    eta_pot tends to zero as h grows, eta_diss does not depend on the resolution. A run
+    that blew up, drifts, has no blocking plateau or breaks the energy balance (the
+    :data:`TRUST` flags) makes both claims at its (mach, eta0) "undecided"."""
     out = []
     kappa = resolution["kappa"].values
+    study = resolution.rename({"run_failed": "failed"}) if "run_failed" in resolution else resolution
     for mach in resolution["mach"].values:
         for eta0 in resolution["eta0"].values:
-            s = resolution.sel(mach=mach, eta0=eta0)
+            s = study.sel(mach=mach, eta0=eta0)
             where = f"Ma {mach:g}, eta0 = {eta0:g}"
+            bad = [f"kappa = {k:g}: {', '.join(why)}"
+                   for k, why in _distrusted(s, "kappa").items() if why]
+
+            def decided(verdict, bad=bad):
+                return verdict if not bad else "undecided (" + "; ".join(bad) + ")"
             pot, pot_err = s["eta_pot"].values / eta0, s["eta_pot_stderr"].values / eta0
             # decreasing: every step down in kappa order within 2 sigma, and the largest
             # kappa below the smallest by more than 2 combined standard errors
             steps_down = np.all(np.diff(pot) <= 2 * np.hypot(pot_err[1:], pot_err[:-1]))
             drop = pot[0] - pot[-1] > 2 * np.hypot(pot_err[0], pot_err[-1])
-            short = kappa[s["eta_total_plateau"].values == 0]
-            caveat = (f" (no blocking plateau at kappa {', '.join(f'{k:g}' for k in short)}: "
-                      "errors are lower bounds)" if short.size else "")
-            blown = kappa[s["run_failed"].values == 1] if "run_failed" in s else kappa[:0]
-
-            def decided(verdict, blown=blown):
-                return verdict if blown.size == 0 else (
-                    "undecided (the run blew up at kappa = "
-                    + ", ".join(f"{k:g}" for k in blown) + ")")
             out.append(Finding(f"{where}: eta_pot tends to zero as kappa = h/dx grows",
                                "eta_pot/eta0 = " + ", ".join(
                                    f"{v:.3f} +- {e:.3f} (kappa {k:g})"
-                                   for k, v, e in zip(kappa, pot, pot_err)) + caveat,
+                                   for k, v, e in zip(kappa, pot, pot_err)),
                                decided("agrees (decreases)" if steps_down and drop
                                        else "disagrees")))
             diss, diss_err = s["eta_diss"].values / eta0, s["eta_diss_stderr"].values / eta0

@@ -88,9 +88,11 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
 
 def resolution_summary(points: list[xr.Dataset], config: dict, inputs=()) -> xr.Dataset:
     """Points of runs at several kappa = h / dx (reference dt, one seed) over
-    (kappa, mach, eta0): the viscosities with their errors, <rho>, provenance."""
+    (kappa, mach, eta0): the viscosities with their errors, <rho>, the runs' flags
+    (plateau, stationarity, energy balance, blow-up) and provenance."""
     names = [n for v in VISCOSITIES + ("rho_mean",) for n in (v, f"{v}_stderr")]
-    names += ["eta_total_plateau", "tau_int_P_xy", "run_failed", *PROVENANCE_VARIABLES]
+    names += ["eta_total_plateau", "stationary", "energy_balance_ok", "tau_int_P_xy",
+              "run_failed", *PROVENANCE_VARIABLES]
     rows = []
     for p in points:
         row = p[names].isel(dt_factor=0, seed=0, drop=True)
