@@ -7,9 +7,10 @@ import pytest
 import xarray as xr
 
 from sph.analysis.point import analyse_run
-from sph.campaign.config import config_error_message
+from sph.campaign.config import config_error_message, normalise_numbers
 from sph.campaign.summary import summarize
 from sph.campaign.timestep_check import timestep_check, timestep_table
+from sph.errors import ConfigError
 
 SHEAR_RATE = 1.0
 
@@ -225,3 +226,17 @@ def test_timestep_check_is_an_equivalence_test():
     assert "dissipation bursts at small dt" in str(burst["timestep_failed"].squeeze().values)
     table = timestep_table(_pair(1.2e-3), large)
     assert "rel_diff" in table.splitlines()[0] and ",0.02" in table
+
+
+def test_numbers_are_normalised_by_the_schema():
+    """An integral float where the schema wants an integer becomes that integer, in lists
+    and nested mappings; a float elsewhere stays; a non-finite number is refused by key."""
+    schema = {"properties": {"shear": {"properties": {"steps": {"type": "integer"}}},
+                             "seeds": {"items": {"type": "integer"}},
+                             "eta0": {"items": {"type": "number"}}}}
+    config = {"shear": {"steps": 2000.0}, "seeds": [1.0, 2], "eta0": [1.0, 0.5]}
+    normalise_numbers(config, schema)
+    assert config == {"shear": {"steps": 2000}, "seeds": [1, 2], "eta0": [1.0, 0.5]}
+    assert type(config["shear"]["steps"]) is int and type(config["eta0"][0]) is float
+    with pytest.raises(ConfigError, match=r"eta0\[1\] = inf is not allowed"):
+        normalise_numbers({"eta0": [0.1, float("inf")]}, schema)
