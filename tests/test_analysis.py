@@ -11,6 +11,7 @@ given in the test's docstring.
 import numpy as np
 import pytest
 from scipy.signal import lfilter
+from scipy.stats import norm
 
 from sph.analysis.statistics import (
     PAPER_BETA,
@@ -23,6 +24,8 @@ from sph.analysis.statistics import (
     kurtosis,
     scaled_pdf,
     stretched_exponential,
+    stretched_moments,
+    tail_mass,
     viscosity,
 )
 
@@ -398,30 +401,45 @@ def test_stretched_exponential_rejects_non_normalisable_g():
         stretched_exponential(np.zeros(3), PAPER_BETA, 2.0)
 
 
-@pytest.mark.parametrize(("beta", "g"), [(PAPER_BETA, PAPER_G), (1.0, 1.3)])
-def test_fit_recovers_parameters_of_sampled_density(beta, g):
-    """Fitting a histogram of 2e5 samples of the density recovers beta and g.
+@pytest.mark.parametrize(("sigma", "beta", "g"), [(1.0, PAPER_BETA, PAPER_G), (0.5, 1.0, 1.3)])
+def test_fit_recovers_parameters_of_sampled_density(sigma, beta, g):
+    """Fitting a histogram of 2e5 samples of the density recovers sigma, beta and g.
 
-    The recovered values must lie within 4 reported standard errors of the
-    truth, and those errors must be small (< 0.05), so the check has teeth;
-    the second parameter set differs from the fit's starting guess (0.63, 1.56),
-    so a fit that does not move fails.  Both densities are heavy-tailed enough
-    that every 0.25-wide bin in [-10, 10] holds at least ~70 samples, keeping
-    the log-Poisson and bin-averaging biases small: over 20 other seeds the
-    mean pull (fit - truth) / error was below 1 with spread ~1, so 4 errors is
-    a safe bound.
+    The recovered values must lie within 4 reported standard errors of the truth,
+    and those errors must be small (< 0.1), so the check has teeth; the second set
+    differs from the fit's starting guess (1, 0.63, 1.56) in every parameter, so a
+    fit that does not move fails. Both densities are heavy-tailed enough that the
+    0.25-wide bins in [-10, 10] are well filled, keeping the log-Poisson and
+    bin-averaging biases small.
     """
     n = 200_000
-    samples = sample_stretched(n, beta, g, seed=16)
+    samples = sigma * sample_stretched(n, beta, g, seed=16)
     counts, edges = np.histogram(samples, bins=81, range=(-10.0, 10.0))
     width = edges[1] - edges[0]
     centers = 0.5 * (edges[:-1] + edges[1:])
-    beta_fit, beta_err, g_fit, g_err = fit_stretched_exponential(
-        centers, counts / (n * width), np.sqrt(counts) / (n * width)
-    )
-    assert beta_err < 0.05 and g_err < 0.05
-    assert abs(beta_fit - beta) < 4.0 * beta_err
-    assert abs(g_fit - g) < 4.0 * g_err
+    fit = fit_stretched_exponential(centers, counts / (n * width), np.sqrt(counts) / (n * width))
+    for name, truth in (("sigma", sigma), ("beta", beta), ("g", g)):
+        value, error = getattr(fit, name), getattr(fit, f"{name}_err")
+        assert error < 0.1 and abs(value - truth) < 4.0 * error, (name, value, error, truth)
+
+
+def test_the_papers_curve_is_not_unit_variance_and_tail_masses_agree():
+    """The paper's curve (sigma = 1, beta 0.63, g 1.56) has a variance of about 8.7 (the
+    figure the issue states; here by quadrature); a Gaussian's mass between 5 and 10
+    standard deviations is 2 (Phi(-5) - Phi(-10)) = 5.7e-7; and a histogram's
+    tail_mass of 2e5 samples matches the density's within 4 Poisson errors."""
+    variance, _ = stretched_moments(PAPER_BETA, PAPER_G)
+    assert abs(variance - 8.7) < 0.1
+    gaussian_variance, gaussian_tail = stretched_moments(0.0, 1.0, sigma=np.sqrt(2.0))
+    assert abs(gaussian_variance - 1.0) < 1e-9
+    assert abs(gaussian_tail - 2 * (norm.cdf(-5) - norm.cdf(-10))) < 1e-9
+    n = 200_000
+    samples = sample_stretched(n, PAPER_BETA, PAPER_G, seed=3)
+    counts, edges = np.histogram(samples, bins=80, range=(-10.0, 10.0))
+    centers = 0.5 * (edges[:-1] + edges[1:])
+    measured = tail_mass(centers, counts / (n * (edges[1] - edges[0])))
+    _, expected = stretched_moments(PAPER_BETA, PAPER_G)
+    assert abs(measured - expected) < 4 * np.sqrt(expected / n)
 
 
 def test_fit_rejects_bad_input():
@@ -429,5 +447,5 @@ def test_fit_rejects_bad_input():
     centers = np.linspace(-1.0, 1.0, 5)
     with pytest.raises(ValueError, match="centers, pdf and pdf_stderr"):
         fit_stretched_exponential(centers, np.ones(4), np.ones(4))
-    with pytest.raises(ValueError, match="^pdf needs at least 3"):
+    with pytest.raises(ValueError, match="^pdf needs at least 4"):
         fit_stretched_exponential(centers, np.array([0, 0, 1.0, 1.0, 0]), np.ones(5))

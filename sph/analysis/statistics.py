@@ -13,7 +13,8 @@ them into numbers with honest uncertainties:
 * the acceleration statistics of Ellero, Espanol & Adams, Phys. Rev. E 82,
   046702 (2010): kurtosis, the unit-variance PDF and the stretched-exponential
   form used there (:func:`kurtosis`, :func:`scaled_pdf`,
-  :func:`stretched_exponential`, :func:`fit_stretched_exponential`);
+  :func:`stretched_exponential`, :func:`fit_stretched_exponential`, :func:`stretched_moments`,
+  :func:`tail_mass`);
 * the decay rate of a shear wave, with a check that it decays rather than
   rings (:func:`fit_decay`);
 * the mean velocity profile under shear against the imposed one
@@ -40,6 +41,7 @@ PAPER_G = 1.56
 # of floating-point range (at g = 1.9, beta = 10 the mass extends to |a| ~ 1e47).
 _FIT_G_MAX = 1.9
 _FIT_BETA_MAX = 10.0
+_FIT_SIGMA_MIN, _FIT_SIGMA_MAX = 0.05, 5.0
 
 
 @dataclass(frozen=True)
@@ -344,20 +346,55 @@ def stretched_exponential(a: np.ndarray, beta: float, g: float, sigma: float = 1
     return np.exp(_log_stretched_exponential(a, beta, g, sigma))
 
 
-def fit_stretched_exponential(
-    centers: np.ndarray, pdf: np.ndarray, pdf_stderr: np.ndarray
-) -> tuple[float, float, float, float]:
-    """Fit beta and g of :func:`stretched_exponential` to a unit-variance histogram.
+def stretched_moments(beta: float, g: float, sigma: float = 1.0, tail=(5.0, 10.0)) -> tuple[float, float]:
+    """(variance, mass of tail[0] <= |a| < tail[1]) of :func:`stretched_exponential`.
 
-    sigma is fixed at 1, as in Ellero et al. (2010): the data are scaled to unit
-    variance (:func:`scaled_pdf`) and fixing the core width keeps beta and g
-    comparable with the paper's 0.63 and 1.56 (also the starting guess).  The
-    fit is weighted least squares on log(pdf) over non-empty bins, with the
-    error of log(pdf) taken as pdf_stderr / pdf and treated as absolute (Poisson
-    errors are known, not rescaled by chi^2).  Bounds: 0 <= beta <= 10 and
-    0 <= g <= 1.9 (g must stay below 2 for the density to be normalisable).
+    The paper's curve (sigma = 1, beta = 0.63, g = 1.56) has a variance of about 8.7:
+    it is not a unit-variance curve, so to compare its shape with a PDF of a / std(a)
+    it must be drawn with sigma = 1 / sqrt(8.7)."""
+    norm = _stretched_normalisation(beta, g, sigma)
 
-    Returns (beta, beta_err, g, g_err) with one-standard-deviation errors.
+    def density(a):
+        return float(np.exp(_stretched_exponent(np.array(a / sigma), beta, g))) / norm
+    second = 2.0 * quad(lambda a: a * a * density(a), 0.0, np.inf, limit=200)[0]
+    mass = 2.0 * quad(density, tail[0], tail[1], limit=200)[0]
+    return second, mass
+
+
+def tail_mass(centers: np.ndarray, pdf: np.ndarray, tail=(5.0, 10.0)) -> float:
+    """Probability of tail[0] <= |a| < tail[1] in a histogram of equal bins (pdf per unit a)."""
+    centers = _as_series(centers, "centers")
+    width = centers[1] - centers[0]
+    inside = (np.abs(centers) >= tail[0]) & (np.abs(centers) < tail[1])
+    return float(np.sum(_as_series(pdf, "pdf")[inside]) * width)
+
+
+@dataclass(frozen=True)
+class StretchedFit:
+    """sigma, beta and g of :func:`stretched_exponential` fitted to a histogram, with their
+    one-standard-deviation errors."""
+
+    sigma: float
+    sigma_err: float
+    beta: float
+    beta_err: float
+    g: float
+    g_err: float
+
+
+def fit_stretched_exponential(centers: np.ndarray, pdf: np.ndarray,
+                              pdf_stderr: np.ndarray) -> StretchedFit:
+    """Fit sigma, beta and g of :func:`stretched_exponential` to a histogram.
+
+    sigma is fitted too: a histogram of a / std(a) has unit variance, which the
+    paper's curve (sigma = 1) has not, so fixing sigma = 1 would bend beta and g to
+    make up for the width. The fit is weighted least squares on log(pdf) over
+    non-empty bins, with the error of log(pdf) taken as pdf_stderr / pdf and treated
+    as absolute (Poisson errors are known, not rescaled by chi^2). It starts from
+    sigma = 1 and the paper's beta and g. Bounds: 0.05 <= sigma <= 5,
+    0 <= beta <= 10 and 0 <= g <= 1.9 (g must stay below 2 for the density to be
+    normalisable). beta is poorly determined when g is small (the tail then hardly
+    depends on it): compare tails through g, or :func:`tail_mass`.
     """
     centers = _as_series(centers, "centers")
     pdf = _as_series(pdf, "pdf")
@@ -370,24 +407,23 @@ def fit_stretched_exponential(
     if np.any(pdf < 0) or np.any(pdf_stderr < 0):
         raise ValueError("pdf and pdf_stderr must be non-negative")
     filled = (pdf > 0) & (pdf_stderr > 0)
-    if np.count_nonzero(filled) < 3:
-        raise ValueError("pdf needs at least 3 non-empty bins to fit two parameters")
+    if np.count_nonzero(filled) < 4:
+        raise ValueError("pdf needs at least 4 non-empty bins to fit three parameters")
 
-    def log_model(a: np.ndarray, beta: float, g: float) -> np.ndarray:
-        return _log_stretched_exponential(a, beta, g)
+    def log_model(a: np.ndarray, sigma: float, beta: float, g: float) -> np.ndarray:
+        return _log_stretched_exponential(a, beta, g, sigma)
 
     parameters, covariance = curve_fit(
         log_model,
         centers[filled],
         np.log(pdf[filled]),
-        p0=(PAPER_BETA, PAPER_G),
+        p0=(1.0, PAPER_BETA, PAPER_G),
         sigma=pdf_stderr[filled] / pdf[filled],
         absolute_sigma=True,
-        bounds=([0.0, 0.0], [_FIT_BETA_MAX, _FIT_G_MAX]),
+        bounds=([_FIT_SIGMA_MIN, 0.0, 0.0], [_FIT_SIGMA_MAX, _FIT_BETA_MAX, _FIT_G_MAX]),
     )
-    beta, g = parameters
-    beta_err, g_err = np.sqrt(np.diag(covariance))
-    return float(beta), float(beta_err), float(g), float(g_err)
+    errors = np.sqrt(np.diag(covariance))
+    return StretchedFit(*(float(v) for pair in zip(parameters, errors) for v in pair))
 
 
 @dataclass(frozen=True)

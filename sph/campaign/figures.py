@@ -5,8 +5,9 @@ fig1: Fig. 1 of Ellero, Espanol & Adams (2010): top, |eta_x| / eta0 against
       the energy-balance one, one panel per Mach number (open markers: the
       mean is negative); bottom, <rho> against eta0.
 fig2: Fig. 2: PDF of a_x / sigma at one Mach number for several eta0, with
-      the unit Gaussian, the paper's stretched exponential (beta 0.63, g 1.56)
-      and our fit of it to the smallest eta0.
+      the unit Gaussian, the paper's stretched exponential (beta 0.63, g 1.56) as
+      published and at unit variance, our fit of it (sigma, beta, g) to the smallest
+      eta0, and the mass between 5 and 10 standard deviations of each.
 fig3: Fig. 3: kurtosis of a_x against 1 / eta0, per Mach number; Gaussian 3.
 fig4: Fig. 4: one snapshot per run (rows) of the peculiar velocity, the
       acceleration and the density (columns), particles coloured by value.
@@ -158,27 +159,39 @@ def fig2(summary: xr.Dataset, mach: float, eta0_values, title: str = "", quick_l
         err = point["accel_pdf_stderr"].sel(eta0=e).values
         shown = pdf > 0
         ax.errorbar(centers[shown], pdf[shown], yerr=np.minimum(err[shown], 0.999 * pdf[shown]),
-                    fmt="o", ms=3, color=f"C{k}", capsize=1.5, label=rf"$\eta_0$ = {e:g}")
+                    fmt="o", ms=3, color=f"C{k}", capsize=1.5,
+                    label=rf"$\eta_0$ = {e:g}; tail {analysis.tail_mass(centers, pdf):.1e}")
     a = np.linspace(centers[0], centers[-1], 400)
     ax.plot(a, np.exp(-a**2 / 2) / np.sqrt(2 * np.pi), "k:", label=r"Gaussian, $\sigma = 1$")
-    ax.plot(a, analysis.stretched_exponential(a, analysis.PAPER_BETA, analysis.PAPER_G), "b-",
-            lw=1, label=rf"paper: $\beta$ = {analysis.PAPER_BETA}, $g$ = {analysis.PAPER_G}")
+    paper = (analysis.PAPER_BETA, analysis.PAPER_G)
+    variance, _ = analysis.stretched_moments(*paper)
+    unit = 1.0 / np.sqrt(variance)  # the paper's shape at unit variance
+    _, paper_tail = analysis.stretched_moments(*paper, sigma=unit)
+    ax.plot(a, analysis.stretched_exponential(a, *paper), "b-", lw=1,
+            label=rf"paper: $\sigma$ = 1, $\beta$ = {paper[0]}, $g$ = {paper[1]} "
+                  rf"(variance {variance:.1f})")
+    ax.plot(a, analysis.stretched_exponential(a, *paper, sigma=unit), "b--", lw=1,
+            label=rf"paper's $\beta$, $g$ at unit variance ($\sigma$ = {unit:.2f}); "
+                  f"tail {paper_tail:.1e}")
     smallest = chosen[0]
     try:
-        beta, beta_err, g, g_err = analysis.fit_stretched_exponential(
+        fit = analysis.fit_stretched_exponential(
             centers, point["accel_pdf"].sel(eta0=smallest).values,
             point["accel_pdf_stderr"].sel(eta0=smallest).values)
-        ax.plot(a, analysis.stretched_exponential(a, beta, g), "C3--", lw=1,
-                label=rf"fit $\eta_0$ = {smallest:g}: $\beta$ = {beta:.2f}$\pm${beta_err:.2f}, "
-                      rf"$g$ = {g:.2f}$\pm${g_err:.2f}")
+        ax.plot(a, analysis.stretched_exponential(a, fit.beta, fit.g, fit.sigma), "C3--", lw=1,
+                label=rf"fit $\eta_0$ = {smallest:g}: $\sigma$ = {fit.sigma:.2f}, "
+                      rf"$\beta$ = {fit.beta:.2f}$\pm${fit.beta_err:.2f}, "
+                      rf"$g$ = {fit.g:.2f}$\pm${fit.g_err:.2f}")
     except (ValueError, RuntimeError) as err:  # too few or degenerate samples: say so
         ax.text(0.02, 0.02, f"no fit: {err}", transform=ax.transAxes, fontsize=7, color="C3")
+    ax.text(0.98, 0.98, "tail: probability of 5 < |a| < 10", transform=ax.transAxes,
+            fontsize=7, ha="right", va="top")
     ax.set_yscale("log")
     ax.set_ylim(bottom=1e-6)
     ax.set_xlabel(r"$a_x / \sigma_{a_x}$")
     ax.set_ylabel(r"$P(a_x / \sigma_{a_x})$")
     ax.set_title(f"Ma = {float(point['mach']):g}", fontsize=10)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6, loc="lower center")
     _title(fig, title, quick_look)
     _footnote(fig, marks)
     fig.tight_layout(rect=(0, 0.05, 1, 0.95))
