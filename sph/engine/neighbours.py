@@ -148,7 +148,7 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
                 if n_pairs + scanned_cells * most > neighbours.shape[0]:
                     neighbours = _grown(neighbours, n_pairs + scanned_cells * most)
                 # unsigned indices: numba checks a signed one for negative values
-                k = np.uint64(n_pairs)
+                listed = np.uint64(n_pairs)
                 for m in range(n_runs):
                     x_image = x[i] - x_shift[m]
                     y_image = y[i] - y_shift[m]
@@ -158,9 +158,9 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
                         # the CPU cannot predict
                         dx = x_image - x[j]
                         dy = y_image - y[j]
-                        neighbours[k] = j
-                        k += np.uint64(dx * dx + dy * dy < rc2)
-                n_pairs = np.int64(k)
+                        neighbours[listed] = j
+                        listed += np.uint64(dx * dx + dy * dy < rc2)
+                n_pairs = np.int64(listed)
     first[n] = n_pairs
     return neighbours
 
