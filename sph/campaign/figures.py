@@ -158,9 +158,10 @@ def fig2(summary: xr.Dataset, mach: float, eta0_values, title: str = "", quick_l
         pdf = point["accel_pdf"].sel(eta0=e).values
         err = point["accel_pdf_stderr"].sel(eta0=e).values
         shown = pdf > 0
+        tail = (f"tail {analysis.tail_mass(centers, pdf):.1e}" if np.all(np.isfinite(pdf))
+                else "no PDF")  # a point not drawn (failed) has none
         ax.errorbar(centers[shown], pdf[shown], yerr=np.minimum(err[shown], 0.999 * pdf[shown]),
-                    fmt="o", ms=3, color=f"C{k}", capsize=1.5,
-                    label=rf"$\eta_0$ = {e:g}; tail {analysis.tail_mass(centers, pdf):.1e}")
+                    fmt="o", ms=3, color=f"C{k}", capsize=1.5, label=rf"$\eta_0$ = {e:g}; {tail}")
     a = np.linspace(centers[0], centers[-1], 400)
     ax.plot(a, np.exp(-a**2 / 2) / np.sqrt(2 * np.pi), "k:", label=r"Gaussian, $\sigma = 1$")
     paper = (analysis.PAPER_BETA, analysis.PAPER_G)
