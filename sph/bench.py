@@ -93,7 +93,7 @@ def main(argv=None) -> int:
             r = json.loads(out.stdout.strip().splitlines()[-1])
             rows.append(r)
             print(f"{r['regime']:>8} {r['N']:>7} {r['seconds_per_step'] * 1e6:>10.1f} "
-              f"{r['particle_steps_per_s'] / 1e6:>11.2f} "
+                  f"{r['particle_steps_per_s'] / 1e6:>11.2f} "
                   f"{1e9 / r['particle_steps_per_s']:>17.1f} {r['pairs_in_support']:>9} "
                   f"{r['pairs_listed']:>9} {r['steps_per_rebuild']:>13.1f} "
                   f"{r['peak_rss_mb']:>8.0f} {r['spread']:>7.2f}", flush=True)

@@ -20,6 +20,7 @@ import xarray as xr
 from ..data.contract import (COMPONENTS, KURTOSIS_BLOCKS, MODEL_ATTRS, PROVENANCE_VARIABLES,
                              RUN_DIMS, describe)
 from ..errors import ParameterError
+from ..run.params import positive_int
 from . import statistics as analysis
 
 #: a kept window is stationary when, for every component, its second half differs
@@ -72,9 +73,7 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     scaled to unit variance (:func:`sph.analysis.statistics.scaled_pdf`, ``bins`` bins
     over +-``span`` standard deviations).
     """
-    if not isinstance(bins, int | np.integer) or isinstance(bins, bool) or bins < MIN_PDF_BINS:
-        raise ParameterError(f"bins = {bins!r} is not allowed: an integer >= {MIN_PDF_BINS} "
-                             "(the PDF of a_x needs a few bins to have a shape)")
+    bins = positive_int("bins", bins, minimum=MIN_PDF_BINS)
     if not (isinstance(span, int | float | np.floating) and math.isfinite(span) and span > 0):
         raise ParameterError(f"span = {span!r} is not allowed: a number of standard deviations > 0")
     attrs = series.attrs

@@ -69,7 +69,7 @@ def config_error_message(error) -> str:
             f"{_allowed(error)}" + (f" ({about})" if about else ""))
 
 
-def normalise_numbers(config: dict, schema: dict, path=()) -> None:
+def normalise_numbers(config: dict, schema: dict) -> None:
     """Refuse a non-finite number anywhere in ``config`` (bounds in a schema let inf and
     nan through), and turn an integral float where ``schema`` wants an integer (steps:
     2000.0) into an int, in place, so that no job gets "2000.0" for a step count."""
@@ -87,7 +87,7 @@ def normalise_numbers(config: dict, schema: dict, path=()) -> None:
             value[:] = [walk(v, schema.get("items", {}), path + (i,)) for i, v in enumerate(value)]
         return value
 
-    walk(config, schema, tuple(path))
+    walk(config, schema, ())
 
 
 #: grid lists whose values name files and wildcards (format_value), and the Params field

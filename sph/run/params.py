@@ -80,9 +80,9 @@ class Params:
              f"n_side <= {MAX_N_SIDE} (N = {MAX_N_SIDE**2:.2g}: the engine needs about 1.5 kB "
              "a particle, so larger boxes do not fit in the memory of one node)")
         need("mach", MACH_RANGE[0] <= self.mach <= MACH_RANGE[1],
-             f"{MACH_RANGE[0]:g} <= Ma <= {MACH_RANGE[1]:g} (the sound-limited dt grows as Ma: "
-             "below, a shear time takes more than 4e5 steps at n_side = 32; above, the pressure, as 1/Ma^2, "
-             "no longer keeps the particles apart)")
+             f"{MACH_RANGE[0]:g} <= Ma <= {MACH_RANGE[1]:g} (the sound-limited dt grows as "
+             "Ma: below, a shear time takes more than 4e5 steps at n_side = 32; above, the "
+             "pressure, as 1/Ma^2, no longer keeps the particles apart)")
         need("eta0", self.eta0 > 0, "eta0 must be > 0")
         max_eta0 = MAX_ETA0 * self.rho0 * self.shear_rate * self.box_length**2
         need("eta0", self.eta0 <= max_eta0,
