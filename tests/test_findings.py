@@ -25,7 +25,7 @@ def summary(changes=None, flags=None, eta0=ETA0) -> xr.Dataset:
     values = {**PAPER, "rho_mean": RHO, "accel_kurtosis": KURTOSIS,
               "velocity_kurtosis": [[3.0] * 7, [3.05] * 7], **(changes or {})}
     keep = np.isin(ETA0, eta0)
-    ds = xr.Dataset(coords={"mach": [0.1, 3.0], "eta0": ETA0[keep]})
+    ds = xr.Dataset(coords={"mach": [0.1, 3.0], "eta0": ETA0[keep]}, attrs={"rho0": 1.0})
     for name, value in values.items():
         value = np.asarray(value, dtype=float)[:, keep]
         scale = ds["eta0"].values if name.startswith("eta") else 1.0
@@ -49,7 +49,7 @@ def test_the_paper_shaped_summary_agrees_everywhere():
     found = paper_findings(summary())
     assert all(f.verdict.startswith("agrees") for f in found), [
         (f.claim, f.ours, f.verdict) for f in found if not f.verdict.startswith("agrees")]
-    assert len(found) == 17
+    assert len(found) == 19
     table = findings_html(found, "Findings")
     assert table.count("<tr>") == len(found) + 1 and "disagrees" not in table
 
@@ -90,6 +90,8 @@ def rows(mach, **values):
     ("Ma 3: stretched tails in the PDF of a_x (kurtosis > 3) exactly where eta_kin > eta0",
      rows(1, accel_kurtosis=[20, 3.0, 3.0, 3.0, 3.0, 3.0, 3.0])),
     ("Ma 3: the velocity PDF is Gaussian", rows(1, velocity_kurtosis=[4.5, 3, 3, 3, 3, 3, 3])),
+    ("beyond the paper, Ma 3: eta_diss = eta0 (rho0 / <rho>)^2 where eta_kin < eta0",
+     rows(1, eta_diss=[1, 1, 1, 1, 0.95, 0.87, 0.75])),
 ])
 def test_each_finding_fails_on_data_that_contradict_it(claim, changes):
     assert verdicts(summary())[claim].startswith("agrees")
@@ -97,11 +99,22 @@ def test_each_finding_fails_on_data_that_contradict_it(claim, changes):
     assert found[claim].startswith("disagrees"), found[claim]
 
 
+def test_a_denser_fluid_has_a_smaller_eta_diss_by_the_square_of_its_density():
+    """eta_diss/eta0 falling to 0.75 where <rho> rises to 1.155 (as at Ma 3, large eta0)
+    contradicts the paper's eta_diss = eta0 but agrees with the model's (rho0/<rho>)^2."""
+    rho = [1.15, 1.14, 1.005, 1.004, 1.027, 1.072, 1.155]
+    found = verdicts(summary({**rows(1, eta_diss=[1, 1, 1, 1, 0.95, 0.87, 0.75]),
+                              **rows(1, rho_mean=rho)}))
+    assert found["Ma 3: eta_diss = eta0 over the whole range"].startswith("disagrees")
+    assert found["beyond the paper, Ma 3: eta_diss = eta0 (rho0 / <rho>)^2 where "
+                 "eta_kin < eta0"].startswith("agrees")
+
+
 def test_a_missing_point_is_said_not_hidden():
     """Without eta0 = 1e-4 the claim about it keeps its row, "not in this grid"."""
     found = verdicts(summary(eta0=ETA0[ETA0 != 1e-4]))
     assert found["Ma 3: eta_kin more than 1000 eta0 at eta0 = 1e-4"] == "not in this grid"
-    assert len(found) == 17
+    assert len(found) == 19
 
 
 @pytest.mark.parametrize("flag, bad, word", [

@@ -221,6 +221,30 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
             f"kurtosis of c_x in [{kurt.min():.2f}, {kurt.max():.2f}]; furthest at eta0 = "
             f"{eta0[worst]:g}: {kurt[worst]:.2f} +- {kerr[worst]:.2f}",
             np.all(np.abs(kurt - 3) <= 0.3 + 2 * kerr), agrees="agrees (within 10% + 2 sigma)")
+    # 11. beyond the paper, the model's own law: the Eq. (5) force divides by rho_i rho_j,
+    #     so where clustering raises the SPH density above the number density m N / V
+    #     = rho0, eta_diss falls as (rho0 / <rho>)^2. Outside the kinetic regime (where the
+    #     flow is nearly affine) eta_diss <rho>^2 / rho0^2 = eta0 within 3% + 2 sigma.
+    rho0 = float(summary.attrs.get("rho0", 1.0))
+    for mach in machs:
+        s = summary.sel(mach=mach)
+        claim = (f"beyond the paper, Ma {mach:g}: eta_diss = eta0 (rho0 / <rho>)^2 where "
+                 "eta_kin < eta0")
+        calm = s["eta_kin"].values < s["eta0"].values
+        if not calm.any():
+            out.append(_absent(claim, "a point with eta_kin < eta0"))
+            continue
+        scale = (s["rho_mean"].values / rho0) ** 2
+        r, e = _ratio(summary, "eta_diss", mach)
+        scaled, scaled_err = r * scale, e * scale
+        worst = int(np.flatnonzero(calm)[np.argmax(np.abs(scaled[calm] - 1))])
+        add(claim, mach, calm,
+            f"eta_diss <rho>^2 / (rho0^2 eta0) in [{scaled[calm].min():.3f}, "
+            f"{scaled[calm].max():.3f}] (eta_diss/eta0 in [{r[calm].min():.3f}, "
+            f"{r[calm].max():.3f}]); furthest at eta0 = {eta0[worst]:g}: "
+            f"{scaled[worst]:.3f} +- {scaled_err[worst]:.3f}",
+            np.all(np.abs(scaled[calm] - 1) <= 0.03 + 2 * scaled_err[calm]),
+            agrees="agrees (within 3% + 2 sigma)")
     return out
 
 
