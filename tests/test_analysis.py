@@ -22,6 +22,9 @@ from sph.analysis.statistics import (
     fit_stretched_exponential,
     integrated_autocorrelation_time,
     kurtosis,
+    kurtosis_factors,
+    mser_cut,
+    radial_distribution,
     scaled_pdf,
     stretched_exponential,
     stretched_moments,
@@ -258,6 +261,65 @@ def test_equilibration_cut_rejects_bad_n_candidates():
 
 
 # --- viscosity ---------------------------------------------------------------
+
+
+def test_mser_cut_removes_early_spikes():
+    """Five samples of 10 sd at the start of 1000 white-noise samples: MSER cuts all five
+    and at most 45 more (var / (n - d) grows by about 1/n per sample cut, so on white
+    noise it cuts little). A stationary series is cut by at most 5% of its length."""
+    rng = np.random.default_rng(3)
+    x = rng.standard_normal(1000)
+    x[:5] += 10.0
+    assert 5 <= mser_cut(x) <= 50
+    assert mser_cut(rng.standard_normal(1000)) <= 50
+    assert mser_cut(np.ones(3)) == 0
+
+
+def test_kurtosis_factors_split_a_mixture_of_widths():
+    """Gaussian rows (1000 particles, zero mean each) whose sd is 3 for the first 20 of
+    200 times and 1 after: within a time the kurtosis is 3 (sampling sd about
+    sqrt(24 / 2e5) = 0.01 for equal weights; tolerance 0.1); across times the factor is
+    <s^4> / <s^2>^2 = (0.1 * 81 + 0.9) / (0.1 * 9 + 0.9)^2 = 2.78 (to 5%); their product is
+    the pooled kurtosis to round-off. A steady width gives a factor near 1."""
+    rng = np.random.default_rng(4)
+    sd = np.where(np.arange(200) < 20, 3.0, 1.0)
+    a = rng.standard_normal((200, 1000)) * sd[:, None]
+    a -= a.mean(axis=1, keepdims=True)
+    within, across = kurtosis_factors(a)
+    assert within == pytest.approx(3.0, abs=0.1)
+    assert across == pytest.approx(9.0 / 3.24, rel=0.05)
+    assert within * across == pytest.approx(kurtosis(a.ravel()), rel=1e-9)
+    assert kurtosis_factors(a[20:])[1] == pytest.approx(1.0, abs=0.01)
+    with pytest.raises(ValueError, match="zero variance"):
+        kurtosis_factors(np.zeros((2, 5)))
+
+
+def _pair_counts(x, y, r_max, bins):
+    """Histogram of the periodic minimum-image distances of all pairs, each once."""
+    dx = x[:, None] - x[None, :]
+    dy = y[:, None] - y[None, :]
+    r = np.hypot(dx - np.round(dx), dy - np.round(dy))[np.triu_indices(x.size, 1)]
+    return np.histogram(r, bins=bins, range=(0.0, r_max))[0]
+
+
+def test_radial_distribution_of_an_ideal_gas_is_one_and_of_a_lattice_has_shells():
+    """Uncorrelated points (400 in the unit box, 50 samples) have g = 1 in every bin:
+    within 4 standard errors of the blocks and 10% (the smallest bin holds about 26
+    pairs in all). A 20 x 20 square lattice has no pairs below its spacing and its first
+    shell, 4 neighbours at r = dx, in the bin that holds dx (bins of 0.015 put dx = 0.05
+    inside one): g = 4 N / 2 / ideal count."""
+    rng = np.random.default_rng(5)
+    counts = np.array([_pair_counts(rng.random(400), rng.random(400), 0.15, 15)
+                       for _ in range(50)])
+    g, err = radial_distribution(counts, 0.15, 400, 1.0)
+    assert np.all(np.abs(g - 1.0) <= np.maximum(4 * err, 0.1))
+    side = (np.arange(20) + 0.5) / 20
+    x, y = (a.ravel() for a in np.meshgrid(side, side))
+    lattice = _pair_counts(x, y, 0.15, 10)[None, :]
+    g, err = radial_distribution(lattice, 0.15, 400, 1.0)
+    assert np.all(g[:3] == 0.0) and np.isnan(err).all()
+    ideal = 0.5 * 400 * 399 * np.pi * (0.06**2 - 0.045**2)
+    assert g[3] == pytest.approx(400 * 4 / 2 / ideal)
 
 
 def test_viscosity_recovers_input_value():

@@ -19,10 +19,11 @@ SLABS = (np.arange(16) + 0.5) / 16
 
 
 def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3.0, eta0=1e-3,
-                profile=lambda y: 0.0 * y):
+                profile=lambda y: 0.0 * y, accel_sd=lambda t: 1.0):
     """A series whose P_xy parts have means -eta_x * shear_rate plus white noise; the
     total carries an extra decaying transient of ``transient`` records. The velocity
-    deviation of each slab is ``profile(y)`` plus white noise of sd 1e-3."""
+    deviation of each slab is ``profile(y)`` plus white noise of sd 1e-3; the 50 a_x
+    samples of each of 200 times are Gaussian with sd ``accel_sd(t)``."""
     rng = np.random.default_rng(seed)
     time = np.arange(1, n + 1) * 0.1
     data = {}
@@ -36,15 +37,20 @@ def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3
     data["vx_deviation"] = (("time", "y_slab"),
                             profile(SLABS) + 1e-3 * rng.standard_normal((n, SLABS.size)))
     samples = 200
-    data["accel_x"] = ("sample", rng.standard_normal(samples * 50))
+    sample_times = np.linspace(time[0], time[-1], samples)
+    data["accel_x"] = ("sample", (rng.standard_normal((samples, 50))
+                                  * np.vectorize(accel_sd)(sample_times)[:, None]).ravel())
     data["velocity_x"] = ("sample", rng.standard_normal(samples * 50))
-    data["sample_time"] = ("sample", np.repeat(np.linspace(time[0], time[-1], samples), 50))
+    data["sample_time"] = ("sample", np.repeat(sample_times, 50))
+    data["pair_count"] = (("rdf_time", "r_bin"), rng.poisson(50.0, (samples, 30)))
     attrs = {"sph_kind": "series", "shear_rate": SHEAR_RATE, "box_length": 1.0, "mach": mach,
              "eta0": eta0, "dt_factor": dt_factor, "seed": 1, "dt": 1e-3 * dt_factor,
-             "n_side": 16, "n_particles": 256, "kappa": 3.0, "gamma": 7.0, "h": 0.1875,
+             "n_side": 16, "n_particles": 256, "spacing": 1 / 16, "kappa": 3.0, "gamma": 7.0, "h": 0.1875,
              "c_s": 1 / 3, "rho0": 1.0, "steps": 10 * n, "sample_every": 10, "accel_every": 10,
              "git_commit": "abc", "code_sha256": "0" * 64, "config_sha256": "1" * 64}
-    return xr.Dataset(data, coords={"time": time, "y_slab": SLABS}, attrs=attrs)
+    coords = {"time": time, "y_slab": SLABS, "rdf_time": sample_times,
+              "r_bin": (np.arange(30) + 0.5) * attrs["h"] / 30}
+    return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
 def test_analyse_run_recovers_known_viscosities():
@@ -58,6 +64,22 @@ def test_analyse_run_recovers_known_viscosities():
         assert abs(value - eta) <= 5 * max(error, 1e-12), (name, value, error)
     assert abs(float(point["accel_kurtosis"].squeeze()) - 3.0) < 0.2
     assert point["accel_pdf"].dims == ("mach", "eta0", "dt_factor", "seed", "a_bin")
+
+
+def test_samples_are_cut_after_their_own_transient():
+    """a_x with sd 4 over the first 5% of the run (the start-up of the shear) and 1 after,
+    while the stress has no transient: pooled, the samples would have a kurtosis of
+    about 3 (0.05 * 256 + 0.95) / (0.05 * 16 + 0.95)^2 = 13.5. The samples are cut by MSER
+    after the start-up, so the kurtosis and its factor within a time are 3 (to 0.3: the
+    jackknife error is about 0.1 for 9500 samples) and the factor across times near 1."""
+    point = analyse_run(fake_series((0.01, 0.02, 0.03),
+                                    accel_sd=lambda t: 4.0 if t < 20.0 else 1.0)).squeeze()
+    # the cut is the last discarded sample time: the last one before t = 20 (every 2.01)
+    assert float(point["transient_cut_time"]) < 18.0 < float(point["sample_cut_time"]) < 20.0
+    assert float(point["accel_kurtosis"]) == pytest.approx(3.0, abs=0.3)
+    assert float(point["accel_kurtosis_within"]) == pytest.approx(3.0, abs=0.3)
+    assert float(point["accel_kurtosis_across"]) == pytest.approx(1.0, abs=0.05)
+    assert point["rdf"].dims == ("r_bin",) and np.isfinite(point["rdf"]).all()
 
 
 def test_velocity_profile_recovers_a_known_deviation():

@@ -18,7 +18,7 @@ from sph.cli import main
 from sph.run.health import HealthLimits
 
 DATA = ("P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy", "dissipation",
-        "accel_x", "sample_time", "snapshot_x", "snapshot_rho")
+        "accel_x", "sample_time", "pair_count", "snapshot_x", "snapshot_rho")
 
 
 @pytest.fixture(scope="module")

@@ -3,13 +3,18 @@
 The point has dimensions (mach, eta0, dt_factor, seed) of length one: the
 viscosities eta_kin, eta_pot, eta_diss, eta_total (eta = -<P_xy>/shear_rate) and
 the energy-balance viscosity eta_energy = <D> / (shear_rate^2 L^2), each with a
-blocking standard error; <rho>; the kurtosis and unit-variance PDF of a_x; the
+blocking standard error; <rho>; the kurtosis and unit-variance PDF of a_x; g(r); the
 mean velocity profile <v_x>(y) against the imposed one.
 
 Transient criterion: :func:`sph.analysis.statistics.equilibration_cut` (Chodera
 2016, the cut that maximises the number of uncorrelated samples kept) applied to
 the total shear stress P_xy_kin + P_xy_pot + P_xy_diss; every observable of the
-run (stress parts, dissipation, density, accelerations) is cut at the same time.
+run (stress parts, dissipation, density) is cut at the same time. The samples of
+all particles (a_x, c_x, pair counts) are cut later if their own transient is longer:
+at the marginal standard error rule (:func:`sph.analysis.statistics.mser_cut`) on the
+mean square a_x of each sample time. After the switch-on of the shear the a_x variance
+decays for a few strain units while the stress has settled; pooled, that mixture of
+widths reads as a kurtosis of 6-21 at Ma 0.1 where every single time is Gaussian.
 """
 
 import math
@@ -18,7 +23,7 @@ import numpy as np
 import xarray as xr
 
 from ..data.contract import (COMPONENTS, KURTOSIS_BLOCKS, MODEL_ATTRS, PROVENANCE_VARIABLES,
-                             RUN_DIMS, describe)
+                             RDF_BINS, RUN_DIMS, describe)
 from ..errors import ParameterError
 from ..run.params import positive_int
 from . import statistics as analysis
@@ -52,6 +57,28 @@ def _kurtosis_with_error(samples: np.ndarray, times: np.ndarray) -> tuple[float,
     leave_out = np.array([analysis.kurtosis(samples[block != b]) for b in range(n_blocks)])
     error = math.sqrt((n_blocks - 1) / n_blocks * np.sum((leave_out - leave_out.mean()) ** 2))
     return value, error
+
+
+def _sample_cut_time(accel: np.ndarray, times: np.ndarray, cut_time: float) -> float:
+    """Time after which the samples of all particles are kept: the stress cut, or later
+    where the mean square a_x of the sample times has a longer transient (MSER)."""
+    unique, index = np.unique(times, return_inverse=True)
+    later = unique > cut_time * (1 + 1e-12)
+    if later.sum() < 4:
+        return cut_time
+    mean_square = np.bincount(index, accel**2, unique.size) / np.bincount(index, None, unique.size)
+    first = np.flatnonzero(later)[0] + analysis.mser_cut(mean_square[later])
+    return cut_time if first == np.flatnonzero(later)[0] else float(unique[first - 1])
+
+
+def _rdf(series: xr.Dataset, cut_time: float) -> tuple[np.ndarray, np.ndarray]:
+    """g(r) over the pair-count samples after ``cut_time`` (NaN if there are none)."""
+    kept = series["rdf_time"].values > cut_time * (1 + 1e-12)
+    if not kept.any():
+        return np.full(RDF_BINS, np.nan), np.full(RDF_BINS, np.nan)
+    a = series.attrs
+    return analysis.radial_distribution(series["pair_count"].values[kept], float(a["h"]),
+                                        int(a["n_particles"]), float(a["box_length"]) ** 2)
 
 
 #: fewest bins of the a_x PDF (also the config schema's minimum of analysis.pdf_bins)
@@ -113,12 +140,18 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
 
     accel = series["accel_x"].values.astype(float)
     accel_time = series["sample_time"].values
-    after = accel_time > cut_time * (1 + 1e-12)
+    sample_cut_time = _sample_cut_time(accel, accel_time, cut_time)
+    after = accel_time > sample_cut_time * (1 + 1e-12)
+    kurt_within = kurt_across = float("nan")
     if after.sum() >= 2 * bins:
         kurt, kurt_err = _kurtosis_with_error(accel[after], accel_time[after])
         v_kurt, v_kurt_err = _kurtosis_with_error(
             series["velocity_x"].values.astype(float)[after], accel_time[after])
         centers, pdf, pdf_err = analysis.scaled_pdf(accel[after], bins=bins, span=span)
+        per_time = np.unique(accel_time[after], return_counts=True)[1]
+        if np.all(per_time == per_time[0]):  # the samples of one time are one row
+            kurt_within, kurt_across = analysis.kurtosis_factors(
+                accel[after].reshape(-1, per_time[0]))
     else:  # too few samples to say anything: NaN, never a made-up number
         kurt = kurt_err = v_kurt = v_kurt_err = float("nan")
         centers = np.linspace(-span, span, bins + 1)
@@ -149,7 +182,13 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     data["accel_kurtosis_stderr"] = (RUN_DIMS, grid(kurt_err))
     data["velocity_kurtosis"] = (RUN_DIMS, grid(v_kurt))
     data["velocity_kurtosis_stderr"] = (RUN_DIMS, grid(v_kurt_err))
+    data["accel_kurtosis_within"] = (RUN_DIMS, grid(kurt_within))
+    data["accel_kurtosis_across"] = (RUN_DIMS, grid(kurt_across))
     data["accel_samples"] = (RUN_DIMS, grid(int(after.sum()), np.int64))
+    data["sample_cut_time"] = (RUN_DIMS, grid(sample_cut_time))
+    rdf, rdf_err = _rdf(series, sample_cut_time)
+    data["rdf"] = ((*RUN_DIMS, "r_bin"), rdf.reshape(1, 1, 1, 1, -1))
+    data["rdf_stderr"] = ((*RUN_DIMS, "r_bin"), rdf_err.reshape(1, 1, 1, 1, -1))
     data["profile_rms_deviation"] = (RUN_DIMS, grid(profile.rms))
     data["profile_rms_noise"] = (RUN_DIMS, grid(profile.rms_noise))
     data["profile_deviation"] = ((*RUN_DIMS, "y_slab"), profile.mean.reshape(1, 1, 1, 1, -1))
@@ -175,7 +214,9 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
               "dt_factor": [float(attrs["dt_factor"])], "seed": [int(attrs["seed"])],
               "a_bin": ("a_bin", centers, {"long_name": "a_x / sigma(a_x), bin centre"}),
               "y_slab": ("y_slab", series["y_slab"].values / box_length,
-                         {"long_name": "y / L of the slab centre"})}
+                         {"long_name": "y / L of the slab centre"}),
+              "r_bin": ("r_bin", series["r_bin"].values / float(attrs["spacing"]),
+                        {"long_name": "r / dx of the bin centre (dx = L / n_side)"})}
     point = xr.Dataset(data, coords=coords)
     describe(point)
     model = {k: attrs[k].item() if hasattr(attrs[k], "item") else attrs[k] for k in MODEL_ATTRS}

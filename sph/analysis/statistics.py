@@ -8,13 +8,15 @@ them into numbers with honest uncertainties:
   (:func:`block_average`) and the integrated autocorrelation time
   (:func:`integrated_autocorrelation_time`);
 * removal of the initial transient by Chodera's automated equilibration
-  detection (:func:`equilibration_cut`);
+  detection (:func:`equilibration_cut`) or, for the acceleration samples, by the
+  marginal standard error rule (:func:`mser_cut`);
 * the shear viscosity eta = -<P_xy> / shear_rate (:func:`viscosity`);
 * the acceleration statistics of Ellero, Espanol & Adams, Phys. Rev. E 82,
   046702 (2010): kurtosis, the unit-variance PDF and the stretched-exponential
-  form used there (:func:`kurtosis`, :func:`scaled_pdf`,
+  form used there (:func:`kurtosis`, :func:`kurtosis_factors`, :func:`scaled_pdf`,
   :func:`stretched_exponential`, :func:`fit_stretched_exponential`, :func:`stretched_moments`,
   :func:`tail_mass`);
+* the radial distribution function g(r) from pair counts (:func:`radial_distribution`);
 * the decay rate of a shear wave, with a check that it decays rather than
   rings (:func:`fit_decay`);
 * the mean velocity profile under shear against the imposed one
@@ -226,6 +228,30 @@ def equilibration_cut(x: np.ndarray, n_candidates: int = 50) -> int:
     return int(candidates[int(np.argmax(effective_samples))])
 
 
+def mser_cut(x: np.ndarray) -> int:
+    """Index of the first sample to keep by the marginal standard error rule (MSER,
+    White, Simulation 69, 323, 1997): the cut d over the first half that minimises
+    var(x[d:]) / (n - d).
+
+    It weighs the variance of what is kept, not its correlation time as
+    :func:`equilibration_cut` does, so a few large early samples are cut even in a
+    strongly correlated series (at Ma 0.1, eta0 = 0.1 Chodera's cut on the mean square
+    a_x was 0 while the first sample was 4.6 times the later rms). Series shorter than
+    4 samples return 0.
+    """
+    series = _as_series(x, "x")
+    n = series.size
+    if n < 4:
+        return 0
+    # variance of every tail x[d:] from running sums taken from the end
+    tail_sum = np.cumsum(series[::-1])[::-1]
+    tail_square = np.cumsum((series**2)[::-1])[::-1]
+    kept = n - np.arange(n)
+    variance = np.maximum(tail_square / kept - (tail_sum / kept) ** 2, 0.0)
+    half = n // 2 + 1
+    return int(np.argmin((variance / kept)[:half]))
+
+
 def viscosity(p_xy: np.ndarray, shear_rate: float) -> BlockAverage:
     """Shear viscosity eta = -<P_xy> / shear_rate with its blocking standard error.
 
@@ -251,6 +277,49 @@ def kurtosis(a: np.ndarray) -> float:
     if second_moment == 0:
         raise ValueError("a has zero variance; its kurtosis is undefined")
     return float(np.mean(deviations**4) / second_moment**2)
+
+
+def kurtosis_factors(a: np.ndarray) -> tuple[float, float]:
+    """The kurtosis of samples pooled over sample times, split into a factor within a
+    time and one across times: <a^4> / <a^2>^2 = K_within * K_across, with
+    K_within = <m4> / <m2^2> and K_across = <m2^2> / <m2>^2, where m2 and m4 are the
+    second and fourth moments of the particles at one time and <.> averages over times.
+
+    ``a`` is (times, particles), each row with zero mean (the pair forces sum to zero, so
+    the accelerations of all particles at one time do). K_across is 1 for a steady
+    variance and grows when the variance changes in time (a transient, or
+    intermittency): a mixture of Gaussians of different widths has kurtosis above 3
+    although each is Gaussian (K_within = 3).
+    """
+    samples = np.asarray(a, dtype=float)
+    if samples.ndim != 2 or samples.shape[0] < 1 or samples.shape[1] < 2:
+        raise ValueError(f"a must be (times, particles) with at least 2 particles, got {samples.shape}")
+    m2 = np.mean(samples**2, axis=1)
+    m4 = np.mean(samples**4, axis=1)
+    if not np.all(m2 > 0):
+        raise ValueError("a has a time with zero variance; its kurtosis is undefined")
+    return float(m4.mean() / np.mean(m2**2)), float(np.mean(m2**2) / m2.mean() ** 2)
+
+
+def radial_distribution(pair_counts: np.ndarray, r_max: float, n_particles: int,
+                        area: float) -> tuple[np.ndarray, np.ndarray]:
+    """g(r) in equal bins over [0, r_max] from the pair counts of each sample (rows: times,
+    columns: bins; each pair counted once), with a standard error from up to 10
+    contiguous blocks of samples.
+
+    g = mean count / ideal count, the ideal count of a bin being the pairs an uncorrelated
+    fluid of the same density puts there: N (N - 1) / 2 * ring area / box area.
+    """
+    counts = np.asarray(pair_counts, dtype=float)
+    if counts.ndim != 2 or counts.shape[0] < 1:
+        raise ValueError(f"pair_counts must be (samples, bins), got shape {counts.shape}")
+    edges = np.linspace(0.0, r_max, counts.shape[1] + 1)
+    ideal = 0.5 * n_particles * (n_particles - 1) * np.pi * np.diff(edges**2) / area
+    n_blocks = min(10, counts.shape[0])
+    if n_blocks < 2:
+        return counts.mean(axis=0) / ideal, np.full(counts.shape[1], np.nan)
+    blocks = np.array([b.mean(axis=0) for b in np.array_split(counts, n_blocks)]) / ideal
+    return counts.mean(axis=0) / ideal, blocks.std(axis=0, ddof=1) / math.sqrt(n_blocks)
 
 
 def scaled_pdf(

@@ -8,11 +8,13 @@ fig2: Fig. 2: PDF of a_x / sigma at one Mach number for several eta0, with
       the unit Gaussian, the paper's stretched exponential (beta 0.63, g 1.56) as
       published and at unit variance, our fit of it (sigma, beta, g) to the smallest
       eta0, and the mass between 5 and 10 standard deviations of each.
-fig3: Fig. 3: kurtosis of a_x against 1 / eta0, per Mach number; Gaussian 3.
+fig3: Fig. 3: kurtosis of a_x against 1 / eta0, per Mach number; Gaussian 3; and its
+      factor within a sample time (dotted), which a variance changing in time leaves at 3.
 fig4: Fig. 4: one snapshot per run (rows) of the peculiar velocity, the
       acceleration and the density (columns), particles coloured by value.
 fig_profile: the deviation of the mean velocity profile <v_x>(y) from the
       imposed shear_rate (y - L/2), per Mach number, and its rms against eta0.
+fig_rdf: g(r) against r / dx, per Mach number, one line per eta0.
 fig_kappa: the resolution study, eta_pot / eta0 (and eta_diss, eta_kin)
       against kappa.
 fig_wave: the shear-wave viscosity against eta0 beside the stress's.
@@ -211,6 +213,9 @@ def fig3(summary: xr.Dataset, title: str = "", quick_look: bool = False):
                     yerr=point["accel_kurtosis_stderr"].values, fmt="o-", ms=4, capsize=2,
                     color=f"C{k}", label=f"Ma = {mach:g}")
         _mark(ax, summary, mach, lambda e: float(point["accel_kurtosis"].sel(eta0=e)), inverse=True)
+        if "accel_kurtosis_within" in point:
+            ax.plot(inverse, point["accel_kurtosis_within"].values, ":", marker=".", ms=4,
+                    color=f"C{k}", label=f"within a sample time, Ma = {mach:g}")
     ax.axhline(3.0, color="0.4", ls="--", lw=0.8, label="Gaussian (3)")
     ax.set_xscale("log")
     ax.set_xlabel(r"$1 / \eta_0$")
@@ -314,6 +319,33 @@ def fig_profile(summary: xr.Dataset, title: str = "", quick_look: bool = False):
     for mach in machs:
         _mark_blown_up(ax, marks, mach)
     _against_eta0(ax, r"rms deviation / $V_0$", legend_size=6)
+    _title(fig, title, quick_look)
+    _footnote(fig, marks)
+    fig.tight_layout(rect=(0, 0.07, 1, 0.92))
+    return fig
+
+
+def fig_rdf(summary: xr.Dataset, title: str = "", quick_look: bool = False):
+    """g(r) after the sample cut against r / dx, one panel per Mach number, one line per
+    eta0: pairing or clustering shows as weight well inside the lattice spacing dx, order
+    as sharp shells (a square lattice has them at 1, sqrt 2, 2, ...)."""
+    marks, summary = summary, _usable(summary)
+    machs = summary["mach"].values
+    fig, axes = plt.subplots(1, len(machs), figsize=(5 * len(machs), 4), squeeze=False)
+    r = summary["r_bin"].values
+    colours = plt.cm.viridis(np.linspace(0, 0.9, summary.sizes["eta0"]))
+    for ax, mach in zip(axes[0], machs):
+        for colour, eta0 in zip(colours, summary["eta0"].values):
+            point = summary.sel(mach=mach, eta0=eta0)
+            ax.errorbar(r, point["rdf"].values, yerr=point["rdf_stderr"].values, fmt=".-",
+                        ms=3, lw=0.8, capsize=1, color=colour, label=f"$\\eta_0$ = {eta0:g}")
+        for shell in (1.0, np.sqrt(2.0), 2.0):
+            ax.axvline(shell, color="0.7", lw=0.6, ls=":")
+        ax.axhline(1.0, color="0.5", lw=0.8)
+        ax.set_xlabel(r"$r / \Delta x$")
+        ax.set_ylabel("$g(r)$")
+        ax.set_title(f"Ma = {mach:g}", fontsize=9)
+    axes[0, 0].legend(fontsize=6, ncol=2)
     _title(fig, title, quick_look)
     _footnote(fig, marks)
     fig.tight_layout(rect=(0, 0.07, 1, 0.92))

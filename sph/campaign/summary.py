@@ -44,21 +44,23 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
     n_seeds = ref.sizes["seed"]
     out = xr.Dataset(coords={"mach": points["mach"].values, "eta0": points["eta0"].values})
     for name in VISCOSITIES + ("rho_mean", "accel_kurtosis", "velocity_kurtosis",
-                               "profile_shear_ratio", "profile_deviation"):
+                               "profile_shear_ratio", "profile_deviation", "rdf"):
         out[name] = ref[name].mean("seed")
         out[f"{name}_stderr"] = np.sqrt((ref[f"{name}_stderr"] ** 2).sum("seed")) / n_seeds
-    for name in ("profile_rms_deviation", "profile_rms_noise"):
+    for name in ("profile_rms_deviation", "profile_rms_noise", "accel_kurtosis_within",
+                 "accel_kurtosis_across"):
         out[name] = ref[name].mean("seed")
     weights = ref["accel_samples"].astype(float)
     total = weights.sum("seed")
     out["accel_samples"] = ref["accel_samples"].sum("seed")
     out["accel_pdf"] = (ref["accel_pdf"] * weights).sum("seed") / total
     out["accel_pdf_stderr"] = np.sqrt(((ref["accel_pdf_stderr"] * weights) ** 2).sum("seed")) / total
-    out = out.assign_coords(a_bin=points["a_bin"], y_slab=points["y_slab"])
+    out = out.assign_coords(a_bin=points["a_bin"], y_slab=points["y_slab"], r_bin=points["r_bin"])
     out["tau_int_P_xy"] = ref["tau_int_P_xy"].mean("seed")
     out["dt_within_run_limits"] = points["dt_within_run_limits"].min(("seed", "dt_factor"))
     out["transient_cut_time"] = ref["transient_cut_time"].max("seed")
     out["transient_cut_step"] = ref["transient_cut_step"].max("seed")
+    out["sample_cut_time"] = ref["sample_cut_time"].max("seed")
     for name in ("timestep_ok", "timestep_max_z", "timestep_max_rel", "timestep_failed"):
         if name in check:
             out[name] = check[name].reindex_like(out[["mach", "eta0"]])
@@ -68,7 +70,7 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
     out["drift_max_rel"] = ref["drift_max_rel"].max("seed")
     out["dissipation_burst_ratio"] = ref["dissipation_burst_ratio"].max("seed")
     run_vars = [v for v in points.data_vars
-                if "a_bin" not in points[v].dims and "y_slab" not in points[v].dims]
+                if not {"a_bin", "y_slab", "r_bin"} & set(points[v].dims)]
     for name in run_vars:
         out[f"run_{name}"] = points[name]
     describe(out)

@@ -8,9 +8,10 @@ from ..errors import ParameterError
 def register(sub) -> None:
     """Add the figure command to the subparsers ``sub``."""
     f = sub.add_parser("figures", help="draw one of the paper's figures (PNG, PDF, ...)")
-    f.add_argument("figure", choices=["fig1", "fig2", "fig3", "fig4", "wave", "profile", "kappa"])
+    f.add_argument("figure", choices=["fig1", "fig2", "fig3", "fig4", "wave", "profile", "rdf",
+                                          "kappa"])
     f.add_argument("--waves", help="wave summary (wave; with --summary for the stress viscosity)")
-    f.add_argument("--summary", help="summary file (fig1, fig2, fig3, profile)")
+    f.add_argument("--summary", help="summary file (fig1, fig2, fig3, profile, rdf)")
     f.add_argument("--resolution", help="resolution summary (kappa)")
     f.add_argument("--series", nargs="*", default=[], help="series files with snapshots (fig4)")
     f.add_argument("--out", nargs="+", required=True, help="files to write; format from suffix")
@@ -48,8 +49,8 @@ def _figures(args) -> None:
         summary = read_dataset(args.summary, kind="summary")
         if args.figure == "fig2":
             fig = figures.fig2(summary, args.pdf_mach, args.pdf_eta0, **style)
-        elif args.figure == "profile":
-            fig = figures.fig_profile(summary, **style)
         else:
-            fig = getattr(figures, args.figure)(summary, **style)
+            draw = {"fig1": figures.fig1, "fig3": figures.fig3, "profile": figures.fig_profile,
+                    "rdf": figures.fig_rdf}[args.figure]
+            fig = draw(summary, **style)
     figures.save(fig, args.out)

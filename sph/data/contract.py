@@ -40,13 +40,17 @@ SERIES_VARIABLES = {
 }
 #: fields of a snapshot (``snapshot_<field>``, dims snapshot, particle)
 SNAPSHOT_FIELDS = ("x", "y", "cx", "cy", "ax", "ay", "rho")
+#: bins of g(r) over [0, h]: pair distances inside the kernel support, every accel_every
+#: steps (``pair_count``; h / 30 = dx / 10 at kappa = 3)
+RDF_BINS = 30
 #: slabs in y of the mean velocity profile ``vx_deviation`` (64 particles each at N = 32^2)
 PROFILE_BINS = 16
 
 #: variables a file of each kind must have; checked on every read
 REQUIRED = {
     "state": ("x", "y", "vx", "vy"),
-    "series": (*SERIES_VARIABLES, "step", "accel_x", "velocity_x", "sample_time", "vx_deviation"),
+    "series": (*SERIES_VARIABLES, "step", "accel_x", "velocity_x", "sample_time", "vx_deviation",
+               "pair_count"),
     "point": (*VISCOSITIES, "rho_mean", "accel_kurtosis", "run_failed"),
     "summary": (*VISCOSITIES, "rho_mean", "accel_kurtosis", "failed", "timestep_ok"),
     "timestep_check": ("timestep_ok", "timestep_max_z", "timestep_failed", "timestep_z"),
@@ -65,6 +69,13 @@ DESCRIPTIONS = {
     "rho_mean": "mean SPH density",
     "accel_kurtosis": "kurtosis <a^4>/<a^2>^2 of a_x about its mean (Gaussian 3)",
     "velocity_kurtosis": "kurtosis of the peculiar velocity c_x about its mean (Gaussian 3)",
+    "accel_kurtosis_within": "kurtosis of a_x within a sample time, <m4>/<m2^2> over the "
+                             "times (accel_kurtosis = within x across)",
+    "accel_kurtosis_across": "spread of the a_x variance across sample times, <m2^2>/<m2>^2 "
+                             "(1: a steady variance)",
+    "sample_cut_time": "time after which the samples of all particles (a_x, c_x, pair counts) "
+                       "are kept: the transient cut, or later by MSER on the mean square a_x",
+    "rdf": "radial distribution function g(r) after the sample cut",
     "transient_cut_time": "time of the transient cut (end of the last discarded record)",
     "profile_shear_ratio": "slope of the mean profile <v_x>(y) over the imposed shear rate",
     "profile_rms_deviation": "rms over slabs of <v_x>(y) - shear_rate (y - L/2), over V0 = "

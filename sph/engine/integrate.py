@@ -271,6 +271,11 @@ class Integrator:
         return {(i, int(j)) for i in range(self.params.n_particles)
                 for j in neighbours[first[i]:first[i + 1]]}
 
+    def pair_distances(self) -> np.ndarray:
+        """Distances r_ij [length] of the pairs inside h at the last force evaluation, each
+        pair once (the compact list; for g(r))."""
+        return self.lists.compact_geo[2, :int(self.lists.compact_first[-1])].copy()
+
     def closest_pair(self) -> tuple[float, int, int] | None:
         """(r, i, j) of the closest pair at the last force evaluation; None if none is inside h."""
         compact_first, compact_j, compact_geo = (self.lists.compact_first, self.lists.compact_j,

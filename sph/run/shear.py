@@ -12,7 +12,7 @@ import time
 import numpy as np
 import xarray as xr
 
-from ..data.contract import PROFILE_BINS, SERIES_VARIABLES, SNAPSHOT_FIELDS, STATE_MODEL
+from ..data.contract import PROFILE_BINS, RDF_BINS, SERIES_VARIABLES, SNAPSHOT_FIELDS, STATE_MODEL
 from ..data.provenance import now, provenance_attrs
 from ..engine.box import streaming_velocity
 from ..engine.integrate import Integrator
@@ -27,7 +27,8 @@ from .relax import state_params
 
 
 class _Recorder:
-    """The records of a sheared run: window means, a_x and c_x samples, snapshots."""
+    """The records of a sheared run: window means, a_x and c_x samples, pair counts,
+    snapshots."""
 
     def __init__(self, n_records: int, n_particles: int, profile_bins: int,
                  saved: dict | None = None):
@@ -35,7 +36,7 @@ class _Recorder:
         self.profile = np.full((n_records, profile_bins), np.nan)
         self.done = 0
         self.n_particles = n_particles
-        self.accel, self.velocity, self.accel_time = [], [], []
+        self.accel, self.velocity, self.accel_time, self.pair_counts = [], [], [], []
         self.snapshots, self.snapshot_time = [], []
         self.dt_force_min = math.inf
         self.dt_flow_min = math.inf
@@ -48,6 +49,7 @@ class _Recorder:
             self.accel = list(saved["accel"])
             self.velocity = list(saved["velocity"])
             self.accel_time = list(saved["accel_time"])
+            self.pair_counts = list(saved["pair_counts"])
             self.snapshots = list(saved["snapshots"])
             self.snapshot_time = list(saved["snapshot_time"])
             self.dt_force_min = float(saved["dt_force_min"])
@@ -58,14 +60,15 @@ class _Recorder:
         n, f = self.n_particles, len(SNAPSHOT_FIELDS)
         return (np.array(self.accel, np.float32).reshape(-1, n),
                 np.array(self.velocity, np.float32).reshape(-1, n), np.array(self.accel_time),
+                np.array(self.pair_counts, np.int32).reshape(-1, RDF_BINS),
                 np.array(self.snapshots).reshape(-1, f, n), np.array(self.snapshot_time))
 
     def save(self) -> dict:
-        accel, velocity, accel_time, snapshots, snapshot_time = self._arrays()
+        accel, velocity, accel_time, pair_counts, snapshots, snapshot_time = self._arrays()
         return {**{f"record_{k}": v for k, v in self.series.items()},
                 "record_profile": self.profile, "records_done": self.done,
                 "accel": accel, "velocity": velocity, "accel_time": accel_time,
-                "snapshots": snapshots,
+                "pair_counts": pair_counts, "snapshots": snapshots,
                 "snapshot_time": snapshot_time, "dt_force_min": self.dt_force_min,
                 "dt_flow_min": self.dt_flow_min, "dt_friction_min": self.dt_friction_min}
 
@@ -77,7 +80,11 @@ class _Recorder:
         self.profile[self.done] = (np.bincount(slab, cx, bins)
                                    / np.maximum(np.bincount(slab, minlength=bins), 1))
 
-    def dataset(self, sample_every: int, dt: float, box_length: float) -> xr.Dataset:
+    def record_pairs(self, distances: np.ndarray, h: float) -> None:
+        """Histogram of the pair distances inside h now, RDF_BINS bins over [0, h]."""
+        self.pair_counts.append(np.histogram(distances, bins=RDF_BINS, range=(0.0, h))[0])
+
+    def dataset(self, sample_every: int, dt: float, box_length: float, h: float) -> xr.Dataset:
         k = self.done
         times = (np.arange(k) + 1) * sample_every * dt
         bins = self.profile.shape[1]
@@ -93,7 +100,7 @@ class _Recorder:
         ds["vx_deviation"] = (("time", "y_slab"), self.profile[:k], {
             "long_name": "mean of c_x = v_x - shear_rate (y - L/2) over the particles of a slab, "
                          "at the end of each record window", "units": "length time-1"})
-        accel, velocity, accel_time, snapshots, snapshot_time = self._arrays()
+        accel, velocity, accel_time, pair_counts, snapshots, snapshot_time = self._arrays()
         ds["accel_x"] = ("sample", accel.ravel(), {
             "long_name": "x acceleration of every particle, every accel_every steps",
             "units": "length time-2", "normalised": 0})
@@ -101,6 +108,13 @@ class _Recorder:
             "long_name": "peculiar velocity c_x = v_x - shear_rate (y - L/2) of every particle, "
                          "every accel_every steps", "units": "length time-1", "normalised": 0})
         ds["sample_time"] = ("sample", np.repeat(accel_time, self.n_particles), {"units": "time"})
+        edges = np.linspace(0.0, h, RDF_BINS + 1)
+        ds["pair_count"] = (("rdf_time", "r_bin"), pair_counts, {
+            "long_name": "pairs (each once) with r_ij in the bin, every accel_every steps "
+                         f"({RDF_BINS} bins over [0, h])"})
+        ds = ds.assign_coords(rdf_time=("rdf_time", accel_time, {"units": "time"}),
+                              r_bin=("r_bin", 0.5 * (edges[1:] + edges[:-1]), {
+                                  "units": "length", "long_name": "centre of the bin of r_ij"}))
         if snapshot_time.size:
             for f, name in enumerate(SNAPSHOT_FIELDS):
                 ds[f"snapshot_{name}"] = (("snapshot", "particle"), snapshots[:, f, :])
@@ -123,7 +137,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     SERIES_VARIABLES observables are recorded, and the mean peculiar velocity c_x in
     PROFILE_BINS slabs of y (the deviation of <v_x>(y) from the imposed profile,
     at the end of each window); every ``accel_every`` steps (0: never)
-    a_x of all particles; every ``snapshot_every`` steps (0: never) the fields.
+    a_x and c_x of all particles and the histogram of pair distances (g(r)); every ``snapshot_every`` steps (0: never) the fields.
     ``inputs`` are paths whose sha256 goes into the provenance (the state file).
     With a ``checkpoint``, the run saves itself periodically and on SIGTERM or
     SIGINT (then raises :class:`~sph.errors.RunInterrupted`), and resumes
@@ -175,7 +189,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     report = Progress(steps, f"shear eta0={params.eta0:g} Ma={params.mach:g}", enabled=progress)
 
     def finished(status: str, **extra) -> xr.Dataset:
-        ds = rec.dataset(sample_every, step.dt, params.box_length)
+        ds = rec.dataset(sample_every, step.dt, params.box_length, params.h)
         ds.attrs = {"sph_kind": "series", "status": status, **config,
                     "dt_limit_force_min": rec.dt_force_min, "dt_limit_flow_min": rec.dt_flow_min,
                     "dt_limit_friction_min": rec.dt_friction_min,
@@ -213,6 +227,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
                 rec.accel.append(engine.by_id(ax).astype(np.float32))
                 rec.velocity.append(engine.by_id(cx).astype(np.float32))
                 rec.accel_time.append(engine.time)
+                rec.record_pairs(engine.pair_distances(), params.h)
             if snapshot_every and engine.steps % snapshot_every == 0:
                 rec.snapshots.append(np.array([engine.by_id(v) for v in (
                     engine.x, engine.y, cx, cy, ax, ay, params.mass * engine.d)]))
