@@ -41,6 +41,8 @@ resolution:             # beyond the paper: eta_pot against kappa = h / dx at fi
   kappa: [2.5, 3.0, 4.0, 5.0]
   mach: [0.1]
   eta0: [0.1, 1.0e-2]
+size:                   # beyond the paper: the viscosities against N (config/size.yaml)
+  n_side: []
 analysis:               # sph analyse of each run: the PDF of a_x (Fig. 2)
   pdf_bins: 81
   pdf_span: 10.0

@@ -26,5 +26,9 @@ resolution:
   kappa: [3.0, 4.0]
   mach: [0.1]
   eta0: [1.0e-2]
+size:
+  n_side: [12, 16]
+  mach: [0.1]
+  eta0: [1.0e-2]
 figures:
   pdf_eta0: [1.0e-4, 1.0e-2]

@@ -78,7 +78,7 @@ def test_info_prints_parameters_and_provenance(files, capsys):
       "{tmp}/x.csv"], "no runs at dt_factor = 0.5"),
     (["summarize", "{point}", "--timestep", "{point}", "--out", "{tmp}/x.nc"],
      "expected a timestep_check file"),
-    (["resolution-summary", "{point}", "--config-json", "{{bad", "--out", "{tmp}/x.nc"],
+    (["study-summary", "{point}", "--over", "kappa", "--config-json", "{{bad", "--out", "{tmp}/x.nc"],
      "--config-json is not valid JSON"),
     (["figures", "fig1", "--summary", "{point}", "--out", "{tmp}/x.xyz"], "one of"),
     (["shear", "{edited}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10", "--out",

@@ -7,7 +7,7 @@ import xarray as xr
 
 import sph
 from sph.analysis.statistics import fit_decay
-from sph.analysis.findings import resolution_findings
+from sph.analysis.findings import study_findings
 from sph.run.wave import shear_wave
 
 
@@ -42,18 +42,18 @@ def test_shear_wave_gives_the_input_viscosity_at_large_eta0():
     assert 0.9 * params.eta0 < eta_eff < 1.35 * params.eta0
 
 
-def _resolution(pot, diss, **flags):
-    """A resolution study over kappa 2.5 ... 5 at Ma 0.1, eta0 = 0.1 with errors 0.005 eta0;
-    ``flags`` (name: values over kappa) replace the all-good run flags."""
-    kappa = np.array([2.5, 3.0, 4.0, 5.0])
-    ds = xr.Dataset(coords={"kappa": kappa, "mach": [0.1], "eta0": [0.1]})
-    for name, ratio in (("eta_pot", pot), ("eta_diss", diss)):
-        ds[name] = (("kappa", "mach", "eta0"), 0.1 * np.asarray(ratio).reshape(-1, 1, 1))
-        ds[f"{name}_stderr"] = (("kappa", "mach", "eta0"), np.full((4, 1, 1), 0.1 * 0.005))
+def _study(pot, diss, kin=(1e-4,) * 4, over="kappa", values=(2.5, 3.0, 4.0, 5.0), **flags):
+    """A study over ``over`` (4 values) at Ma 0.1, eta0 = 0.1 with errors 0.005 eta0 (1e-5
+    eta0 for eta_kin); ``flags`` (name: values over it) replace the all-good run flags."""
+    ds = xr.Dataset(coords={over: np.array(values), "mach": [0.1], "eta0": [0.1]})
+    for name, ratio, error in (("eta_pot", pot, 0.005), ("eta_diss", diss, 0.005),
+                               ("eta_kin", kin, 1e-5)):
+        ds[name] = ((over, "mach", "eta0"), 0.1 * np.asarray(ratio).reshape(-1, 1, 1))
+        ds[f"{name}_stderr"] = ((over, "mach", "eta0"), np.full((4, 1, 1), 0.1 * error))
     good = {"eta_total_plateau": 1, "stationary": 1, "energy_balance_ok": 1, "run_failed": 0}
     for name, value in good.items():
         values = flags.get(name, [value] * 4)
-        ds[name] = (("kappa", "mach", "eta0"), np.array(values, np.int8).reshape(-1, 1, 1))
+        ds[name] = ((over, "mach", "eta0"), np.array(values, np.int8).reshape(-1, 1, 1))
     return ds
 
 
@@ -61,12 +61,29 @@ FALLING, FLAT = [0.2, 0.12, 0.08, 0.05], [0.98, 0.98, 0.99, 0.99]
 
 
 def test_resolution_findings_follow_the_study():
-    """eta_pot/eta0 falling 0.2 -> 0.05 with kappa (errors 0.005) and eta_diss flat
-    agree with the paper; a flat eta_pot, or eta_diss moving by 10%, disagree."""
-    good = resolution_findings(_resolution(FALLING, FLAT))
-    assert [f.verdict.startswith("agrees") for f in good] == [True, True], good
-    bad = resolution_findings(_resolution([0.12, 0.12, 0.125, 0.12], [0.9, 0.95, 0.98, 1.0]))
-    assert [f.verdict.startswith("disagrees") for f in bad] == [True, True], bad
+    """eta_pot/eta0 falling 0.2 -> 0.05 with kappa (errors 0.005), eta_diss flat and
+    eta_kin at 1e-4 eta0 agree with the paper; a flat eta_pot, eta_diss moving by 10% and
+    eta_kin reaching 0.5% of eta0 disagree."""
+    good = study_findings(_study(FALLING, FLAT), "kappa")
+    assert [f.verdict.startswith("agrees") for f in good] == [True, True, True], good
+    bad = study_findings(_study([0.12, 0.12, 0.125, 0.12], [0.9, 0.95, 0.98, 1.0],
+                                kin=[1e-4, 1e-4, 5e-3, 1e-4]), "kappa")
+    assert [f.verdict.startswith("disagrees") for f in bad] == [True, True, True], bad
+
+
+def test_size_findings_follow_the_study():
+    """Over n_side 16 ... 64: eta_diss flat and eta_kin small agree (eta_pot makes no
+    claim over N); eta_diss falling by 10% with N, or eta_kin at 0.3% of eta0 at
+    n_side = 16, disagree. A study over anything else is refused."""
+    sizes = {"over": "n_side", "values": (16, 24, 32, 64)}
+    good = study_findings(_study(FLAT, FLAT, **sizes), "n_side")
+    assert len(good) == 2 and all(f.verdict.startswith("agrees") for f in good), good
+    assert "n_side" in good[0].claim
+    bad = study_findings(_study(FLAT, [1.0, 0.97, 0.94, 0.9], kin=[3e-3, 1e-4, 1e-4, 1e-4],
+                                **sizes), "n_side")
+    assert all(f.verdict.startswith("disagrees") for f in bad), bad
+    with pytest.raises(ValueError, match="kappa, n_side"):
+        study_findings(_study(FLAT, FLAT), "gamma")
 
 
 @pytest.mark.parametrize("flag, values, words", [
@@ -76,7 +93,7 @@ def test_resolution_findings_follow_the_study():
     ("run_failed", [1, 1, 1, 0], "kappa = 2.5: blew up; kappa = 3: blew up; kappa = 4: blew up"),
 ])
 def test_a_run_that_cannot_be_trusted_makes_the_resolution_findings_undecided(flag, values, words):
-    """The same study that agrees, with one run flagged: both of its findings are
-    undecided and name the kappa and the reason."""
-    for finding in resolution_findings(_resolution(FALLING, FLAT, **{flag: values})):
+    """The same study that agrees, with one run flagged: each of its findings is
+    undecided and names the kappa and the reason."""
+    for finding in study_findings(_study(FALLING, FLAT, **{flag: values}), "kappa"):
         assert finding.verdict.startswith("undecided") and words in finding.verdict, finding

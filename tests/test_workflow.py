@@ -99,17 +99,19 @@ def check_runs_and_points(where: Path) -> None:
     point, seed and component; every rule left a log and a benchmark."""
     results = where / "results/smoke"
     series = sorted((results / "shear").rglob("*.nc"))
-    # mach x eta0 x dt factor at one seed, and the resolution study's run at kappa 4
-    assert len(series) == 2 * 2 * 2 + 1
+    # mach x eta0 x dt factor at one seed, the resolution study's run at kappa 4 and the
+    # size study's at n_side 12
+    assert len(series) == 2 * 2 * 2 + 1 + 1
     with xr.open_dataset(series[0]) as ds:
         assert ds.attrs["sph_kind"] == "series" and "input_0_sha256" in ds.attrs
         assert ds["vx_deviation"].dims == ("time", "y_slab")
+        assert ds["pair_count"].dims == ("rdf_time", "r_bin")
     # the run at dt/2 covers the same physical time as the one at dt
-    run = results / "shear/kappa3/ma0.1/eta0.01"
+    run = results / "shear/n16/kappa3/ma0.1/eta0.01"
     with xr.open_dataset(run / "dt1_seed1.nc") as full, xr.open_dataset(run / "dt0.5_seed1.nc") as half:
         assert half.attrs["steps"] == 2 * full.attrs["steps"]
         assert half["time"].values[-1] == pytest.approx(full["time"].values[-1], rel=1e-9)
-    assert len(sorted((results / "points").rglob("*.nc"))) == 9
+    assert len(sorted((results / "points").rglob("*.nc"))) == 10
     lines = (results / "timestep_check.csv").read_text().splitlines()
     assert lines[0].startswith("mach,eta0,seed,component")
     assert len(lines) == 1 + 2 * 2 * 5
@@ -128,7 +130,7 @@ def check_figures_and_report(where: Path) -> None:
     captions."""
     reports = where / "reports/smoke"
     for stem in ("fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis", "fig4_snapshots",
-                 "fig_wave", "fig_profile", "fig_kappa"):
+                 "fig_wave", "fig_profile", "fig_rdf", "fig_kappa", "fig_size"):
         assert (reports / f"{stem}.png").read_bytes()[:4] == b"\x89PNG", stem
         assert (reports / f"{stem}.pdf").read_bytes()[:4] == b"%PDF", stem
     run = snakemake(where, "--configfile", "config/smoke.yaml", "--report",
@@ -139,12 +141,20 @@ def check_figures_and_report(where: Path) -> None:
     findings = (reports / "findings.html").read_text()
     assert findings.count("<tr>") >= 10 and "eta_diss = eta0" in findings
     assert "eta_pot tends to zero as kappa" in findings  # the resolution claims too
+    assert "eta_diss independent of n_side" in findings  # and the size claims
     with xr.open_dataset(where / "results/smoke/wave_summary.nc") as waves:
         assert waves["eta_eff"].dims == ("mach", "eta0") and np.all(waves["eta_eff"] > 0)
     with xr.open_dataset(where / "results/smoke/resolution_summary.nc") as study:
         np.testing.assert_allclose(study["kappa"], [3.0, 4.0])
         assert study["eta_pot"].dims == ("kappa", "mach", "eta0")
         assert np.all(np.isfinite(study["eta_pot"])) and np.all(study["eta_pot_stderr"] > 0)
+    with xr.open_dataset(where / "results/smoke/size_summary.nc") as study:
+        np.testing.assert_array_equal(study["n_side"], [12, 16])
+        assert study["eta_kin"].dims == ("n_side", "mach", "eta0")
+        assert np.all(np.isfinite(study["eta_kin"]))
+    with xr.open_dataset(where / "results/smoke/summary.nc") as summary:
+        assert summary["rdf"].dims == ("mach", "eta0", "r_bin")
+        assert np.all(np.isfinite(summary["rdf"]))
 
 
 @pytest.mark.workflow
@@ -175,6 +185,9 @@ BAD_CONFIGS = {
     "n_side too large": ("model: {n_side: 100000}\n", "n_side = 100000"),
     "quoted number": ('eta0: ["0.1"]\n', "remove the quotes"),
     "not a whole number of steps": ("shear: {steps: 2000.5}\n", "shear.steps"),
+    "size study n_side too small": ("size: {n_side: [2]}\n", "size.n_side[0]"),
+    "size study n_side not whole": ("size: {n_side: [16.5]}\n", "size.n_side[0]"),
+    "size study box too small for its kernel": ("size: {n_side: [5]}\n", "size"),
 }
 
 
@@ -249,12 +262,12 @@ def test_nothing_reruns_unless_it_changed(smoke):
     assert dry_run_jobs(smoke, "config/smoke.yaml") == {}
     (smoke / "longer.yaml").write_text("shear: {steps: 2020}\n")
     jobs = dry_run_jobs(smoke, "config/smoke.yaml", "longer.yaml")
-    assert jobs.get("shear") == 9 and jobs.get("summarize") == 1
+    assert jobs.get("shear") == 10 and jobs.get("summarize") == 1
     assert "relax" not in jobs and "warm_numba_cache" not in jobs
 
 
 FIGURE_RULES = {"figure_viscosity", "figure_accel_pdf", "figure_kurtosis", "figure_snapshots",
-                "figure_profile", "figure_wave", "figure_kappa"}
+                "figure_profile", "figure_wave", "figure_kappa", "figure_rdf", "figure_size"}
 RUN_RULES = {"warm_numba_cache", "relax", "shear", "wave"}
 
 

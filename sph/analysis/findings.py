@@ -1,5 +1,5 @@
 """The paper's stated findings (Sec. IV), each checked against a campaign summary
-(and, for the claims about the kernel support, against a resolution study).
+(and, for the claims about the resolution, against a study over kappa or N).
 
 Every value here is computed from the summary; nothing is typed in but the
 paper's claims and the tolerances that turn a number into a verdict. A verdict
@@ -248,41 +248,62 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
     return out
 
 
-def resolution_findings(resolution: xr.Dataset) -> list[Finding]:
-    """The paper's resolution claims against a resolution study (dims kappa, mach, eta0):
-    eta_pot tends to zero as h grows, eta_diss does not depend on the resolution. A run
-    that blew up, drifts, has no blocking plateau or breaks the energy balance (the
-    :data:`TRUST` flags) makes both claims at its (mach, eta0) "undecided"."""
+#: what a study varies: its dimension -> how a value of it is named in the findings
+STUDIES = {"kappa": "kappa = h/dx", "n_side": "n_side (N = n_side^2)"}
+
+
+def study_findings(study: xr.Dataset, over: str) -> list[Finding]:
+    """The paper's claims about the resolution against a study over ``over`` (dims
+    ``over``, mach, eta0; :data:`STUDIES`): eta_diss does not depend on it; for eta0 in
+    [1e-2, 1], eta_kin stays below 0.1% of eta0 ("very weakly dependent on both N and
+    the number of neighbours"); over kappa, eta_pot tends to zero as h grows. A run that
+    blew up, drifts, has no blocking plateau or breaks the energy balance (the
+    :data:`TRUST` flags) makes the claims at its (mach, eta0) "undecided"."""
+    if over not in STUDIES:
+        raise ValueError(f"over = {over!r}: a study varies one of {', '.join(STUDIES)}")
     out = []
-    kappa = resolution["kappa"].values
-    study = resolution.rename({"run_failed": "failed"}) if "run_failed" in resolution else resolution
-    for mach in resolution["mach"].values:
-        for eta0 in resolution["eta0"].values:
-            s = study.sel(mach=mach, eta0=eta0)
+    values = study[over].values
+    named = STUDIES[over].split(" ")[0]
+    flags = study.rename({"run_failed": "failed"}) if "run_failed" in study else study
+    for mach in study["mach"].values:
+        for eta0 in study["eta0"].values:
+            s = flags.sel(mach=mach, eta0=eta0)
             where = f"Ma {mach:g}, eta0 = {eta0:g}"
-            bad = [f"kappa = {k:g}: {', '.join(why)}"
-                   for k, why in _distrusted(s, "kappa").items() if why]
+            bad = [f"{named} = {k:g}: {', '.join(why)}"
+                   for k, why in _distrusted(s, over).items() if why]
 
             def decided(verdict, bad=bad):
                 return verdict if not bad else "undecided (" + "; ".join(bad) + ")"
-            pot, pot_err = s["eta_pot"].values / eta0, s["eta_pot_stderr"].values / eta0
-            # decreasing: every step down in kappa order within 2 sigma, and the largest
-            # kappa below the smallest by more than 2 combined standard errors
-            steps_down = np.all(np.diff(pot) <= 2 * np.hypot(pot_err[1:], pot_err[:-1]))
-            drop = pot[0] - pot[-1] > 2 * np.hypot(pot_err[0], pot_err[-1])
-            out.append(Finding(f"{where}: eta_pot tends to zero as kappa = h/dx grows",
-                               "eta_pot/eta0 = " + ", ".join(
-                                   f"{v:.3f} +- {e:.3f} (kappa {k:g})"
-                                   for k, v, e in zip(kappa, pot, pot_err)),
-                               decided("agrees (decreases)" if steps_down and drop
-                                       else "disagrees")))
-            diss, diss_err = s["eta_diss"].values / eta0, s["eta_diss_stderr"].values / eta0
+
+            def ratio(name, s=s, eta0=eta0):
+                return s[name].values / eta0, s[f"{name}_stderr"].values / eta0
+            if over == "kappa":
+                pot, pot_err = ratio("eta_pot")
+                # decreasing: every step down in kappa order within 2 sigma, and the largest
+                # kappa below the smallest by more than 2 combined standard errors
+                steps_down = np.all(np.diff(pot) <= 2 * np.hypot(pot_err[1:], pot_err[:-1]))
+                drop = pot[0] - pot[-1] > 2 * np.hypot(pot_err[0], pot_err[-1])
+                out.append(Finding(f"{where}: eta_pot tends to zero as kappa = h/dx grows",
+                                   "eta_pot/eta0 = " + ", ".join(
+                                       f"{v:.3f} +- {e:.3f} (kappa {k:g})"
+                                       for k, v, e in zip(values, pot, pot_err)),
+                                   decided("agrees (decreases)" if steps_down and drop
+                                           else "disagrees")))
+            diss, diss_err = ratio("eta_diss")
             spread = diss.max() - diss.min()
             ok = spread <= 0.05 + 2 * np.hypot(diss_err[diss.argmax()], diss_err[diss.argmin()])
-            out.append(Finding(f"{where}: eta_diss independent of the resolution",
+            out.append(Finding(f"{where}: eta_diss independent of {STUDIES[over]}",
                                f"eta_diss/eta0 in [{diss.min():.3f}, {diss.max():.3f}] over "
-                               f"kappa {kappa.min():g} to {kappa.max():g}",
+                               f"{named} {values.min():g} to {values.max():g}",
                                decided("agrees (within 5% + 2 sigma)" if ok else "disagrees")))
+            if 1e-2 - 1e-12 <= eta0 <= 1 + 1e-12:
+                kin, kin_err = ratio("eta_kin")
+                out.append(Finding(
+                    f"{where}: eta_kin below 0.1% of eta0 at every {STUDIES[over]}",
+                    f"|eta_kin|/eta0 up to {np.abs(kin).max():.2g} over {named} "
+                    f"{values.min():g} to {values.max():g}",
+                    decided("agrees" if np.all(np.abs(kin) - 2 * kin_err < 1e-3)
+                            else "disagrees")))
     return out
 
 

@@ -93,7 +93,8 @@ def normalise_numbers(config: dict, schema: dict) -> None:
 #: grid lists whose values name files and wildcards (format_value), and the Params field
 #: that bounds them
 _GRIDS = (("mach", "mach"), ("eta0", "eta0"), ("wave.mach", "mach"), ("wave.eta0", "eta0"),
-          ("resolution.kappa", None), ("resolution.mach", "mach"), ("resolution.eta0", "eta0"))
+          ("resolution.kappa", None), ("resolution.mach", "mach"), ("resolution.eta0", "eta0"),
+          ("size.n_side", "n_side"), ("size.mach", "mach"), ("size.eta0", "eta0"))
 
 
 def _check_grids(config: dict) -> None:
@@ -107,7 +108,7 @@ def _check_grids(config: dict) -> None:
         for i, value in enumerate(values):
             if field is not None:
                 try:
-                    Params(**{field: float(value)})
+                    Params(**{field: value if field == "n_side" else float(value)})
                 except ParameterError as err:
                     raise ConfigError(f"config error: {key}[{i}]: {err}") from None
             text = format_value(value)
@@ -156,17 +157,19 @@ def check_config(config: dict) -> None:
             if not _in_grid(point[key], grid):
                 raise ConfigError(f"config error: snapshots.points[{i}].{key} = {point[key]!r} is "
                                   f"not allowed: it must be one of the grid's {key} {grid}")
-    model = config["model"]
-    study = config["resolution"]
-    for key, kappas, machs in (("model", [model["kappa"]], config["mach"]),
-                               ("resolution", study["kappa"], study["mach"])):
-        for kappa in kappas:
-            for mach in machs:
-                try:
-                    Params(n_side=model["n_side"], kappa=float(kappa), gamma=float(model["gamma"]),
-                           mach=float(mach))
-                except ParameterError as err:
-                    raise ConfigError(f"config error: {key}: {err}") from None
+    model, study, size = config["model"], config["resolution"], config["size"]
+    for key, n_sides, kappas, machs in (
+            ("model", [model["n_side"]], [model["kappa"]], config["mach"]),
+            ("resolution", [model["n_side"]], study["kappa"], study["mach"]),
+            ("size", size["n_side"], [model["kappa"]], size["mach"])):
+        for n_side in n_sides:
+            for kappa in kappas:
+                for mach in machs:
+                    try:
+                        Params(n_side=int(n_side), kappa=float(kappa),
+                               gamma=float(model["gamma"]), mach=float(mach))
+                    except ParameterError as err:
+                        raise ConfigError(f"config error: {key}: {err}") from None
     for i, mach in enumerate(config["wave"]["mach"]):
         if not _in_grid(mach, config["mach"]):
             raise ConfigError(f"config error: wave.mach[{i}] = {mach!r} is not allowed: it must "

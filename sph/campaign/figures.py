@@ -15,8 +15,8 @@ fig4: Fig. 4: one snapshot per run (rows) of the peculiar velocity, the
 fig_profile: the deviation of the mean velocity profile <v_x>(y) from the
       imposed shear_rate (y - L/2), per Mach number, and its rms against eta0.
 fig_rdf: g(r) against r / dx, per Mach number, one line per eta0.
-fig_kappa: the resolution study, eta_pot / eta0 (and eta_diss, eta_kin)
-      against kappa.
+fig_study: a study beyond the main grid, eta_pot / eta0 (and eta_diss, eta_kin)
+      against kappa (fig_kappa) or against N (fig_size).
 fig_wave: the shear-wave viscosity against eta0 beside the stress's.
 Points that failed the time-step check are circled in red, points whose kept
 window drifts are boxed in orange, both listed under the plot; points whose run blew up (``failed`` in the summary) are not drawn
@@ -352,12 +352,19 @@ def fig_rdf(summary: xr.Dataset, title: str = "", quick_look: bool = False):
     return fig
 
 
-def fig_kappa(resolution: xr.Dataset, title: str = "", quick_look: bool = False):
-    """Resolution study: eta_pot / eta0 (and eta_diss, eta_kin) against kappa = h / dx,
-    one line per (Mach, eta0); the paper: eta_pot tends to zero as kappa grows. Runs
+#: the axis of a study's figure: its dimension -> (label, values drawn from the dimension)
+STUDY_AXES = {"kappa": (r"$\kappa = h / \Delta x$", lambda v: v),
+              "n_side": (r"$N = n_{\rm side}^2$", lambda v: v.astype(float) ** 2)}
+
+
+def fig_study(resolution: xr.Dataset, over: str, title: str = "", quick_look: bool = False):
+    """A study over ``over`` (kappa or n_side): eta_pot / eta0 (and eta_diss, eta_kin)
+    against kappa = h / dx or against N, one line per (Mach, eta0); the paper: eta_pot
+    tends to zero as kappa grows, eta_kin and eta_diss depend only weakly on either. Runs
     whose blocking found no plateau are circled in red (their errors are lower bounds)."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
-    kappa = resolution["kappa"].values
+    label, axis = STUDY_AXES[over]
+    kappa = axis(resolution[over].values)
     k, flagged = 0, False
     for mach in resolution["mach"].values:
         for eta0 in resolution["eta0"].values:
@@ -383,7 +390,9 @@ def fig_kappa(resolution: xr.Dataset, title: str = "", quick_look: bool = False)
     axes[1].axhline(1.0, color="0.5", ls="--", lw=0.8)
     axes[1].set_ylabel(r"$\eta_{\rm diss} / \eta_0$, $\eta_{\rm kin} / \eta_0$")
     for ax in axes:
-        ax.set_xlabel(r"$\kappa = h / \Delta x$")
+        ax.set_xlabel(label)
+        if over == "n_side":
+            ax.set_xscale("log")
         ax.legend(fontsize=6)
     _title(fig, title, quick_look)
     fig.tight_layout(rect=(0, 0, 1, 0.92))

@@ -1,5 +1,5 @@
 """Summaries of a campaign: the points over (mach, eta0) with the time-step verdicts,
-the resolution study over kappa, and the shear-wave fits.
+the studies over kappa and over N, and the shear-wave fits.
 
 Each is a pure function from datasets to a dataset; the CLI and the Snakemake
 workflow do the file handling. Replicas (seeds) are combined, and the
@@ -13,7 +13,7 @@ from ..analysis import statistics as analysis
 from ..data.contract import MODEL_ATTRS, PROVENANCE_VARIABLES, VISCOSITIES, describe
 from ..data.netcdf import read_dataset
 from ..data.provenance import provenance_attrs
-from ..errors import FileContractError
+from ..errors import FileContractError, ParameterError
 
 
 def open_points(paths) -> xr.Dataset:
@@ -88,27 +88,39 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
 
 
 
-def resolution_summary(points: list[xr.Dataset], config: dict, inputs=()) -> xr.Dataset:
-    """Points of runs at several kappa = h / dx (reference dt, one seed) over
-    (kappa, mach, eta0): the viscosities with their errors, <rho>, the runs' flags
-    (plateau, stationarity, energy balance, blow-up) and provenance."""
+#: the studies beyond the main grid: the dimension each varies, the model attributes that
+#: vary with it (not kept as global attributes), its kind of file and its description
+STUDIES = {
+    "kappa": (("kappa", "h"), "resolution_summary", "kernel support over particle spacing, h / dx",
+              "Resolution study: viscosities against kappa"),
+    "n_side": (("n_side", "n_particles", "h", "spacing"), "size_summary",
+               "particles per side (N = n_side^2)", "Size study: viscosities against N"),
+}
+
+
+def study_summary(points: list[xr.Dataset], over: str, config: dict, inputs=()) -> xr.Dataset:
+    """Points of runs at several values of ``over`` (kappa or n_side; reference dt, one
+    seed) over (``over``, mach, eta0): the viscosities with their errors, <rho>, the runs'
+    flags (plateau, stationarity, energy balance, blow-up) and provenance."""
+    if over not in STUDIES:
+        raise ParameterError(f"over = {over!r}: a study varies one of {', '.join(STUDIES)}")
+    varying, kind, long_name, what = STUDIES[over]
     names = [n for v in VISCOSITIES + ("rho_mean",) for n in (v, f"{v}_stderr")]
     names += ["eta_total_plateau", "stationary", "energy_balance_ok", "tau_int_P_xy",
               "run_failed", *PROVENANCE_VARIABLES]
     rows = []
     for p in points:
         row = p[names].isel(dt_factor=0, seed=0, drop=True)
-        rows.append(row.expand_dims(kappa=[float(p.attrs["kappa"])]))
+        rows.append(row.expand_dims({over: [p.attrs[over].item() if hasattr(p.attrs[over], "item")
+                                            else p.attrs[over]]}))
     out = xr.combine_by_coords(rows, combine_attrs="drop")
     describe(out)
-    out["kappa"].attrs["long_name"] = "kernel support over particle spacing, h / dx"
-    out.attrs = {"sph_kind": "resolution_summary",
+    out[over].attrs["long_name"] = long_name
+    out.attrs = {"sph_kind": kind,
                  **{k: v for k, v in points[0].attrs.items()
-                    if k in MODEL_ATTRS and k not in ("kappa", "h", "c_s")},
-                 **provenance_attrs(config, inputs=inputs,
-                                    what="Resolution study: viscosities against kappa")}
+                    if k in MODEL_ATTRS and k not in (*varying, "c_s")},
+                 **provenance_attrs(config, inputs=inputs, what=what)}
     return out
-
 
 
 def wave_summary(waves: list[xr.Dataset], inputs=()) -> xr.Dataset:

@@ -2,7 +2,7 @@
 
 Runs (:mod:`sph.cli.runs`): ``sph relax``, ``sph shear``, ``sph wave``. Analysis
 (:mod:`sph.cli.analysis`): ``sph analyse`` (one series -> one point file), ``sph
-timestep-check``, ``sph summarize`` (points -> summary), ``sph resolution-summary``,
+timestep-check``, ``sph summarize`` (points -> summary), ``sph study-summary``,
 ``sph wave-summary``, ``sph findings``. Figures (:mod:`sph.cli.figures`): ``sph
 figures``. Any file (:mod:`sph.cli.info`): ``sph info``.
 
@@ -20,14 +20,15 @@ from ..data.outputs import claimed
 from ..errors import InputError, RunFailed, RunInterrupted
 
 #: command-line arguments that name files a command reads, and files it writes
-INPUTS = ("state", "series", "points", "summary", "timestep", "resolution", "waves", "file")
+INPUTS = ("state", "series", "points", "summary", "timestep", "resolution", "sizes", "waves",
+          "file")
 OUTPUTS = ("out", "csv")
 
 #: the module of each command
 COMMANDS = {
     "relax": "runs", "shear": "runs", "wave": "runs",
     "analyse": "analysis", "timestep-check": "analysis", "summarize": "analysis",
-    "resolution-summary": "analysis", "wave-summary": "analysis", "findings": "analysis",
+    "study-summary": "analysis", "wave-summary": "analysis", "findings": "analysis",
     "figures": "figures", "info": "info",
 }
 

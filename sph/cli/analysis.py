@@ -1,13 +1,13 @@
 """Commands that analyse runs: ``sph analyse``, ``sph timestep-check``, ``sph summarize``,
-``sph resolution-summary``, ``sph wave-summary``, ``sph findings``."""
+``sph study-summary``, ``sph wave-summary``, ``sph findings``."""
 
 import argparse
 import json
 from pathlib import Path
 
-from ..analysis.findings import findings_html, paper_findings, resolution_findings
+from ..analysis.findings import findings_html, paper_findings, study_findings
 from ..analysis.point import analyse_run
-from ..campaign.summary import open_points, resolution_summary, summarize, wave_summary
+from ..campaign.summary import STUDIES, open_points, study_summary, summarize, wave_summary
 from ..campaign.timestep_check import timestep_check, timestep_table
 from ..data.netcdf import read_dataset, write_dataset
 from ..data.provenance import provenance_attrs
@@ -52,17 +52,20 @@ def register(sub) -> None:
     ws.add_argument("--out", required=True, help="summary file to write (netCDF)")
     ws.set_defaults(handler=_wave_summary)
 
-    rs = sub.add_parser("resolution-summary",
-                        help="points of runs at several kappa into one summary over kappa")
+    rs = sub.add_parser("study-summary", help="points of runs at several kappa, or several "
+                        "n_side, into one summary over it")
     rs.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
+    rs.add_argument("--over", required=True, choices=sorted(STUDIES),
+                    help="what the runs vary: kappa (resolution study) or n_side (size study)")
     rs.add_argument("--config-json", default="{}", help="the study's configuration (JSON), "
                     "recorded in the provenance")
     rs.add_argument("--out", required=True, help="summary file to write (netCDF)")
-    rs.set_defaults(handler=_resolution_summary)
+    rs.set_defaults(handler=_study_summary)
 
     fd = sub.add_parser("findings", help="the paper's findings checked against a summary (HTML)")
     fd.add_argument("summary", help="summary file written by 'sph summarize'")
     fd.add_argument("--resolution", help="resolution summary (the claims about kappa)")
+    fd.add_argument("--sizes", help="size summary (the claims about N)")
     fd.add_argument("--title", default="The paper's findings, checked", help="page title")
     fd.add_argument("--out", required=True, help="HTML file to write")
     fd.set_defaults(handler=_findings)
@@ -105,13 +108,14 @@ def _wave_summary(args) -> None:
                                inputs=args.waves), args.out)
 
 
-def _resolution_summary(args) -> None:
-    write_dataset(resolution_summary([read_dataset(p, kind="point") for p in args.points],
-                                     _config(args.config_json), inputs=args.points), args.out)
+def _study_summary(args) -> None:
+    write_dataset(study_summary([read_dataset(p, kind="point") for p in args.points], args.over,
+                                _config(args.config_json), inputs=args.points), args.out)
 
 
 def _findings(args) -> None:
     findings = paper_findings(read_dataset(args.summary, kind="summary"))
-    if args.resolution:
-        findings += resolution_findings(read_dataset(args.resolution, kind="resolution_summary"))
+    for path, over in ((args.resolution, "kappa"), (args.sizes, "n_side")):
+        if path:
+            findings += study_findings(read_dataset(path, kind=STUDIES[over][1]), over)
     Path(args.out).write_text(findings_html(findings, args.title))

@@ -9,10 +9,11 @@ def register(sub) -> None:
     """Add the figure command to the subparsers ``sub``."""
     f = sub.add_parser("figures", help="draw one of the paper's figures (PNG, PDF, ...)")
     f.add_argument("figure", choices=["fig1", "fig2", "fig3", "fig4", "wave", "profile", "rdf",
-                                          "kappa"])
+                                          "kappa", "size"])
     f.add_argument("--waves", help="wave summary (wave; with --summary for the stress viscosity)")
     f.add_argument("--summary", help="summary file (fig1, fig2, fig3, profile, rdf)")
     f.add_argument("--resolution", help="resolution summary (kappa)")
+    f.add_argument("--sizes", help="size summary (size)")
     f.add_argument("--series", nargs="*", default=[], help="series files with snapshots (fig4)")
     f.add_argument("--out", nargs="+", required=True, help="files to write; format from suffix")
     f.add_argument("--title", default="", help="label printed above the figure")
@@ -35,10 +36,12 @@ def _figures(args) -> None:
             raise ParameterError("the wave figure needs --waves and --summary")
         fig = figures.fig_wave(read_dataset(args.waves, kind="wave_summary"),
                                read_dataset(args.summary, kind="summary"), **style)
-    elif args.figure == "kappa":
-        if not args.resolution:
-            raise ParameterError("the kappa figure needs --resolution")
-        fig = figures.fig_kappa(read_dataset(args.resolution, kind="resolution_summary"), **style)
+    elif args.figure in ("kappa", "size"):
+        option, over, kind = {"kappa": ("resolution", "kappa", "resolution_summary"),
+                              "size": ("sizes", "n_side", "size_summary")}[args.figure]
+        if not getattr(args, option):
+            raise ParameterError(f"the {args.figure} figure needs --{option}")
+        fig = figures.fig_study(read_dataset(getattr(args, option), kind=kind), over, **style)
     elif args.figure == "fig4":
         if not args.series:
             raise ParameterError("fig4 needs --series files with snapshots")

@@ -55,6 +55,7 @@ REQUIRED = {
     "summary": (*VISCOSITIES, "rho_mean", "accel_kurtosis", "failed", "timestep_ok"),
     "timestep_check": ("timestep_ok", "timestep_max_z", "timestep_failed", "timestep_z"),
     "resolution_summary": (*VISCOSITIES, "rho_mean"),
+    "size_summary": (*VISCOSITIES, "rho_mean"),
     "wave": ("amplitude_sin", "amplitude_cos"),
     "wave_summary": ("eta_eff", "eta_eff_stderr", "fit_valid"),
 }

@@ -18,7 +18,7 @@ REPORTS = f"reports/{CAMPAIGN}"
 LOGS = f"{RESULTS}/logs"
 BENCH = f"{RESULTS}/benchmarks"
 
-N_PARTICLES = config["model"]["n_side"] ** 2
+N_SIDE = str(config["model"]["n_side"])
 KAPPA = format_value(config["model"]["kappa"])
 DT_FACTORS = [1.0, config["timestep_check"]["dt_factor"]]
 # Code fingerprints per stage: an edit to the engine re-runs the simulations, an edit to
@@ -47,6 +47,7 @@ ENGINE_MEM_MB = 600 + IN_JOB_SNAKEMAKE_MB
 
 
 wildcard_constraints:
+    n_side=r"[0-9]+",
     kappa=r"[0-9.e+-]+",
     mach=r"[0-9.e+-]+",
     eta0=r"[0-9.e+-]+",
@@ -65,15 +66,15 @@ SNAPSHOT_POINTS = [(format_value(p["mach"]), format_value(p["eta0"]))
                    for p in config["snapshots"]["points"]]
 
 WARMUP = f"{RESULTS}/warmup/numba_cache.txt"
-STATE = f"{RESULTS}/relax/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.nc"
-RUN = "kappa{kappa}/ma{mach}/eta{eta0}/dt{factor}_seed{seed}"
+STATE = f"{RESULTS}/relax/n{{n_side}}/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.nc"
+RUN = "n{n_side}/kappa{kappa}/ma{mach}/eta{eta0}/dt{factor}_seed{seed}"
 SERIES = f"{RESULTS}/shear/{RUN}.nc"
 POINT = f"{RESULTS}/points/{RUN}.nc"
-ALL_POINTS = expand(POINT, kappa=KAPPA, mach=MACHS, eta0=ETA0S, factor=FACTORS, seed=SEEDS)
+ALL_POINTS = expand(POINT, n_side=N_SIDE, kappa=KAPPA, mach=MACHS, eta0=ETA0S, factor=FACTORS, seed=SEEDS)
 TIMESTEP = f"{RESULTS}/timestep_check.nc"
 TIMESTEP_TABLE = f"{RESULTS}/timestep_check.csv"
 SUMMARY = f"{RESULTS}/summary.nc"
-SNAPSHOT_SERIES = [SERIES.format(kappa=KAPPA, mach=m, eta0=e, factor=format_value(1.0),
+SNAPSHOT_SERIES = [SERIES.format(n_side=N_SIDE, kappa=KAPPA, mach=m, eta0=e, factor=format_value(1.0),
                                  seed=SEEDS[0]) for m, e in SNAPSHOT_POINTS]
 
 WAVE_MACHS, WAVE_ETA0S = fmt(config["wave"]["mach"]), fmt(config["wave"]["eta0"])
@@ -82,35 +83,44 @@ WAVE_SUMMARY = f"{RESULTS}/wave_summary.nc"
 FINDINGS = f"{REPORTS}/findings.html"
 ALL_WAVES = expand(WAVE, mach=WAVE_MACHS, eta0=WAVE_ETA0S)
 
+# the studies beyond the main grid: runs again at other kappa, or at other n_side (reference
+# dt, first seed); the runs at the model's own value are the main grid's
 STUDY = config["resolution"]
-RESOLUTION_POINTS = expand(POINT, kappa=fmt(STUDY["kappa"]), mach=fmt(STUDY["mach"]),
-                           eta0=fmt(STUDY["eta0"]), factor=format_value(1.0), seed=SEEDS[0])
+RESOLUTION_POINTS = expand(POINT, n_side=N_SIDE, kappa=fmt(STUDY["kappa"]),
+                           mach=fmt(STUDY["mach"]), eta0=fmt(STUDY["eta0"]),
+                           factor=format_value(1.0), seed=SEEDS[0])
 RESOLUTION = f"{RESULTS}/resolution_summary.nc"
+SIZES = config["size"]
+SIZE_POINTS = expand(POINT, n_side=[str(n) for n in SIZES["n_side"]], kappa=KAPPA,
+                     mach=fmt(SIZES["mach"]), eta0=fmt(SIZES["eta0"]),
+                     factor=format_value(1.0), seed=SEEDS[0])
+SIZE_SUMMARY = f"{RESULTS}/size_summary.nc"
 
 
 def snapshot_every(wildcards):
     """Steps between snapshots: count per run, on the sample grid; 0 where none are wanted."""
     if ((wildcards.mach, wildcards.eta0) not in SNAPSHOT_POINTS or wildcards.kappa != KAPPA
-            or float(wildcards.factor) != 1.0):
+            or wildcards.n_side != N_SIDE or float(wildcards.factor) != 1.0):
         return 0
     shear = config["shear"]
     every = shear["steps"] // config["snapshots"]["count"]
     return max(shear["sample_every"], every // shear["sample_every"] * shear["sample_every"])
 
 
-def run_minutes(steps, margin=8.0, kappa=3.0):
-    """Runtime estimate [min] of a run of ``steps`` at N particles and ``kappa``, with a
-    margin and start-up."""
-    cost = steps * N_PARTICLES * max(1.0, (float(kappa) / 3.0) ** 2)
+def run_minutes(steps, n_side, kappa, margin=8.0):
+    """Runtime estimate [min] of a run of ``steps`` at n_side^2 particles and ``kappa``,
+    with a margin and start-up."""
+    cost = steps * int(n_side) ** 2 * max(1.0, (float(kappa) / 3.0) ** 2)
     return math.ceil(margin * cost / PARTICLE_STEPS_PER_SECOND / 60) + 2
 
 
 def shear_mem_mb(wildcards):
     """Memory [MB]: interpreter and numba, plus the a_x and c_x samples and snapshots."""
     shear = config["shear"]
-    samples = steps_at(config, wildcards.factor) // shear["accel_every"] * N_PARTICLES * 16 * 3
+    n_particles = int(wildcards.n_side) ** 2
+    samples = steps_at(config, wildcards.factor) // shear["accel_every"] * n_particles * 16 * 3
     every = snapshot_every(wildcards)
-    snaps = (shear["steps"] // every if every else 0) * N_PARTICLES * 7 * 8 * 3
+    snaps = (shear["steps"] // every if every else 0) * n_particles * 7 * 8 * 3
     return ENGINE_MEM_MB + math.ceil((samples + snaps) / 1e6)
 
 

@@ -41,6 +41,9 @@ FIGURES = [
     {"rule": "figure_kappa", "command": "kappa", "stem": "fig_kappa",
      "caption": "fig_kappa", "category": "Validation", "label": "resolution",
      "inputs": {"resolution": RESOLUTION}, "drawn": bool(STUDY["kappa"])},
+    {"rule": "figure_size", "command": "size", "stem": "fig_size",
+     "caption": "fig_size", "category": "Validation", "label": "size",
+     "inputs": {"sizes": SIZE_SUMMARY}, "drawn": bool(SIZES["n_side"])},
 ]
 ALL_FIGURES = [f"{REPORTS}/{fig['stem']}.{ext}" for fig in FIGURES if fig.get("drawn", True)
                for ext in ("png", "pdf")]

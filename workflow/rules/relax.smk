@@ -1,4 +1,4 @@
-"""Stage 1: warm the numba cache once, then relax a perturbed lattice per (kappa, mach, seed)."""
+"""Stage 1: warm the numba cache once, then relax a perturbed lattice per (n_side, kappa, mach, seed)."""
 
 
 rule warm_numba_cache:
@@ -39,18 +39,18 @@ rule relax:
         model=config["model"],
         relax=config["relax"],
     log:
-        f"{LOGS}/relax/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.log",
+        f"{LOGS}/relax/n{{n_side}}/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.log",
     benchmark:
-        f"{BENCH}/relax/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.tsv"
+        f"{BENCH}/relax/n{{n_side}}/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.tsv"
     resources:
         **job_resources(
             mem_mb=ENGINE_MEM_MB,
-            runtime=lambda wildcards: run_minutes(config["relax"]["max_steps"], margin=1.5,
-                                                  kappa=wildcards.kappa),
+            runtime=lambda wildcards: run_minutes(config["relax"]["max_steps"], wildcards.n_side,
+                                                  wildcards.kappa, margin=1.5),
         ),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "
-        "--n-side {params.model[n_side]} --kappa {wildcards.kappa} "
+        "--n-side {wildcards.n_side} --kappa {wildcards.kappa} "
         "--gamma {params.model[gamma]} --relax-eta0 {params.relax[eta0]} "
         "--max-steps {params.relax[max_steps]} --out {output.state} > {log} 2>&1"

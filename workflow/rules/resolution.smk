@@ -1,5 +1,6 @@
-"""Resolution study: the runs again at other kappa = h / dx (reference dt, first seed),
-summarised over kappa; the runs at model.kappa are the main grid's own."""
+"""The studies beyond the main grid: the runs again at other kappa = h / dx (resolution)
+or other n_side (size), reference dt and first seed, summarised over what they vary; the
+runs at the model's own value are the main grid's."""
 
 
 rule resolution_summary:
@@ -17,5 +18,24 @@ rule resolution_summary:
     resources:
         **job_resources(),
     shell:
-        "sph resolution-summary {input.points} --config-json {params.config:q} "
+        "sph study-summary {input.points} --over kappa --config-json {params.config:q} "
+        "--out {output.summary} > {log} 2>&1"
+
+
+rule size_summary:
+    input:
+        points=SIZE_POINTS,
+    output:
+        summary=SIZE_SUMMARY,
+    params:
+        code=CODE["analysis"],
+        config=lambda wildcards: CONFIG_JSON,
+    log:
+        f"{LOGS}/size_summary.log",
+    benchmark:
+        f"{BENCH}/size_summary.tsv"
+    resources:
+        **job_resources(),
+    shell:
+        "sph study-summary {input.points} --over n_side --config-json {params.config:q} "
         "--out {output.summary} > {log} 2>&1"

@@ -1,4 +1,4 @@
-"""Stage 2: sheared production runs, one per (kappa, mach, eta0, dt factor, seed)."""
+"""Stage 2: sheared production runs, one per (n_side, kappa, mach, eta0, dt factor, seed)."""
 
 
 rule shear:
@@ -23,7 +23,7 @@ rule shear:
         **job_resources(
             mem_mb=shear_mem_mb,
             runtime=lambda wildcards: run_minutes(steps_at(config, wildcards.factor),
-                                                  kappa=wildcards.kappa),
+                                                  wildcards.n_side, wildcards.kappa),
         ),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "

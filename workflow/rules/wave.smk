@@ -6,7 +6,7 @@ rule wave:
     left to decay without shear; the decay rate measures the viscosity the flow feels."""
     input:
         warm=WARMUP,
-        state=STATE.format(kappa=KAPPA, mach="{mach}", seed=SEEDS[0]),
+        state=STATE.format(n_side=N_SIDE, kappa=KAPPA, mach="{mach}", seed=SEEDS[0]),
     output:
         wave=WAVE,
     params:
@@ -19,7 +19,7 @@ rule wave:
     resources:
         **job_resources(
             mem_mb=ENGINE_MEM_MB,
-            runtime=run_minutes(config["wave"]["max_steps"], kappa=KAPPA),  # max_steps bounds it
+            runtime=run_minutes(config["wave"]["max_steps"], N_SIDE, KAPPA),  # max_steps bounds it
         ),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
@@ -51,14 +51,16 @@ rule findings:
     input:
         summary=SUMMARY,
         resolution=[RESOLUTION] if STUDY["kappa"] else [],
+        sizes=[SIZE_SUMMARY] if SIZES["n_side"] else [],
     output:
         html=report(FINDINGS, caption="../report/findings.rst", category="Validation",
                     labels={"figure": "findings"}),
     params:
         code=CODE["analysis"],
         title=lambda wildcards: shlex.quote(f"--title={config['title']}"),
-        resolution=lambda wildcards, input: (f"--resolution {input.resolution[0]}"
-                                             if input.resolution else ""),
+        studies=lambda wildcards, input: " ".join(
+            f"--{name} {paths[0]}" for name, paths in (("resolution", input.resolution),
+                                                       ("sizes", input.sizes)) if paths),
     log:
         f"{LOGS}/findings.log",
     benchmark:
@@ -67,4 +69,4 @@ rule findings:
         **job_resources(),
     shell:
         "sph findings {input.summary} {params.title} --out {output.html} "
-        "{params.resolution} > {log} 2>&1"
+        "{params.studies} > {log} 2>&1"

@@ -189,6 +189,28 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         default: [0.1]
+  size:
+    description: size study, the viscosities against the number of particles N = n_side^2 at fixed kappa (the paper - eta_kin depends only weakly on N); runs at the reference dt and the first seed, shear.steps each; their cost grows as N; an empty n_side list runs none
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_side:
+        description: particles per side (model.n_side's runs are the main grid's)
+        type: array
+        items: {type: integer, minimum: 4}
+        uniqueItems: true
+        default: []
+      mach:
+        description: Mach numbers of the study
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [3.0]
+      eta0:
+        description: input viscosities of the study
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1.0e-4]
   analysis:
     description: options of sph analyse (rule analyse, one job per run) - the PDF of a_x / sigma after the transient cut, pooled over the seeds in the summary and drawn in Fig. 2
     type: object
