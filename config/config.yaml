@@ -4,8 +4,8 @@
 # Cost: 2 Mach x 12 eta0 = 24 runs of 1.1e6 steps at N = 1024 and the same 24 again at
 # dt/2 with 2.2e6 steps (the same physical time): about 7.5 min a million steps on one
 # core, but about 35 min for the runs in the kinetic regime (Ma 3, eta0 <= 3e-4), and 6
-# more runs of the resolution study (kappa 2.5, 4, 5; their cost grows as kappa^2):
-# roughly 10 hours on 2 cores (projected).
+# more runs of the resolution study (kappa 2.5, 4, 5; their cost grows as kappa^2) and 6
+# replicas (4 of them in the kinetic regime): roughly 11 hours on 2 cores (projected).
 campaign: paper
 title: "Ellero, Espanol & Adams (2010): N = 32^2, kappa = 3, 1.1e6 steps"
 quick_look: false
@@ -27,6 +27,12 @@ timestep_check:
   dt_factor: 0.5        # every point again at dt / 2 ("repeated with reduced time steps")
   n_sigma: 2.0
   rel_tol: 0.01         # equivalent within max(n_sigma combined errors, 1% of |eta_total|)
+replicas:               # independent relaxations of some points: their spread checks the
+  seeds: [2, 3]         # blocking errors (near the Ma 3 transition and at Ma 3, eta0 = 1)
+  points:
+    - {mach: 3.0, eta0: 1.0e-4}
+    - {mach: 3.0, eta0: 2.0e-4}
+    - {mach: 3.0, eta0: 1.0}
 snapshots:
   points:
     - {mach: 3.0, eta0: 1.0e-4}

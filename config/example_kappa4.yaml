@@ -13,6 +13,8 @@ shear:
   steps: 200000
 snapshots:
   points: []
+replicas:
+  points: []
 wave:
   mach: [0.1]
   eta0: [0.1, 1.0e-2]

@@ -11,6 +11,8 @@ mach: [0.1]
 eta0: [1.0e-3, 1.0e-2, 0.1]
 snapshots:
   points: []
+replicas:
+  points: []
 wave:
   mach: [0.1]
   eta0: []

@@ -12,6 +12,8 @@ mach: [0.1, 3.0]
 eta0: [1.0e-2, 0.1]
 snapshots:
   points: []
+replicas:
+  points: []
 wave:
   mach: [0.1]
   eta0: []

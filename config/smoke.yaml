@@ -13,6 +13,10 @@ shear:
   steps: 2000
   sample_every: 20
   accel_every: 100
+replicas:
+  seeds: [2, 3]
+  points:
+    - {mach: 0.1, eta0: 1.0e-2}
 snapshots:
   points:
     - {mach: 3.0, eta0: 1.0e-4}

@@ -137,6 +137,29 @@ def test_timestep_check_and_summary():
     assert summary["run_git_commit"].dims == ("mach", "eta0", "dt_factor", "seed")
 
 
+def test_replicas_give_their_spread_beside_the_blocking_errors():
+    """Two more seeds of the point at eta0 = 1e-2: the summary counts 3 replicas there and
+    gives the standard deviation of their three means (ddof 1) and the rms of their three
+    blocking errors, exactly; at eta0 = 1e-3, one run, both are NaN. The means of the
+    summary stay those of the grid's own seed."""
+    runs = [analyse_run(fake_series((0.01, 0.02, 0.03), seed=k, dt_factor=f, eta0=e))
+            for k, (e, f) in enumerate([(1e-3, 1.0), (1e-3, 0.5), (1e-2, 1.0), (1e-2, 0.5)])]
+    points = xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
+    extra = [analyse_run(fake_series((0.01, 0.02, 0.03), seed=10 + k, eta0=1e-2))
+             .assign_coords(seed=[k]) for k in (2, 3)]
+    replicas = xr.combine_by_coords(extra, combine_attrs="drop_conflicts")
+    summary = summarize(points, timestep_check(points, dt_factor=0.5), {}, replicas=replicas)
+    at = {"mach": 3.0, "eta0": 1e-2}
+    three = [float(p["eta_pot"].squeeze()) for p in (runs[2], *extra)]
+    errors = [float(p["eta_pot_stderr"].squeeze()) for p in (runs[2], *extra)]
+    assert int(summary["replica_count"].sel(**at)) == 3
+    assert float(summary["eta_pot_replica_sd"].sel(**at)) == pytest.approx(np.std(three, ddof=1))
+    assert float(summary["eta_pot_run_stderr"].sel(**at)) == pytest.approx(
+        np.sqrt(np.mean(np.square(errors))))
+    assert np.isnan(float(summary["eta_pot_replica_sd"].sel(mach=3.0, eta0=1e-3)))
+    assert float(summary["eta_pot"].sel(**at)) == float(runs[2]["eta_pot"].squeeze())
+
+
 def test_config_messages_name_key_value_and_allowed():
     """Schema errors in plain words, and the cross-key rules of check_config."""
     jsonschema = pytest.importorskip("jsonschema")

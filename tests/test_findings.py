@@ -19,9 +19,10 @@ RHO = [[1.004] * 7, [1.15, 1.14, 1.005, 1.004, 1.004, 1.004, 1.004]]
 KURTOSIS = [[3.0] * 7, [20, 15, 3.0, 3.0, 3.0, 3.0, 3.0]]
 
 
-def summary(changes=None, flags=None, eta0=ETA0) -> xr.Dataset:
+def summary(changes=None, flags=None, eta0=ETA0, replica_spread=1.0) -> xr.Dataset:
     """A summary with the paper's shape; ``changes`` replaces variables (ratios for the
-    viscosities), ``flags`` sets per-point flags."""
+    viscosities), ``flags`` sets per-point flags. Ma 3, eta0 = 1e-4 and 1 have 3 replicas
+    whose spread is ``replica_spread`` times the blocking error (0: no replicas)."""
     values = {**PAPER, "rho_mean": RHO, "accel_kurtosis": KURTOSIS,
               "velocity_kurtosis": [[3.0] * 7, [3.05] * 7], **(changes or {})}
     keep = np.isin(ETA0, eta0)
@@ -36,6 +37,17 @@ def summary(changes=None, flags=None, eta0=ETA0) -> xr.Dataset:
     for name, good in (("failed", 0), ("timestep_ok", 1), ("stationary", 1),
                        ("eta_total_plateau", 1), ("energy_balance_ok", 1)):
         ds[name] = (("mach", "eta0"), np.full((2, keep.sum()), good, np.int8))
+    count = np.ones((2, keep.sum()), np.int64)
+    for e in (1e-4, 1.0):
+        if replica_spread and e in ds["eta0"].values:
+            count[1, list(ds["eta0"].values).index(e)] = 3
+    ds["replica_count"] = (("mach", "eta0"), count)
+    for name in ("eta_kin", "eta_pot", "eta_diss", "eta_total"):
+        if name not in ds:
+            ds[name] = ds["eta_kin"] + ds["eta_pot"] + ds["eta_diss"]
+            ds[f"{name}_stderr"] = ds["eta_kin_stderr"]
+        ds[f"{name}_run_stderr"] = ds[f"{name}_stderr"].where(ds["replica_count"] >= 2)
+        ds[f"{name}_replica_sd"] = replica_spread * ds[f"{name}_run_stderr"]
     for (name, mach, e), value in (flags or {}).items():
         ds[name].loc[{"mach": mach, "eta0": e}] = value
     return ds
@@ -49,7 +61,7 @@ def test_the_paper_shaped_summary_agrees_everywhere():
     found = paper_findings(summary())
     assert all(f.verdict.startswith("agrees") for f in found), [
         (f.claim, f.ours, f.verdict) for f in found if not f.verdict.startswith("agrees")]
-    assert len(found) == 19
+    assert len(found) == 20
     table = findings_html(found, "Findings")
     assert table.count("<tr>") == len(found) + 1 and "disagrees" not in table
 
@@ -110,11 +122,25 @@ def test_a_denser_fluid_has_a_smaller_eta_diss_by_the_square_of_its_density():
                  "eta_kin < eta0"].startswith("agrees")
 
 
+REPLICAS = "beyond the paper: the blocking errors match the spread of independent replicas"
+
+
+def test_replica_spread_checks_the_error_bars():
+    """3 replicas whose spread equals the blocking error agree; 10 times it (errors 10 times
+    too small) disagrees (the 99.9% interval of the sd of 3 is 0.02-2.76 times the error);
+    without replicas the row says so; a drifting replica point makes it undecided."""
+    assert verdicts(summary())[REPLICAS] == "agrees"
+    assert verdicts(summary(replica_spread=10.0))[REPLICAS] == "disagrees"
+    assert verdicts(summary(replica_spread=0.0))[REPLICAS] == "not in this grid"
+    drifting = verdicts(summary(flags={("stationary", 3.0, 1.0): 0}))[REPLICAS]
+    assert drifting.startswith("undecided") and "eta0 = 1: drifts" in drifting
+
+
 def test_a_missing_point_is_said_not_hidden():
     """Without eta0 = 1e-4 the claim about it keeps its row, "not in this grid"."""
     found = verdicts(summary(eta0=ETA0[ETA0 != 1e-4]))
     assert found["Ma 3: eta_kin more than 1000 eta0 at eta0 = 1e-4"] == "not in this grid"
-    assert len(found) == 19
+    assert len(found) == 20
 
 
 @pytest.mark.parametrize("flag, bad, word", [

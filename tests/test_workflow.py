@@ -99,9 +99,9 @@ def check_runs_and_points(where: Path) -> None:
     point, seed and component; every rule left a log and a benchmark."""
     results = where / "results/smoke"
     series = sorted((results / "shear").rglob("*.nc"))
-    # mach x eta0 x dt factor at one seed, the resolution study's run at kappa 4 and the
-    # size study's at n_side 12
-    assert len(series) == 2 * 2 * 2 + 1 + 1
+    # mach x eta0 x dt factor at one seed, the resolution study's run at kappa 4, the
+    # size study's at n_side 12 and two replicas
+    assert len(series) == 2 * 2 * 2 + 1 + 1 + 2
     with xr.open_dataset(series[0]) as ds:
         assert ds.attrs["sph_kind"] == "series" and "input_0_sha256" in ds.attrs
         assert ds["vx_deviation"].dims == ("time", "y_slab")
@@ -111,7 +111,7 @@ def check_runs_and_points(where: Path) -> None:
     with xr.open_dataset(run / "dt1_seed1.nc") as full, xr.open_dataset(run / "dt0.5_seed1.nc") as half:
         assert half.attrs["steps"] == 2 * full.attrs["steps"]
         assert half["time"].values[-1] == pytest.approx(full["time"].values[-1], rel=1e-9)
-    assert len(sorted((results / "points").rglob("*.nc"))) == 10
+    assert len(sorted((results / "points").rglob("*.nc"))) == 12
     lines = (results / "timestep_check.csv").read_text().splitlines()
     assert lines[0].startswith("mach,eta0,seed,component")
     assert len(lines) == 1 + 2 * 2 * 5
@@ -155,6 +155,8 @@ def check_figures_and_report(where: Path) -> None:
     with xr.open_dataset(where / "results/smoke/summary.nc") as summary:
         assert summary["rdf"].dims == ("mach", "eta0", "r_bin")
         assert np.all(np.isfinite(summary["rdf"]))
+        assert int(summary["replica_count"].sel(mach=0.1, eta0=1e-2)) == 3
+        assert np.isfinite(float(summary["eta_total_replica_sd"].sel(mach=0.1, eta0=1e-2)))
 
 
 @pytest.mark.workflow
@@ -185,6 +187,8 @@ BAD_CONFIGS = {
     "n_side too large": ("model: {n_side: 100000}\n", "n_side = 100000"),
     "quoted number": ('eta0: ["0.1"]\n', "remove the quotes"),
     "not a whole number of steps": ("shear: {steps: 2000.5}\n", "shear.steps"),
+    "replica point not in the grid": ("replicas: {seeds: [2], points: [{mach: 0.5, eta0: 1.0e-2}]}\n",
+                                      "replicas.points[0].mach"),
     "size study n_side too small": ("size: {n_side: [2]}\n", "size.n_side[0]"),
     "size study n_side not whole": ("size: {n_side: [16.5]}\n", "size.n_side[0]"),
     "size study box too small for its kernel": ("size: {n_side: [5]}\n", "size"),
@@ -262,7 +266,7 @@ def test_nothing_reruns_unless_it_changed(smoke):
     assert dry_run_jobs(smoke, "config/smoke.yaml") == {}
     (smoke / "longer.yaml").write_text("shear: {steps: 2020}\n")
     jobs = dry_run_jobs(smoke, "config/smoke.yaml", "longer.yaml")
-    assert jobs.get("shear") == 10 and jobs.get("summarize") == 1
+    assert jobs.get("shear") == 12 and jobs.get("summarize") == 1
     assert "relax" not in jobs and "warm_numba_cache" not in jobs
 
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
+from scipy.stats import chi2
 
 
 @dataclass(frozen=True)
@@ -245,7 +246,42 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
             f"{scaled[worst]:.3f} +- {scaled_err[worst]:.3f}",
             np.all(np.abs(scaled[calm] - 1) <= 0.03 + 2 * scaled_err[calm]),
             agrees="agrees (within 3% + 2 sigma)")
+    out.append(replica_finding(summary))
     return out
+
+
+#: two-sided probability outside which a replica spread contradicts the blocking errors
+REPLICA_ALPHA = 1e-3
+
+
+def replica_finding(summary: xr.Dataset) -> Finding:
+    """Beyond the paper: the blocking errors are honest if the spread of independent
+    replicas matches them. With n replicas, (n - 1) sd^2 / se^2 is chi-square with n - 1
+    degrees of freedom for honest errors; every viscosity at every point with at least 3
+    replicas must lie inside its central 1 - REPLICA_ALPHA interval."""
+    claim = "beyond the paper: the blocking errors match the spread of independent replicas"
+    if "replica_count" not in summary or not (summary["replica_count"] >= 3).any():
+        return _absent(claim, "a point with 3 replicas (config key replicas)")
+    parts, ok, used = [], True, []
+    for mach in summary["mach"].values:
+        for eta0 in summary["eta0"].values:
+            s = summary.sel(mach=mach, eta0=eta0)
+            n = int(s["replica_count"])
+            if n < 3:
+                continue
+            k = n - 1
+            low, high = (np.sqrt(chi2.ppf(q, k) / k) for q in (REPLICA_ALPHA / 2, 1 - REPLICA_ALPHA / 2))
+            ratios = {c: float(s[f"{c}_replica_sd"]) / float(s[f"{c}_run_stderr"])
+                      for c in ("eta_kin", "eta_pot", "eta_diss", "eta_total")}
+            ok = ok and all(low <= r <= high for r in ratios.values())
+            used.append((mach, eta0))
+            parts.append(f"Ma {mach:g}, eta0 = {eta0:g} ({n} replicas, allowed {low:.2f}-{high:.2f}): "
+                         + ", ".join(f"{c} {r:.2f}" for c, r in ratios.items()))
+    reasons = [f"Ma {m:g}, eta0 = {e:g}: {', '.join(distrust(summary, m)[float(e)])}"
+               for m, e in used if distrust(summary, m)[float(e)]]
+    verdict = "agrees" if ok else "disagrees"
+    return Finding(claim, "replica sd / blocking error: " + "; ".join(parts),
+                   verdict if not reasons else "undecided (" + "; ".join(reasons) + ")")
 
 
 #: what a study varies: its dimension -> how a value of it is named in the findings

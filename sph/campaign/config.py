@@ -152,11 +152,13 @@ def check_config(config: dict) -> None:
     if shear["steps"] // shear["accel_every"] < 2:
         raise ConfigError(f"config error: shear.accel_every = {shear['accel_every']} is not "
                           f"allowed: it must be at most half of shear.steps = {shear['steps']}")
-    for i, point in enumerate(config["snapshots"]["points"]):
-        for key, grid in (("mach", config["mach"]), ("eta0", config["eta0"])):
-            if not _in_grid(point[key], grid):
-                raise ConfigError(f"config error: snapshots.points[{i}].{key} = {point[key]!r} is "
-                                  f"not allowed: it must be one of the grid's {key} {grid}")
+    for section in ("snapshots", "replicas"):
+        for i, point in enumerate(config[section]["points"]):
+            for key, grid in (("mach", config["mach"]), ("eta0", config["eta0"])):
+                if not _in_grid(point[key], grid):
+                    raise ConfigError(f"config error: {section}.points[{i}].{key} = "
+                                      f"{point[key]!r} is not allowed: it must be one of the "
+                                      f"grid's {key} {grid}")
     model, study, size = config["model"], config["resolution"], config["size"]
     for key, n_sides, kappas, machs in (
             ("model", [model["n_side"]], [model["kappa"]], config["mach"]),

@@ -32,13 +32,31 @@ def open_points(paths) -> xr.Dataset:
                                 f"{str(err).splitlines()[0]}") from None
 
 
-def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) -> xr.Dataset:
+def replica_spread(runs: xr.Dataset) -> xr.Dataset:
+    """Per (mach, eta0), from the reference-dt runs of every seed there (NaN where a seed
+    did not run): the number of replicas, and per viscosity the standard deviation of
+    their means across seeds (``<name>_replica_sd``) beside the rms of their blocking
+    errors (``<name>_run_stderr``). If the blocking errors are honest the two agree, within
+    the chi spread of a standard deviation of that many replicas; NaN below 2 replicas."""
+    count = runs["eta_total"].count("seed")
+    out = xr.Dataset({"replica_count": count.astype(np.int64)})
+    for name in VISCOSITIES:
+        out[f"{name}_replica_sd"] = runs[name].std("seed", ddof=1).where(count >= 2)
+        out[f"{name}_run_stderr"] = np.sqrt((runs[f"{name}_stderr"] ** 2).mean("seed")).where(
+            count >= 2)
+    return out
+
+
+def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
+              replicas: xr.Dataset | None = None) -> xr.Dataset:
     """The campaign summary over (mach, eta0) at the reference time step.
 
     Replicas (seeds) are combined: means are averaged, standard errors combined
     as sqrt(sum se^2) / n_seeds (independent replicas), PDFs pooled with the
     sample counts as weights. Every per-run quantity, the provenance included,
-    is also kept as ``run_<name>`` over (mach, eta0, dt_factor, seed).
+    is also kept as ``run_<name>`` over (mach, eta0, dt_factor, seed). ``replicas``
+    (points of other seeds at some (mach, eta0), reference dt) enter only
+    :func:`replica_spread`, with the grid's own seeds.
     """
     ref = points.sel(dt_factor=1.0).drop_vars("dt_factor")
     n_seeds = ref.sizes["seed"]
@@ -68,6 +86,12 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=()) ->
     for name in ("stationary", "energy_balance_ok", "eta_total_plateau"):  # 1 only if every seed
         out[name] = ref[name].min("seed")
     out["drift_max_rel"] = ref["drift_max_rel"].max("seed")
+    numbers = [n for v in VISCOSITIES for n in (v, f"{v}_stderr")]
+    runs = ref[numbers]
+    if replicas is not None:
+        others = replicas.sel(dt_factor=1.0).drop_vars("dt_factor")[numbers]
+        runs = xr.combine_by_coords([runs, others], join="outer", combine_attrs="drop")
+    out = out.merge(replica_spread(runs).reindex_like(out[["mach", "eta0"]]))
     out["dissipation_burst_ratio"] = ref["dissipation_burst_ratio"].max("seed")
     run_vars = [v for v in points.data_vars
                 if not {"a_bin", "y_slab", "r_bin"} & set(points[v].dims)]

@@ -20,7 +20,7 @@ from ..data.outputs import claimed
 from ..errors import InputError, RunFailed, RunInterrupted
 
 #: command-line arguments that name files a command reads, and files it writes
-INPUTS = ("state", "series", "points", "summary", "timestep", "resolution", "sizes", "waves",
+INPUTS = ("state", "series", "points", "summary", "timestep", "resolution", "sizes", "replicas", "waves",
           "file")
 OUTPUTS = ("out", "csv")
 

@@ -42,6 +42,8 @@ def register(sub) -> None:
     m = sub.add_parser("summarize", help="points and time-step verdicts into the campaign summary")
     m.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
     m.add_argument("--timestep", required=True, help="verdicts written by 'sph timestep-check'")
+    m.add_argument("--replicas", nargs="+", default=[], help="point files of replicas (other "
+                   "seeds) of some points at the reference dt")
     m.add_argument("--config-json", default="{}", help="the campaign configuration (JSON), "
                    "recorded in the provenance")
     m.add_argument("--out", required=True, help="summary file to write (netCDF)")
@@ -98,8 +100,9 @@ def _timestep_check(args) -> None:
 
 def _summarize(args) -> None:
     check = read_dataset(args.timestep, kind="timestep_check")
+    replicas = open_points(args.replicas) if args.replicas else None
     summary = summarize(open_points(args.points), check, _config(args.config_json),
-                        inputs=[*args.points, args.timestep])
+                        inputs=[*args.points, args.timestep, *args.replicas], replicas=replicas)
     write_dataset(summary, args.out)
 
 

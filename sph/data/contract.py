@@ -103,6 +103,7 @@ DESCRIPTIONS = {
     "run_failed": "1 if the run blew up (its values come from the records before the failure)",
     "failed": "1 if a run at the reference dt blew up: its values are not to be used",
     "failure": "diagnosis of the blow-up (empty: none)",
+    "replica_count": "runs at the reference dt (seeds: independent relaxations) at the point",
 }
 
 KURTOSIS_BLOCKS = 10  # jackknife blocks of the kurtosis error
@@ -118,6 +119,12 @@ def describe(ds: xr.Dataset) -> None:
     if "eta_kin_stderr" in ds:
         for name in VISCOSITIES + ("rho_mean",):
             ds[f"{name}_stderr"].attrs["method"] = "Flyvbjerg-Petersen blocking after the transient cut"
+    for name in VISCOSITIES:
+        for suffix, text in (("_replica_sd", "standard deviation across replicas of "),
+                             ("_run_stderr", "rms of the replicas' blocking errors of ")):
+            if name + suffix in ds:
+                ds[name + suffix].attrs.update(long_name=text + name,
+                                               units="mass length-1 time-1")
     for name in ("accel_kurtosis_stderr", "velocity_kurtosis_stderr"):
         if name in ds:
             ds[name].attrs["method"] = f"jackknife over up to {KURTOSIS_BLOCKS} blocks of sample times"

@@ -24,15 +24,19 @@ rule analyse:
 
 
 rule summarize:
-    """All points (xarray.open_mfdataset) and the time-step verdicts -> summary (mach, eta0)."""
+    """All points (xarray.open_mfdataset) and the time-step verdicts -> summary (mach, eta0),
+    with the spread of the replicas against the runs' blocking errors."""
     input:
         points=ALL_POINTS,
         check=TIMESTEP,
+        replicas=REPLICA_POINTS,
     output:
         summary=SUMMARY,
     params:
         code=CODE["analysis"],
         config=lambda wildcards: CONFIG_JSON,
+        replicas=lambda wildcards, input: (f"--replicas {' '.join(input.replicas)}"
+                                           if input.replicas else ""),
     log:
         f"{LOGS}/summarize.log",
     benchmark:
@@ -41,4 +45,4 @@ rule summarize:
         **job_resources(mem_mb=2000 + IN_JOB_SNAKEMAKE_MB),
     shell:
         "sph summarize {input.points} --timestep {input.check} --config-json {params.config:q} "
-        "--out {output.summary} > {log} 2>&1"
+        "{params.replicas} --out {output.summary} > {log} 2>&1"

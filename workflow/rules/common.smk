@@ -90,6 +90,10 @@ RESOLUTION_POINTS = expand(POINT, n_side=N_SIDE, kappa=fmt(STUDY["kappa"]),
                            mach=fmt(STUDY["mach"]), eta0=fmt(STUDY["eta0"]),
                            factor=format_value(1.0), seed=SEEDS[0])
 RESOLUTION = f"{RESULTS}/resolution_summary.nc"
+REPLICA_POINTS = [POINT.format(n_side=N_SIDE, kappa=KAPPA, mach=format_value(p["mach"]),
+                               eta0=format_value(p["eta0"]), factor=format_value(1.0), seed=s)
+                  for p in config["replicas"]["points"]
+                  for s in config["replicas"]["seeds"] if str(s) not in SEEDS]
 SIZES = config["size"]
 SIZE_POINTS = expand(POINT, n_side=[str(n) for n in SIZES["n_side"]], kappa=KAPPA,
                      mach=fmt(SIZES["mach"]), eta0=fmt(SIZES["eta0"]),

@@ -121,6 +121,28 @@ properties:
         type: number
         minimum: 0
         default: 0.01
+  replicas:
+    description: independent replicas (other seeds, each its own relaxation) of some points at the reference dt; the summary compares their spread with the blocking errors of the runs (the seeds of the main grid count too); an empty list runs none
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seeds:
+        description: further seeds of the replicas
+        type: array
+        items: {type: integer, minimum: 0}
+        uniqueItems: true
+        default: []
+      points:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [mach, eta0]
+          properties:
+            mach: {type: number, exclusiveMinimum: 0}
+            eta0: {type: number, exclusiveMinimum: 0}
+        default: []
   snapshots:
     description: field snapshots (Fig. 4) are recorded in the reference-dt runs of these points
     type: object
