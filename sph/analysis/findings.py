@@ -13,6 +13,8 @@ import numpy as np
 import xarray as xr
 from scipy.stats import chi2
 
+from ..data.contract import STUDIES
+
 
 @dataclass(frozen=True)
 class Finding:
@@ -284,10 +286,6 @@ def replica_finding(summary: xr.Dataset) -> Finding:
                    verdict if not reasons else "undecided (" + "; ".join(reasons) + ")")
 
 
-#: what a study varies: its dimension -> how a value of it is named in the findings
-STUDIES = {"kappa": "kappa = h/dx", "n_side": "n_side (N = n_side^2)"}
-
-
 def study_findings(study: xr.Dataset, over: str) -> list[Finding]:
     """The paper's claims about the resolution against a study over ``over`` (dims
     ``over``, mach, eta0; :data:`STUDIES`): eta_diss does not depend on it; for eta0 in
@@ -299,7 +297,8 @@ def study_findings(study: xr.Dataset, over: str) -> list[Finding]:
         raise ValueError(f"over = {over!r}: a study varies one of {', '.join(STUDIES)}")
     out = []
     values = study[over].values
-    named = STUDIES[over].split(" ")[0]
+    label = STUDIES[over].label
+    named = label.split(" ")[0]
     flags = study.rename({"run_failed": "failed"}) if "run_failed" in study else study
     for mach in study["mach"].values:
         for eta0 in study["eta0"].values:
@@ -328,14 +327,14 @@ def study_findings(study: xr.Dataset, over: str) -> list[Finding]:
             diss, diss_err = ratio("eta_diss")
             spread = diss.max() - diss.min()
             ok = spread <= 0.05 + 2 * np.hypot(diss_err[diss.argmax()], diss_err[diss.argmin()])
-            out.append(Finding(f"{where}: eta_diss independent of {STUDIES[over]}",
+            out.append(Finding(f"{where}: eta_diss independent of {label}",
                                f"eta_diss/eta0 in [{diss.min():.3f}, {diss.max():.3f}] over "
                                f"{named} {values.min():g} to {values.max():g}",
                                decided("agrees (within 5% + 2 sigma)" if ok else "disagrees")))
             if 1e-2 - 1e-12 <= eta0 <= 1 + 1e-12:
                 kin, kin_err = ratio("eta_kin")
                 out.append(Finding(
-                    f"{where}: eta_kin below 0.1% of eta0 at every {STUDIES[over]}",
+                    f"{where}: eta_kin below 0.1% of eta0 at every {label}",
                     f"|eta_kin|/eta0 up to {np.abs(kin).max():.2g} over {named} "
                     f"{values.min():g} to {values.max():g}",
                     decided("agrees" if np.all(np.abs(kin) - 2 * kin_err < 1e-3)

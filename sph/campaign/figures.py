@@ -357,31 +357,31 @@ STUDY_AXES = {"kappa": (r"$\kappa = h / \Delta x$", lambda v: v),
               "n_side": (r"$N = n_{\rm side}^2$", lambda v: v.astype(float) ** 2)}
 
 
-def fig_study(resolution: xr.Dataset, over: str, title: str = "", quick_look: bool = False):
+def fig_study(study: xr.Dataset, over: str, title: str = "", quick_look: bool = False):
     """A study over ``over`` (kappa or n_side): eta_pot / eta0 (and eta_diss, eta_kin)
     against kappa = h / dx or against N, one line per (Mach, eta0); the paper: eta_pot
     tends to zero as kappa grows, eta_kin and eta_diss depend only weakly on either. Runs
     whose blocking found no plateau are circled in red (their errors are lower bounds)."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
-    label, axis = STUDY_AXES[over]
-    kappa = axis(resolution[over].values)
+    x_label, axis = STUDY_AXES[over]
+    x = axis(study[over].values)
     k, flagged = 0, False
-    for mach in resolution["mach"].values:
-        for eta0 in resolution["eta0"].values:
-            point = resolution.sel(mach=mach, eta0=eta0)
+    for mach in study["mach"].values:
+        for eta0 in study["eta0"].values:
+            point = study.sel(mach=mach, eta0=eta0)
             if not np.isfinite(point["eta_pot"].values).any():
                 continue
             label = f"Ma = {mach:g}, $\\eta_0$ = {eta0:g}"
-            axes[0].errorbar(kappa, point["eta_pot"] / eta0, yerr=point["eta_pot_stderr"] / eta0,
+            axes[0].errorbar(x, point["eta_pot"] / eta0, yerr=point["eta_pot_stderr"] / eta0,
                              fmt="s-", ms=4, capsize=2, color=f"C{k}", label=label)
             short = point["eta_total_plateau"].values == 0
-            axes[0].plot(kappa[short], (point["eta_pot"] / eta0).values[short], "o", ms=11,
+            axes[0].plot(x[short], (point["eta_pot"] / eta0).values[short], "o", ms=11,
                          mfc="none", mec="C3", mew=1.5,
                          label=None if flagged or not short.any() else
                          "no blocking plateau (run too short, error a lower bound)")
             flagged = flagged or bool(short.any())
             for name, fmt in (("eta_diss", "^-"), ("eta_kin", "o:")):
-                axes[1].errorbar(kappa, point[name] / eta0, yerr=point[f"{name}_stderr"] / eta0,
+                axes[1].errorbar(x, point[name] / eta0, yerr=point[f"{name}_stderr"] / eta0,
                                  fmt=fmt, ms=4, capsize=2, color=f"C{k}",
                                  label=f"{MARKERS[name][2]}, {label}")
             k += 1
@@ -390,7 +390,7 @@ def fig_study(resolution: xr.Dataset, over: str, title: str = "", quick_look: bo
     axes[1].axhline(1.0, color="0.5", ls="--", lw=0.8)
     axes[1].set_ylabel(r"$\eta_{\rm diss} / \eta_0$, $\eta_{\rm kin} / \eta_0$")
     for ax in axes:
-        ax.set_xlabel(label)
+        ax.set_xlabel(x_label)
         if over == "n_side":
             ax.set_xscale("log")
         ax.legend(fontsize=6)

@@ -10,7 +10,7 @@ import numpy as np
 import xarray as xr
 
 from ..analysis import statistics as analysis
-from ..data.contract import MODEL_ATTRS, PROVENANCE_VARIABLES, VISCOSITIES, describe
+from ..data.contract import MODEL_ATTRS, PROVENANCE_VARIABLES, STUDIES, VISCOSITIES, describe
 from ..data.netcdf import read_dataset
 from ..data.provenance import provenance_attrs
 from ..errors import FileContractError, ParameterError
@@ -112,23 +112,13 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
 
 
 
-#: the studies beyond the main grid: the dimension each varies, the model attributes that
-#: vary with it (not kept as global attributes), its kind of file and its description
-STUDIES = {
-    "kappa": (("kappa", "h"), "resolution_summary", "kernel support over particle spacing, h / dx",
-              "Resolution study: viscosities against kappa"),
-    "n_side": (("n_side", "n_particles", "h", "spacing"), "size_summary",
-               "particles per side (N = n_side^2)", "Size study: viscosities against N"),
-}
-
-
 def study_summary(points: list[xr.Dataset], over: str, config: dict, inputs=()) -> xr.Dataset:
     """Points of runs at several values of ``over`` (kappa or n_side; reference dt, one
     seed) over (``over``, mach, eta0): the viscosities with their errors, <rho>, the runs'
     flags (plateau, stationarity, energy balance, blow-up) and provenance."""
     if over not in STUDIES:
         raise ParameterError(f"over = {over!r}: a study varies one of {', '.join(STUDIES)}")
-    varying, kind, long_name, what = STUDIES[over]
+    study = STUDIES[over]
     names = [n for v in VISCOSITIES + ("rho_mean",) for n in (v, f"{v}_stderr")]
     names += ["eta_total_plateau", "stationary", "energy_balance_ok", "tau_int_P_xy",
               "run_failed", *PROVENANCE_VARIABLES]
@@ -139,11 +129,11 @@ def study_summary(points: list[xr.Dataset], over: str, config: dict, inputs=()) 
                                             else p.attrs[over]]}))
     out = xr.combine_by_coords(rows, combine_attrs="drop")
     describe(out)
-    out[over].attrs["long_name"] = long_name
-    out.attrs = {"sph_kind": kind,
+    out[over].attrs["long_name"] = study.long_name
+    out.attrs = {"sph_kind": study.kind,
                  **{k: v for k, v in points[0].attrs.items()
-                    if k in MODEL_ATTRS and k not in (*varying, "c_s")},
-                 **provenance_attrs(config, inputs=inputs, what=what)}
+                    if k in MODEL_ATTRS and k not in (*study.varying, "c_s")},
+                 **provenance_attrs(config, inputs=inputs, what=study.what)}
     return out
 
 

@@ -7,8 +7,9 @@ from pathlib import Path
 
 from ..analysis.findings import findings_html, paper_findings, study_findings
 from ..analysis.point import analyse_run
-from ..campaign.summary import STUDIES, open_points, study_summary, summarize, wave_summary
+from ..campaign.summary import open_points, study_summary, summarize, wave_summary
 from ..campaign.timestep_check import timestep_check, timestep_table
+from ..data.contract import STUDIES
 from ..data.netcdf import read_dataset, write_dataset
 from ..data.provenance import provenance_attrs
 from ..errors import ParameterError
@@ -120,5 +121,5 @@ def _findings(args) -> None:
     findings = paper_findings(read_dataset(args.summary, kind="summary"))
     for path, over in ((args.resolution, "kappa"), (args.sizes, "n_side")):
         if path:
-            findings += study_findings(read_dataset(path, kind=STUDIES[over][1]), over)
+            findings += study_findings(read_dataset(path, kind=STUDIES[over].kind), over)
     Path(args.out).write_text(findings_html(findings, args.title))

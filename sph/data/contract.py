@@ -7,9 +7,11 @@ place. Units are in the project's scales: the box length L, the density rho0 and
 the inverse shear rate (mass = rho0 L^2).
 
 Kinds: state (``sph relax``), series (``sph shear``), checkpoint, point (``sph
-analyse``), timestep_check, summary (``sph summarize``), resolution_summary,
-wave (``sph wave``), wave_summary.
+analyse``), timestep_check, summary (``sph summarize``), resolution_summary and
+size_summary (``sph study-summary``, :data:`STUDIES`), wave (``sph wave``), wave_summary.
 """
+
+from collections import namedtuple
 
 import xarray as xr
 
@@ -58,6 +60,17 @@ REQUIRED = {
     "size_summary": (*VISCOSITIES, "rho_mean"),
     "wave": ("amplitude_sin", "amplitude_cos"),
     "wave_summary": ("eta_eff", "eta_eff_stderr", "fit_valid"),
+}
+
+#: the studies beyond the main grid, by the dimension each varies
+Study = namedtuple("Study", "kind varying long_name label what")
+STUDIES = {
+    "kappa": Study(kind="resolution_summary", varying=("kappa", "h"),
+                   long_name="kernel support over particle spacing, h / dx",
+                   label="kappa = h/dx", what="Resolution study: viscosities against kappa"),
+    "n_side": Study(kind="size_summary", varying=("n_side", "n_particles", "h", "spacing"),
+                    long_name="particles per side (N = n_side^2)",
+                    label="n_side (N = n_side^2)", what="Size study: viscosities against N"),
 }
 
 #: what the analysed variables of a point and a summary mean
