@@ -67,8 +67,9 @@ def _sample_cut_time(accel: np.ndarray, times: np.ndarray, cut_time: float) -> f
     if later.sum() < 4:
         return cut_time
     mean_square = np.bincount(index, accel**2, unique.size) / np.bincount(index, None, unique.size)
-    first = np.flatnonzero(later)[0] + analysis.mser_cut(mean_square[later])
-    return cut_time if first == np.flatnonzero(later)[0] else float(unique[first - 1])
+    start = np.flatnonzero(later)[0]
+    first = start + analysis.mser_cut(mean_square[later])
+    return cut_time if first == start else float(unique[first - 1])
 
 
 def _rdf(series: xr.Dataset, cut_time: float) -> tuple[np.ndarray, np.ndarray]:
