@@ -18,7 +18,7 @@ from snakemake.utils import min_version, validate
 from sph.campaign.config import check_config, config_error_message, normalise_numbers
 from sph.errors import ConfigError
 
-min_version("9.0")
+min_version("9.17")  # 9.10-9.16 run more jobs than --cores (pyproject.toml)
 
 
 configfile: "config/config.yaml"
