@@ -159,6 +159,30 @@ def test_blow_up_is_diagnosed_and_the_partial_series_kept(state_file, tmp_path, 
     assert "non-finite" in capsys.readouterr().err
 
 
+def test_a_particle_that_lost_its_neighbours_is_no_blow_up(state_file):
+    """A particle alone has its self density 5 rho0 / (pi kappa^2) (0.18 rho0 at kappa =
+    3): the default limits let it be (clustered states at Ma 3 make such particles in
+    sane runs), a lower bound above it names it, and a density above 5 rho0 still stops
+    the run."""
+    from sph.engine.integrate import Integrator
+    from sph.engine.timestep import choose_time_step
+    from sph.run.health import diagnose
+    state = sph.read_dataset(state_file)
+    params = sph.state_params(state, eta0=1e-2)
+    engine = Integrator(params, state["x"].values, state["y"].values, state["vx"].values,
+                        state["vy"].values)
+    engine.measure()
+    self_density = 5.0 / (np.pi * params.kappa**2)
+    engine.d[3] = self_density * params.rho0 / params.mass
+    step = choose_time_step(params)
+    assert self_density == pytest.approx(0.177, abs=1e-3)
+    assert diagnose(engine, step, HealthLimits(), dt_force_min=np.inf) is None
+    found = diagnose(engine, step, HealthLimits(density=(0.2, 5.0)), dt_force_min=np.inf)
+    assert f"particle {engine.ids[3]} is 0.177 rho0, below the bound 0.2" in found
+    engine.d[3] = 6.0 * params.rho0 / params.mass
+    assert "above the bound 5" in diagnose(engine, step, HealthLimits(), dt_force_min=np.inf)
+
+
 @pytest.fixture
 def poisoned(monkeypatch):
     """Runs in which particle 5's velocity turns NaN at the third block of steps."""

@@ -17,14 +17,22 @@ from ..engine.timestep import TimeStep
 class HealthLimits:
     """Bounds outside which a run is stopped with a diagnosis.
 
-    density: particle densities allowed, in units of rho0;
+    density: particle densities allowed, in units of rho0. No lower bound by default:
+    the smallest density a particle can have is its self term m w(0) = 5 rho0 /
+    (pi kappa^2) (0.18 rho0 at kappa = 3), which it has when it has lost all its
+    neighbours. In the clustered states at Ma 3 (negative pressures below rho0 pull
+    particles into clumps) that happens in sane runs: at Ma 3, eta0 = 0.3 a particle
+    reached 0.199 rho0 at step 205,300 while the energy balance held in every tenth of
+    the run, the dissipation had no bursts (max/median 1.09) and dt was below every
+    limit met. A blow-up shows as a NaN or Inf, a particle crossing the box in one step,
+    a density above the upper bound, or a dt above the force, flow or friction limits.
     min_separation: closest pair allowed, in lattice spacings; 0 (the default)
     checks nothing. Close approaches are not a sign of trouble in this model:
     the Lucy force vanishes as r -> 0 (w' ~ r), and in the kinetic regime at Ma 3
     pairs pass within 4e-4 spacings of each other in runs that are otherwise sane.
     """
 
-    density: tuple[float, float] = (0.2, 5.0)
+    density: tuple[float, float] = (0.0, 5.0)
     min_separation: float = 0.0
 
 
@@ -53,7 +61,7 @@ def diagnose(engine: Integrator, step: TimeStep, limits: HealthLimits,
             return (f"{where}: particle {engine.ids[bad[0]]} moved farther than the box in one "
                     f"step ({name} = {values[bad[0]]:.3g}, L = {p.box_length:g}); {cause}")
     rho = p.mass * engine.d / p.rho0
-    for i, bound, word in ((int(np.argmin(rho)), limits.density[0], "below"),
+    for i, bound, word in ((int(np.argmin(rho)), limits.density[0], "below"),  # 0: never
                            (int(np.argmax(rho)), limits.density[1], "above")):
         if (rho[i] < bound) if word == "below" else (rho[i] > bound):
             return (f"{where}: density of particle {engine.ids[i]} is {rho[i]:.3g} rho0, {word} "
