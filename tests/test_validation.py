@@ -86,6 +86,22 @@ def test_size_findings_follow_the_study():
         study_findings(_study(FLAT, FLAT), "gamma")
 
 
+@pytest.mark.parametrize("over, label", [("kappa", r"$\kappa = h / \Delta x$"),
+                                         ("n_side", r"$N = n_{\rm side}^2$")])
+def test_a_study_figure_is_drawn_against_what_the_study_varies(over, label):
+    """The figure of a study has its variable on the x axis of both panels (against N,
+    n_side^2), and one line per (Mach, eta0) in the legend."""
+    from sph.campaign.figures import fig_study, plt
+    values = (2.5, 3.0, 4.0, 5.0) if over == "kappa" else (16, 24, 32, 64)
+    fig = fig_study(_study(FALLING, FLAT, over=over, values=values), over)
+    for ax in fig.axes:
+        assert ax.get_xlabel() == label
+    x = fig.axes[0].lines[0].get_xdata()
+    np.testing.assert_allclose(x, values if over == "kappa" else np.square(values))
+    assert "Ma = 0.1" in fig.axes[0].get_legend().get_texts()[0].get_text()
+    plt.close(fig)
+
+
 @pytest.mark.parametrize("flag, values, words", [
     ("eta_total_plateau", [0, 1, 1, 1], "kappa = 2.5: no blocking plateau"),
     ("stationary", [1, 1, 0, 1], "kappa = 4: drifts"),
