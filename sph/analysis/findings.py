@@ -228,7 +228,7 @@ def paper_findings(summary: xr.Dataset) -> list[Finding]:
     #     so where clustering raises the SPH density above the number density m N / V
     #     = rho0, eta_diss falls as (rho0 / <rho>)^2. Outside the kinetic regime (where the
     #     flow is nearly affine) eta_diss <rho>^2 / rho0^2 = eta0 within 3% + 2 sigma.
-    rho0 = float(summary.attrs.get("rho0", 1.0))
+    rho0 = float(summary.attrs["rho0"])
     for mach in machs:
         s = summary.sel(mach=mach)
         claim = (f"beyond the paper, Ma {mach:g}: eta_diss = eta0 (rho0 / <rho>)^2 where "
@@ -279,8 +279,8 @@ def replica_finding(summary: xr.Dataset) -> Finding:
             used.append((mach, eta0))
             parts.append(f"Ma {mach:g}, eta0 = {eta0:g} ({n} replicas, allowed {low:.2f}-{high:.2f}): "
                          + ", ".join(f"{c} {r:.2f}" for c, r in ratios.items()))
-    reasons = [f"Ma {m:g}, eta0 = {e:g}: {', '.join(distrust(summary, m)[float(e)])}"
-               for m, e in used if distrust(summary, m)[float(e)]]
+    why = {(m, e): distrust(summary, m)[float(e)] for m, e in used}
+    reasons = [f"Ma {m:g}, eta0 = {e:g}: {', '.join(w)}" for (m, e), w in why.items() if w]
     verdict = "agrees" if ok else "disagrees"
     return Finding(claim, "replica sd / blocking error: " + "; ".join(parts),
                    verdict if not reasons else "undecided (" + "; ".join(reasons) + ")")

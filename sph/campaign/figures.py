@@ -391,8 +391,10 @@ def fig_study(study: xr.Dataset, over: str, title: str = "", quick_look: bool = 
     axes[1].set_ylabel(r"$\eta_{\rm diss} / \eta_0$, $\eta_{\rm kin} / \eta_0$")
     for ax in axes:
         ax.set_xlabel(x_label)
-        if over == "n_side":
+        if over == "n_side":  # log axis, ticked at the sizes run (16^2, 32^2, ...)
             ax.set_xscale("log")
+            ax.minorticks_off()
+            ax.set_xticks(x, [f"${n}^2$" for n in study[over].values])
         ax.legend(fontsize=6)
     _title(fig, title, quick_look)
     fig.tight_layout(rect=(0, 0, 1, 0.92))

@@ -125,8 +125,7 @@ def study_summary(points: list[xr.Dataset], over: str, config: dict, inputs=()) 
     rows = []
     for p in points:
         row = p[names].isel(dt_factor=0, seed=0, drop=True)
-        rows.append(row.expand_dims({over: [p.attrs[over].item() if hasattr(p.attrs[over], "item")
-                                            else p.attrs[over]]}))
+        rows.append(row.expand_dims({over: [np.asarray(p.attrs[over]).item()]}))
     out = xr.combine_by_coords(rows, combine_attrs="drop")
     describe(out)
     out[over].attrs["long_name"] = study.long_name

@@ -1,6 +1,7 @@
 """The figure command: ``sph figures``."""
 
 from ..campaign import figures
+from ..data.contract import STUDIES
 from ..data.netcdf import read_dataset
 from ..errors import ParameterError
 
@@ -37,11 +38,11 @@ def _figures(args) -> None:
         fig = figures.fig_wave(read_dataset(args.waves, kind="wave_summary"),
                                read_dataset(args.summary, kind="summary"), **style)
     elif args.figure in ("kappa", "size"):
-        option, over, kind = {"kappa": ("resolution", "kappa", "resolution_summary"),
-                              "size": ("sizes", "n_side", "size_summary")}[args.figure]
+        option, over = {"kappa": ("resolution", "kappa"), "size": ("sizes", "n_side")}[args.figure]
         if not getattr(args, option):
             raise ParameterError(f"the {args.figure} figure needs --{option}")
-        fig = figures.fig_study(read_dataset(getattr(args, option), kind=kind), over, **style)
+        fig = figures.fig_study(read_dataset(getattr(args, option), kind=STUDIES[over].kind),
+                                over, **style)
     elif args.figure == "fig4":
         if not args.series:
             raise ParameterError("fig4 needs --series files with snapshots")
