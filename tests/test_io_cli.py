@@ -1,5 +1,6 @@
 """netCDF contract, provenance, atomic writes, and the command line."""
 
+import signal
 import subprocess
 import sys
 
@@ -163,7 +164,8 @@ def test_no_output_overwrites_an_input_or_goes_nowhere(files, tmp_path, capsys, 
 
 def test_a_second_run_on_the_same_output_is_refused_naming_the_first(files, tmp_path):
     """While one run writes OUT, another with the same OUT is refused with the holder's
-    process named; once the first is done, OUT is free again."""
+    process named. SIGTERM stops the first with 128 + 15 whether it comes while the run
+    loads or while it steps, and OUT is free again: no lock file is left."""
     state, _ = files
     out = tmp_path / "same.nc"
     command = [sys.executable, "-m", "sph", "shear", str(state), "--eta0", "1e-2",
@@ -180,7 +182,26 @@ def test_a_second_run_on_the_same_output_is_refused_naming_the_first(files, tmp_
     finally:
         first.terminate()
         first.wait(timeout=60)
+    assert first.returncode == 128 + signal.SIGTERM
     assert not (tmp_path / "same.nc.lock").exists()
+
+
+def test_sigterm_while_a_run_loads_leaves_no_lock_and_no_output(files, tmp_path):
+    """SIGTERM as soon as the lock is taken (the run is still loading): exit 128 + 15, one
+    line saying so, no lock file and no output."""
+    state, _ = files
+    out = tmp_path / "early.nc"
+    run = subprocess.Popen([sys.executable, "-m", "sph", "shear", str(state), "--eta0", "1e-2",
+                            "--steps", "40000", "--quiet", "--out", str(out)],
+                           stderr=subprocess.PIPE, text=True)
+    lock = tmp_path / "early.nc.lock"
+    while run.poll() is None and not (lock.exists() and lock.read_text()):
+        subprocess.run(["sleep", "0.01"])
+    run.terminate()
+    err = run.communicate(timeout=60)[1]
+    assert run.returncode == 128 + signal.SIGTERM, err
+    assert "SIGTERM" in err and "Traceback" not in err, err
+    assert not lock.exists() and not out.exists()
 
 
 def test_a_bad_checkpoint_interval_in_the_environment_is_refused_by_runs_only(

@@ -14,6 +14,7 @@ fingerprints (:mod:`sph.data.fingerprint`) and a run does not load the plotting 
 import argparse
 import importlib
 import inspect
+import signal
 import sys
 
 from ..data.outputs import claimed
@@ -67,9 +68,30 @@ def parser(argv) -> argparse.ArgumentParser:
     return top
 
 
+def _unwind(signum, frame):
+    """SIGTERM outside a run's own handling (while a command loads, say): exit through the
+    ``with`` blocks, so that the output locks are released and their files removed."""
+    print(f"sph: stopped by {signal.Signals(signum).name} before any output was written",
+          file=sys.stderr)
+    raise SystemExit(128 + signum)
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser(argv).parse_args(argv)
+    try:
+        previous = signal.signal(signal.SIGTERM, _unwind)
+    except ValueError:  # not the main thread: signals are not ours to handle
+        previous = None
+    try:
+        return _run(args)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run(args) -> int:
+    """Run the command ``args`` names; its exit status, with errors as one line."""
     try:
         with claimed(_files(args, OUTPUTS), _files(args, INPUTS)):
             args.handler(args)
