@@ -299,6 +299,40 @@ def test_an_edit_reruns_the_stages_that_run_it(smoke, tmp_path, edited, reruns, 
     assert reruns <= jobs and not jobs & keeps, jobs
 
 
+def dry_run_priorities(where: Path, *configs: str) -> list[tuple[str, dict, float]]:
+    """(rule, wildcards, priority) of every job a dry run would execute."""
+    run = snakemake(where, "--dry-run", "--configfile", *configs, timeout=300)
+    assert run.returncode == 0, run.stderr[-3000:]
+    jobs = []
+    for line in run.stdout.splitlines():
+        words = line.split()
+        if words[:1] == ["rule"]:
+            jobs.append([words[1].rstrip(":"), {}, 0.0])
+        elif words[:1] == ["wildcards:"]:
+            jobs[-1][1] = dict(w.rstrip(",").split("=") for w in words[1:])
+        elif words[:1] == ["priority:"]:
+            jobs[-1][2] = float(words[1])
+    return [tuple(job) for job in jobs]
+
+
+def test_the_costliest_runs_are_scheduled_first(tmp_path):
+    """Longest processing time first: a shear run's priority grows with its cost (the dt/2
+    run above the dt run, kappa = 4 above kappa = 3, n_side 16 above 12), and a relaxation
+    comes before every run it gates, so that no long run is left to start last."""
+    jobs = dry_run_priorities(workflow_copy(tmp_path), "config/smoke.yaml")
+    shears = {tuple(w[k] for k in ("n_side", "kappa", "factor", "mach", "eta0", "seed")): p
+              for rule, w, p in jobs if rule == "shear"}
+    point = ("0.1", "0.01", "1")
+    assert shears[("16", "3", "0.5", *point)] > shears[("16", "3", "1", *point)] > 0
+    assert shears[("16", "4", "1", *point)] > shears[("16", "3", "1", *point)]
+    assert shears[("16", "3", "1", *point)] > shears[("12", "3", "1", *point)]
+    relaxations = [(w, p) for rule, w, p in jobs if rule == "relax"]
+    assert relaxations
+    for w, p in relaxations:
+        gated = [q for key, q in shears.items() if key[:2] == (w["n_side"], w["kappa"])]
+        assert gated and p > max(gated), (w, p, gated)
+
+
 @pytest.mark.workflow
 @pytest.mark.slow
 def test_killed_campaign_resumes_from_checkpoints(tmp_path):

@@ -26,10 +26,11 @@ DT_FACTORS = [1.0, config["timestep_check"]["dt_factor"]]
 CODE = {stage: stage_fingerprint(stage) for stage in ("engine", "run", "analysis", "figures")}
 # Jobs find the `sph` of the Python environment that runs Snakemake, whatever the PATH.
 shell.prefix(f"set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.executable))}:$PATH; ")
-# Measured on one core: about 3e6 particle-steps/s (python -m sph.bench, N = 1024); about
-# 3 times less in the kinetic regime (Ma 3, eta0 <= 1e-4: a list rebuild nearly every step,
-# about 1 ms a step), and two jobs side by side ran at about half speed each on the
-# development machine. Hence the margin of 8 on 2.5e6. The cost grows with the number of
+# Measured on one core: about 3e6 particle-steps/s (python -m sph.bench, N = 1024) on a
+# fast machine, 1.2e6 in a campaign's run on the development machine (Xeon @ 2.00 GHz, two
+# runs side by side as fast each as one alone), and up to 1.65 times less in the kinetic
+# regime (Ma 3, eta0 <= 1e-4: a list rebuild nearly every step). Hence the margin of 8 on
+# 2.5e6. The cost grows with the number of
 # neighbours, as kappa^2 (measured at kappa = 3).
 PARTICLE_STEPS_PER_SECOND = 2.5e6
 # Memory of the Snakemake processes in a cluster job, on top of the rule's command: under
@@ -111,11 +112,36 @@ def snapshot_every(wildcards):
     return max(shear["sample_every"], every // shear["sample_every"] * shear["sample_every"])
 
 
+def run_cost(steps, n_side, kappa):
+    """Cost [particle-steps] of a run of ``steps`` at n_side^2 particles: the pairs per
+    particle grow as kappa^2 (measured at kappa = 3, and no cheaper below)."""
+    return int(steps) * int(n_side) ** 2 * max(1.0, (float(kappa) / 3.0) ** 2)
+
+
 def run_minutes(steps, n_side, kappa, margin=8.0):
     """Runtime estimate [min] of a run of ``steps`` at n_side^2 particles and ``kappa``,
     with a margin and start-up."""
-    cost = steps * int(n_side) ** 2 * max(1.0, (float(kappa) / 3.0) ** 2)
-    return math.ceil(margin * cost / PARTICLE_STEPS_PER_SECOND / 60) + 2
+    return math.ceil(margin * run_cost(steps, n_side, kappa) / PARTICLE_STEPS_PER_SECOND / 60) + 2
+
+
+def priority_of(cost):
+    """Scheduling priority of a job of ``cost`` [particle-steps], in units of 1e5: the
+    scheduler starts the costliest ready job first, so that the campaign does not end
+    with one long run on one core while the other idles (longest processing time first)."""
+    return math.ceil(cost / 1e5)
+
+
+def shear_cost(wildcards):
+    """Cost [particle-steps] of the shear run ``wildcards`` name."""
+    return run_cost(steps_at(config, wildcards.factor), wildcards.n_side, wildcards.kappa)
+
+
+def relax_priority(wildcards):
+    """A relaxation goes before the runs it gates: its own cost plus that of the longest
+    shear run it can start (the one at the smallest dt factor), its critical path."""
+    longest = max(steps_at(config, factor) for factor in FACTORS)
+    return priority_of(run_cost(config["relax"]["max_steps"], wildcards.n_side, wildcards.kappa)
+                       + run_cost(longest, wildcards.n_side, wildcards.kappa))
 
 
 def shear_mem_mb(wildcards):

@@ -42,6 +42,7 @@ rule relax:
         f"{LOGS}/relax/n{{n_side}}/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.log",
     benchmark:
         f"{BENCH}/relax/n{{n_side}}/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.tsv"
+    priority: relax_priority
     resources:
         **job_resources(
             mem_mb=ENGINE_MEM_MB,

@@ -19,6 +19,7 @@ rule shear:
         f"{LOGS}/shear/{RUN}.log",
     benchmark:
         f"{BENCH}/shear/{RUN}.tsv"
+    priority: lambda wildcards: priority_of(shear_cost(wildcards))
     resources:
         **job_resources(
             mem_mb=shear_mem_mb,

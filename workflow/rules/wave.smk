@@ -16,6 +16,7 @@ rule wave:
         f"{LOGS}/wave/ma{{mach}}/eta{{eta0}}.log",
     benchmark:
         f"{BENCH}/wave/ma{{mach}}/eta{{eta0}}.tsv"
+    priority: priority_of(run_cost(config["wave"]["max_steps"], N_SIDE, KAPPA))
     resources:
         **job_resources(
             mem_mb=ENGINE_MEM_MB,
