@@ -30,8 +30,7 @@ shell.prefix(f"set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.e
 # fast machine, 1.2e6 in a campaign's run on the development machine (Xeon @ 2.00 GHz, two
 # runs side by side as fast each as one alone), and up to 1.65 times less in the kinetic
 # regime (Ma 3, eta0 <= 1e-4: a list rebuild nearly every step). Hence the margin of 8 on
-# 2.5e6. The cost grows with the number of
-# neighbours, as kappa^2 (measured at kappa = 3).
+# 2.5e6. The cost grows with the number of neighbours, as kappa^2 (measured at kappa = 3).
 PARTICLE_STEPS_PER_SECOND = 2.5e6
 # Memory of the Snakemake processes in a cluster job, on top of the rule's command: under
 # SLURM (profiles/slurm) the job runs Snakemake, which starts the rule through srun in a
