@@ -70,9 +70,10 @@ def parser(argv) -> argparse.ArgumentParser:
 
 def _unwind(signum, frame):
     """SIGTERM outside a run's own handling (while a command loads, say): exit through the
-    ``with`` blocks, so that the output locks are released and their files removed."""
-    print(f"sph: stopped by {signal.Signals(signum).name} before any output was written",
-          file=sys.stderr)
+    ``with`` blocks, so that the output locks are released and their files removed (outputs
+    are written atomically, so none is left half-written)."""
+    print(f"sph: stopped by {signal.Signals(signum).name} outside a run's steps; no partial "
+          "output is left", file=sys.stderr)
     raise SystemExit(128 + signum)
 
 
