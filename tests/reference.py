@@ -9,9 +9,41 @@ import numpy as np
 
 
 def lucy(r, h):
+    """Lucy (1977) w and dw/dr of support h, as in the paper's Eq. (2)."""
     w0 = 5.0 / (np.pi * h * h)
     q = np.minimum(r / h, 1.0)
     return w0 * (1 + 3 * q) * (1 - q) ** 3, -12.0 * w0 * (r / h**2) * (1 - q) ** 2
+
+
+def cubic(r, h):
+    """M4 cubic spline in its textbook piecewise form, smoothing length h/2."""
+    hs = h / 2
+    s = np.asarray(r) / hs
+    sigma = 10.0 / (7.0 * np.pi * hs * hs)
+    w = np.where(s < 1, 1 - 1.5 * s**2 + 0.75 * s**3, np.where(s < 2, 0.25 * (2 - s) ** 3, 0.0))
+    dw = np.where(s < 1, -3 * s + 2.25 * s**2, np.where(s < 2, -0.75 * (2 - s) ** 2, 0.0))
+    return sigma * w, sigma / hs * dw
+
+
+def quintic(r, h):
+    """M6 quintic spline (Morris et al. 1997) as a sum of truncated powers, smoothing
+    length h/3."""
+    hs = h / 3
+    s = np.asarray(r) / hs
+    sigma = 7.0 / (478.0 * np.pi * hs * hs)
+    w = sum(c * np.where(s < a, (a - s) ** 5, 0.0) for a, c in ((3, 1), (2, -6), (1, 15)))
+    dw = sum(-5 * c * np.where(s < a, (a - s) ** 4, 0.0) for a, c in ((3, 1), (2, -6), (1, 15)))
+    return sigma * w, sigma / hs * dw
+
+
+def wendland_c2(r, h):
+    """Wendland C2 in 2D (Dehnen & Aly 2012, Table 1), support h."""
+    q = np.minimum(np.asarray(r) / h, 1.0)
+    w0 = 7.0 / (np.pi * h * h)
+    return w0 * (1 - q) ** 4 * (1 + 4 * q), -20.0 * w0 / h * q * (1 - q) ** 3
+
+
+KERNELS = {"lucy": lucy, "cubic": cubic, "quintic": quintic, "wendland-c2": wendland_c2}
 
 
 def pair_geometry(x, y, vx, vy, L, shear_rate, offset):
@@ -40,9 +72,10 @@ def forces(params, x, y, vx, vy, eta0, shear_rate, offset):
     i, j, dx, dy, dvx, dvy, r = pair_geometry(x, y, vx, vy, p.box_length, shear_rate, offset)
     inside = r < p.h
     i, j, dx, dy, dvx, dvy, r = (a[inside] for a in (i, j, dx, dy, dvx, dvy, r))
-    w, dw = lucy(r, p.h)
+    kernel = KERNELS[p.kernel]
+    w, dw = kernel(r, p.h)
     n = len(x)
-    d = np.full(n, lucy(np.zeros(1), p.h)[0][0])
+    d = np.full(n, kernel(np.zeros(1), p.h)[0][0])
     np.add.at(d, i, w)
     np.add.at(d, j, w)
     rho = p.mass * d

@@ -5,19 +5,22 @@ import pytest
 
 import sph
 from sph.engine.integrate import Integrator
+from sph.engine.kernel import KERNELS
 from sph.engine.stress import OBSERVABLES
 
 from . import reference
 from .conftest import random_configuration
 
 
+@pytest.mark.parametrize("kernel", KERNELS)
 @pytest.mark.parametrize("n_side", [12, 24])  # brute-force pair search / cell list
 @pytest.mark.parametrize("time", [0.0, 0.37, 1.8])
-def test_engine_matches_all_images_reference(n_side, time):
-    """Random positions and velocities in a sheared box: the engine's densities,
-    forces, virials and dissipation equal the O(N^2) all-images reference to
-    1e-9 relative (sums of a few thousand terms in a different order)."""
-    p = sph.Params(n_side=n_side, mach=3.0, eta0=0.3)
+def test_engine_matches_all_images_reference(n_side, time, kernel):
+    """Random positions and velocities in a sheared box, with every kernel: the
+    engine's densities, forces, virials and dissipation equal the O(N^2) all-images
+    reference (textbook kernel forms) to 1e-9 relative (sums of a few thousand terms
+    in a different order)."""
+    p = sph.Params(n_side=n_side, mach=3.0, eta0=0.3, kernel=kernel)
     x, y, vx, vy = random_configuration(p, seed=n_side)
     engine = Integrator(p, x, y, vx, vy, time=time)
     obs = dict(zip(OBSERVABLES, engine.measure()))
@@ -37,22 +40,24 @@ def test_engine_matches_all_images_reference(n_side, time):
     assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
 
 
-def test_pair_forces_conserve_momentum_exactly():
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_pair_forces_conserve_momentum_exactly(kernel):
     """Each pair force is added to i and subtracted from j: sum F = 0 to round-off."""
-    p = sph.Params(n_side=24, mach=0.1, eta0=0.1)
+    p = sph.Params(n_side=24, mach=0.1, eta0=0.1, kernel=kernel)
     engine = Integrator(p, *random_configuration(p, seed=5), time=0.4)
     scale = np.abs(engine.fx).sum()
     assert abs(engine.fx.sum()) < 1e-12 * scale and abs(engine.fy.sum()) < 1e-12 * scale
 
 
-def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix():
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel):
     """The friction force of Eq. (5) is linear in the velocities, a_diss = -A v. Built
     column by column from the all-images reference (random sheared configuration,
     N = 12^2), A's 2x2 blocks A_ij (i != j) have spectral norms k_ij whose largest row
     sum max_i sum_j k_ij is the engine's friction_rate (to 1e-9 relative: sums in
     another order), and no eigenvalue of A exceeds twice it (Gershgorin), so
     dt <= 1 / friction_rate keeps an explicit friction step stable."""
-    p = sph.Params(n_side=12, mach=3.0, eta0=0.3)
+    p = sph.Params(n_side=12, mach=3.0, eta0=0.3, kernel=kernel)
     x, y, vx, vy = random_configuration(p, seed=3)
     engine = Integrator(p, x, y, vx, vy, time=0.37)
     n = p.n_particles

@@ -168,7 +168,7 @@ def check_config(config: dict) -> None:
             for kappa in kappas:
                 for mach in machs:
                     try:
-                        Params(n_side=int(n_side), kappa=float(kappa),
+                        Params(n_side=int(n_side), kappa=float(kappa), kernel=model["kernel"],
                                gamma=float(model["gamma"]), mach=float(mach))
                     except ParameterError as err:
                         raise ConfigError(f"config error: {key}: {err}") from None

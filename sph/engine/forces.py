@@ -29,7 +29,7 @@ import numpy as np
 from numba import njit
 
 from .box import separation
-from .kernel import FASTMATH, lucy_dw_over_r, lucy_w
+from .kernel import FASTMATH, kernel_dw_over_r, kernel_w
 from .stress import WC_XX, WC_XY, WC_YY, WD_XX, WD_XY, WD_YX, WD_YY, D
 
 
@@ -40,13 +40,14 @@ def eos_pressure(rho, p0, rho0, gamma):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def density_pass(particles, lists, model, offset):
+def density_pass(particles, lists, model, offset, kernel):
     """Number densities into ``particles.d``; the pairs with r < h into the compact list.
 
     Input and output lists are compressed rows (see
     :func:`sph.engine.neighbours.build_pairs`); ``compact_geo`` rows are dx, dy,
     r and the image sign s. Branch-free: every listed pair is written, and the
-    write position advances only when r < h. Returns the number of pairs inside h.
+    write position advances only when r < h. ``kernel`` is the kernel's name as a
+    literal string (:mod:`sph.engine.kernel`). Returns the number of pairs inside h.
     """
     x, y, d = particles.x, particles.y, particles.d
     first, neighbours = lists.first, lists.neighbours
@@ -54,7 +55,7 @@ def density_pass(particles, lists, model, offset):
     box_length, h, w0 = model.box_length, model.h, model.w0
     n = x.shape[0]
     for i in range(n):
-        d[i] = lucy_w(0.0, w0)
+        d[i] = kernel_w(kernel, 0.0, w0)
     h2 = h * h
     inv_h = 1.0 / h
     n_compact = np.uint64(0)
@@ -68,7 +69,7 @@ def density_pass(particles, lists, model, offset):
             dx, dy, s = separation(xi, yi, x[j], y[j], box_length, offset)
             r2 = dx * dx + dy * dy
             r = math.sqrt(r2)
-            w = lucy_w(min(r * inv_h, 1.0), w0)
+            w = kernel_w(kernel, min(r * inv_h, 1.0), w0)
             di += w
             d[j] += w
             compact_j[n_compact] = j
@@ -83,7 +84,7 @@ def density_pass(particles, lists, model, offset):
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def force_pass(particles, lists, model, obs):
+def force_pass(particles, lists, model, obs, kernel):
     """Pair forces into ``particles.fx``, ``fy`` [mass length/time^2]; virials into ``obs``.
 
     ``particles.pressure_term`` and ``inv_rho`` are scratch (p/rho^2 and 1/rho).
@@ -127,7 +128,7 @@ def force_pass(particles, lists, model, obs):
             dy = compact_geo[1, k]
             r = compact_geo[2, k]
             s = compact_geo[3, k]
-            wr = lucy_dw_over_r(r * inv_h, w0, h)
+            wr = kernel_dw_over_r(kernel, r * inv_h, w0, h)
             dvx = vxi - vx[j] - s * image_vx
             dvy = vyi - vy[j]
             fc = -m2 * (pi_ + pressure_term[j]) * wr

@@ -24,11 +24,11 @@ mean of the raw observables (:data:`sph.engine.stress.OBSERVABLES`) over them.
 import math
 
 import numpy as np
-from numba import njit
+from numba import literally, njit
 
 from .box import image_offset, streaming_velocity, wrap
 from .forces import density_pass, force_pass
-from .kernel import lucy_w0
+from .kernel import kernel_dw_over_r, kernel_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
 from .state import Model, PairLists, new_pair_lists, new_particles
 from .stress import N_OBSERVABLES, accumulate_kinetic
@@ -53,16 +53,19 @@ def _rebuild(particles, lists, box_length, n_cells, offset, rc):
 
 
 @njit(cache=True)
-def _forces(particles, lists, model, offset, obs):
-    n_compact = density_pass(particles, lists, model, offset)
-    force_pass(particles, lists, model, obs)
+def _forces(particles, lists, model, offset, obs, kernel):
+    """Densities and forces with the kernel named ``kernel`` (compiled for each name)."""
+    literally(kernel)
+    n_compact = density_pass(particles, lists, model, offset, kernel)
+    force_pass(particles, lists, model, obs, kernel)
     return n_compact
 
 
 @njit(cache=True)
-def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs):
+def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs, kernel):
     """``n_steps`` steps of ``dt``; ``clock`` is (time, time since the build, largest
     displacement since the build). Returns the lists, the clock and the rebuilds."""
+    literally(kernel)
     time, time_since_build, max_disp = clock
     x, y, vx, vy = particles.x, particles.y, particles.vx, particles.vy
     disp_x, disp_y, fx, fy = particles.disp_x, particles.disp_y, particles.fx, particles.fy
@@ -95,12 +98,31 @@ def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs):
             time_since_build = 0.0
             max_disp = 0.0
             rebuilds += 1
-        _forces(particles, lists, model, offset_now, obs)
+        _forces(particles, lists, model, offset_now, obs, kernel)
         for i in range(n):
             vx[i] += 0.5 * dt * fx[i] * inv_m
             vy[i] += 0.5 * dt * fy[i] * inv_m
         accumulate_kinetic(particles, model, obs)
     return lists, (time, time_since_build, max_disp), rebuilds
+
+
+@njit(cache=True)
+def _friction_rate(particles, lists, model, kernel):
+    """max_i sum_j k_ij [1/time] over the compact list (:meth:`Integrator.friction_rate`)."""
+    literally(kernel)
+    first, neighbours, geo = lists.compact_first, lists.compact_j, lists.compact_geo
+    d = particles.d
+    n = d.shape[0]
+    rate = np.zeros(n)
+    scale = 3.0 * model.eta0 / model.mass
+    for i in range(n):
+        for k in range(first[i], first[i + 1]):
+            j = neighbours[k]
+            k_ij = scale * abs(kernel_dw_over_r(kernel, geo[2, k] / model.h, model.w0, model.h))
+            k_ij /= d[i] * d[j]
+            rate[i] += k_ij
+            rate[j] += k_ij
+    return rate.max() if n else 0.0
 
 
 class Integrator:
@@ -136,7 +158,7 @@ class Integrator:
         h = params.h
         self.model = Model(box_length=float(params.box_length),
                            shear_rate=float(params.imposed_shear_rate), h=float(h),
-                           w0=lucy_w0(h), mass=float(params.mass), p0=float(params.p0),
+                           w0=kernel_w0(params.kernel, h), mass=float(params.mass), p0=float(params.p0),
                            rho0=float(params.rho0), gamma=float(params.gamma),
                            eta0=float(params.eta0))
         n = params.n_particles
@@ -239,14 +261,16 @@ class Integrator:
         self.max_disp = 0.0
 
     def _forces(self, obs) -> int:
-        return _forces(self.particles, self.lists, self.model, self.offset, obs)
+        return _forces(self.particles, self.lists, self.model, self.offset, obs,
+                       self.params.kernel)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
         obs = np.zeros(N_OBSERVABLES)
         self.lists, clock, rebuilds = _advance(
             self.particles, self.lists, self.model, self.rc, self.n_cells,
-            (self.time, self.time_since_build, self.max_disp), n_steps, dt, obs)
+            (self.time, self.time_since_build, self.max_disp), n_steps, dt, obs,
+            self.params.kernel)
         self.time, self.time_since_build, self.max_disp = clock
         self.rebuilds += rebuilds
         self.steps += n_steps
@@ -294,21 +318,10 @@ class Integrator:
         Eq. (5) force relaxes its relative velocity (the eigenvalue 9 of 4 e e + 5 I,
         times eta0 m |w'| / (3 rho_i rho_j r)). By Gershgorin the friction matrix has no
         eigenvalue above 2 max_i sum_j k_ij, so an explicit step is stable for the
-        friction while dt <= 1 / this rate. On a lattice it is about 30 eta0 / h^2;
+        friction while dt <= 1 / this rate. On a lattice (Lucy) it is about 30 eta0 / h^2;
         particles in thinned regions (small d_i) raise it.
         """
-        compact_first, compact_j, compact_geo = (self.lists.compact_first, self.lists.compact_j,
-                                                 self.lists.compact_geo)
-        n_compact = int(compact_first[-1])
-        n = self.params.n_particles
-        if n_compact == 0:
-            return 0.0
-        i = np.repeat(np.arange(n), np.diff(compact_first.astype(np.int64)))
-        j = compact_j[:n_compact]
-        m = self.model
-        omq = 1.0 - compact_geo[2, :n_compact] / m.h
-        rate = 36.0 * m.eta0 * m.w0 / (m.h * m.h * m.mass) * omq * omq / (self.d[i] * self.d[j])
-        return float((np.bincount(i, rate, n) + np.bincount(j, rate, n)).max())
+        return _friction_rate(self.particles, self.lists, self.model, self.params.kernel)
 
     def by_id(self, values: np.ndarray) -> np.ndarray:
         """``values`` (in storage order) reordered by particle label."""

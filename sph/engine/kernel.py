@@ -1,39 +1,162 @@
-"""The 2D Lucy kernel, Eq. (2) of Ellero, Espanol & Adams (2010).
+"""The 2D smoothing kernels, all of compact support h: Lucy (the paper's Eq. 2) and three others.
 
-w(r) = w0 (1 + 3q)(1 - q)^3 for q = r/h < 1, else 0, with w0 = 5/(pi h^2).
 h is the *support* of the kernel (not the usual smoothing length): with
-kappa = h/dx = 3 a particle on a square lattice has about 28 neighbours.
+kappa = h/dx = 3 a particle on a square lattice has about 28 neighbours. Each
+kernel is w(r) = w0 f(q) with q = r/h and w0 = norm / h^2 [1/length^2], so that
+2 pi int_0^h r w dr = 1:
 
-The forces need only w'(r)/r = -12 w0 (1 - q)^2 / h^2, which has no 1/r. Both
-functions take q = min(r/h, 1): they vanish at q = 1, so a loop that clips q
-needs no branch for the support. The engine's loops inline them.
+- ``lucy`` (Lucy 1977; the paper): f = (1 + 3q)(1 - q)^3, norm 5/pi;
+- ``cubic`` (the M4 spline of Monaghan & Lattanzio 1985, smoothing length h/2):
+  f = 2 (1 - q)^3 - (1 - 2q)_+^3, norm 40/(7 pi);
+- ``quintic`` (the M6 spline of Morris et al. 1997, smoothing length h/3):
+  f = 243 (1 - q)^5 - 6 (2 - 3q)_+^5 + 15 (1 - 3q)_+^5, norm 63/(478 pi);
+- ``wendland-c2`` (Wendland 1995; Dehnen & Aly 2012): f = (1 - q)^4 (1 + 4q), norm 7/pi.
+
+The forces need only w'(r)/r = w0 f'(q) / (q h^2), written here without the
+1/q where it cancels (q -> 0) so that no pair divides by zero. Every function
+takes q = min(r/h, 1): all vanish at q = 1, so a loop that clips q needs no
+branch for the support.
+
+The loops choose the kernel at compile time: they take its name as a literal
+string (``numba.literally``) and call :func:`kernel_w` and :func:`kernel_dw_over_r`,
+which resolve to the chosen kernel's functions and are inlined, so each kernel
+compiles to its own loop with no test per pair (the default's code is the same
+as with the Lucy functions written in).
 """
 
 import math
+from typing import NamedTuple
 
-from numba import njit
+from numba import njit, types
+from numba.core.errors import TypingError
+from numba.extending import overload
 
 #: LLVM fast-math flags of the hot loops: reciprocal, contraction (FMA), no signed
-#: zeros, approximate functions. Not reassociation: with it LLVM vectorises sums in
-#: an order that depends on memory alignment, and a run is no longer reproducible
-#: bit for bit across processes (a checkpoint resumed elsewhere would diverge).
+#: zeros, approximate functions. Not reassociation: it reorders sums, and so would
+#: change every result against the golden file (tests/golden).
 FASTMATH = {"arcp", "contract", "nsz", "afn"}
-
-
-def lucy_w0(h: float) -> float:
-    """Normalisation 5/(pi h^2) [1/length^2] of the 2D Lucy kernel of support h."""
-    return 5.0 / (math.pi * h * h)
 
 
 @njit(cache=True, inline="always")
 def lucy_w(q, w0):
-    """w [1/length^2] at q = min(r/h, 1); zero at q = 1."""
+    """Lucy w [1/length^2] at q = min(r/h, 1)."""
     omq = 1.0 - q
     return w0 * (1.0 + 3.0 * q) * omq * omq * omq
 
 
 @njit(cache=True, inline="always")
 def lucy_dw_over_r(q, w0, h):
-    """w'(r)/r [1/length^4] at q = min(r/h, 1); zero at q = 1."""
+    """Lucy w'(r)/r [1/length^4] at q = min(r/h, 1): -12 w0 (1 - q)^2 / h^2."""
     omq = 1.0 - q
     return -12.0 * w0 / (h * h) * omq * omq
+
+
+@njit(cache=True, inline="always")
+def cubic_w(q, w0):
+    """M4 cubic spline w [1/length^2] at q = min(r/h, 1)."""
+    omq = 1.0 - q
+    inner = max(1.0 - 2.0 * q, 0.0)
+    return w0 * (2.0 * omq * omq * omq - inner * inner * inner)
+
+
+@njit(cache=True, inline="always")
+def cubic_dw_over_r(q, w0, h):
+    """M4 w'(r)/r [1/length^4]: 6 w0 [(1 - 2q)_+^2 - (1 - q)^2] / (q h^2), which is
+    6 w0 (3q - 2) / h^2 for q < 1/2."""
+    omq = 1.0 - q
+    g = 3.0 * q - 2.0 if q < 0.5 else -omq * omq / q
+    return 6.0 * w0 / (h * h) * g
+
+
+@njit(cache=True, inline="always")
+def quintic_w(q, w0):
+    """M6 quintic spline w [1/length^2] at q = min(r/h, 1)."""
+    a = 1.0 - q
+    b = max(2.0 - 3.0 * q, 0.0)
+    c = max(1.0 - 3.0 * q, 0.0)
+    a2, b2, c2 = a * a, b * b, c * c
+    return w0 * (243.0 * a2 * a2 * a - 6.0 * b2 * b2 * b + 15.0 * c2 * c2 * c)
+
+
+@njit(cache=True, inline="always")
+def quintic_dw_over_r(q, w0, h):
+    """M6 w'(r)/r [1/length^4]: w0 [-1215 (1 - q)^4 + 90 (2 - 3q)_+^4 - 225 (1 - 3q)_+^4]
+    / (q h^2), which is w0 (-1080 + 9720 q^2 - 12150 q^3) / h^2 for q < 1/3."""
+    if q < 1.0 / 3.0:
+        g = -1080.0 + q * q * (9720.0 - 12150.0 * q)
+    else:
+        a = 1.0 - q
+        b = max(2.0 - 3.0 * q, 0.0)
+        a2, b2 = a * a, b * b
+        g = (-1215.0 * a2 * a2 + 90.0 * b2 * b2) / q
+    return w0 / (h * h) * g
+
+
+@njit(cache=True, inline="always")
+def wendland_c2_w(q, w0):
+    """Wendland C2 w [1/length^2] at q = min(r/h, 1)."""
+    omq = 1.0 - q
+    omq2 = omq * omq
+    return w0 * (1.0 + 4.0 * q) * omq2 * omq2
+
+
+@njit(cache=True, inline="always")
+def wendland_c2_dw_over_r(q, w0, h):
+    """Wendland C2 w'(r)/r [1/length^4]: -20 w0 (1 - q)^3 / h^2."""
+    omq = 1.0 - q
+    return -20.0 * w0 / (h * h) * omq * omq * omq
+
+
+class Kernel(NamedTuple):
+    """One kernel: its compiled w and w'/r, and its normalisation w0 h^2 = a / (b pi)."""
+
+    w: object
+    dw_over_r: object
+    a: float
+    b: float
+
+
+#: the kernels by the name a config or a file gives; the first is the default
+KERNELS = {
+    "lucy": Kernel(lucy_w, lucy_dw_over_r, 5.0, 1.0),
+    "cubic": Kernel(cubic_w, cubic_dw_over_r, 40.0, 7.0),
+    "quintic": Kernel(quintic_w, quintic_dw_over_r, 63.0, 478.0),
+    "wendland-c2": Kernel(wendland_c2_w, wendland_c2_dw_over_r, 7.0, 1.0),
+}
+
+
+def kernel_w0(kernel: str, h: float) -> float:
+    """Normalisation w0 = a / (b pi h^2) [1/length^2] of ``kernel`` of support h."""
+    chosen = KERNELS[kernel]
+    return chosen.a / (chosen.b * math.pi * h * h)
+
+
+def _chosen(kernel) -> Kernel:
+    """The kernel a compiled loop named by a literal string."""
+    if not isinstance(kernel, types.StringLiteral):
+        raise TypingError(f"the kernel must be a literal string (numba.literally), not {kernel}")
+    if kernel.literal_value not in KERNELS:
+        raise TypingError(f"no kernel {kernel.literal_value!r}: one of {', '.join(KERNELS)}")
+    return KERNELS[kernel.literal_value]
+
+
+def kernel_w(kernel, q, w0):
+    """w [1/length^2] of the kernel named ``kernel`` at q = min(r/h, 1); compiled code only."""
+    raise NotImplementedError("kernel_w is resolved at compile time inside numba functions")
+
+
+def kernel_dw_over_r(kernel, q, w0, h):
+    """w'(r)/r [1/length^4] of the kernel named ``kernel``; compiled code only."""
+    raise NotImplementedError("kernel_dw_over_r is resolved at compile time inside numba functions")
+
+
+@overload(kernel_w, inline="always")
+def _kernel_w(kernel, q, w0):
+    w = _chosen(kernel).w
+    return lambda kernel, q, w0: w(q, w0)
+
+
+@overload(kernel_dw_over_r, inline="always")
+def _kernel_dw_over_r(kernel, q, w0, h):
+    dw_over_r = _chosen(kernel).dw_over_r
+    return lambda kernel, q, w0, h: dw_over_r(q, w0, h)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..engine.kernel import KERNELS
 from ..errors import ParameterError
 
 
@@ -39,6 +40,8 @@ class Params:
 
     n_side      particles per side of the initial square lattice; N = n_side^2
     kappa       kernel support over lattice spacing, h = kappa L / n_side
+    kernel      smoothing kernel of support h (:data:`sph.engine.kernel.KERNELS`; the
+                paper's is Lucy's)
     mach        Ma = shear_rate L / c_s
     eta0        input shear viscosity [mass/(length time)] (Eq. 5)
     gamma       exponent of the equation of state (Eq. 6)
@@ -54,6 +57,7 @@ class Params:
 
     n_side: int = 32
     kappa: float = 3.0
+    kernel: str = "lucy"
     mach: float = 0.1
     eta0: float = 0.1
     gamma: float = 7.0
@@ -100,6 +104,8 @@ class Params:
         need("dt", self.dt is None or (isinstance(self.dt, (int, float)) and math.isfinite(self.dt)
                                        and self.dt > 0), "dt must be > 0, or None to choose it")
         need("boundary", self.boundary in BOUNDARIES, f"one of {', '.join(BOUNDARIES)}")
+        need("kernel", isinstance(self.kernel, str) and self.kernel in KERNELS,
+             f"one of {', '.join(KERNELS)}")
         need("seed", isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0,
              "an integer >= 0 is required")
 
@@ -162,5 +168,5 @@ class Params:
                 value = attrs[name]
                 value = value.item() if hasattr(value, "item") else value
                 kwargs[name] = (int(value) if name in ("n_side", "seed") else
-                                str(value) if name == "boundary" else float(value))
+                                str(value) if name in ("boundary", "kernel") else float(value))
         return cls(**kwargs)

@@ -130,7 +130,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     """Shear a relaxed ``state`` under Lees-Edwards boundaries and record the stress.
 
     ``params`` defaults to the state's own (:func:`state_params`); its model
-    part (n_side, kappa, mach, gamma, rho0, box_length) must match the state.
+    part (n_side, kappa, kernel, mach, gamma, rho0, box_length) must match the state.
     The imposed profile u_x = shear_rate (y - L/2) is added to the state's
     velocities (after removing their mean). Every ``sample_every`` steps the
     means over those steps of P_xy_kin, P_xy_pot, P_xy_diss and the other
@@ -156,7 +156,8 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     own = state_params(state)
     params = own if params is None else params
     for name in STATE_MODEL:
-        if not math.isclose(getattr(params, name), getattr(own, name)):
+        asked, relaxed = getattr(params, name), getattr(own, name)
+        if asked != relaxed if isinstance(asked, str) else not math.isclose(asked, relaxed):
             raise ParameterError(f"{name} = {getattr(params, name)!r} does not match the state's "
                                  f"{getattr(own, name)!r}: relax a state with these parameters")
     started, wall = now(), time.perf_counter()

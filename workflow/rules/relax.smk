@@ -53,5 +53,5 @@ rule relax:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "
         "--n-side {wildcards.n_side} --kappa {wildcards.kappa} "
-        "--gamma {params.model[gamma]} --relax-eta0 {params.relax[eta0]} "
+        "--kernel {params.model[kernel]} --gamma {params.model[gamma]} --relax-eta0 {params.relax[eta0]} "
         "--max-steps {params.relax[max_steps]} --out {output.state} > {log} 2>&1"

@@ -37,6 +37,11 @@ properties:
         type: number
         exclusiveMinimum: 1
         default: 3.0
+      kernel:
+        description: smoothing kernel of support h (paper lucy; see sph.engine.kernel)
+        type: string
+        enum: [lucy, cubic, quintic, wendland-c2]
+        default: lucy
       gamma:
         description: exponent of the equation of state (Eq. 6; not given in the paper, 7 is usual)
         type: number
