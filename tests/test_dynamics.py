@@ -7,13 +7,14 @@ import sph
 from sph.analysis.statistics import block_average, velocity_profile, viscosity
 from sph.engine.box import streaming_velocity
 from sph.engine.integrate import Integrator
+from sph.engine.kernel import KERNELS
 from sph.engine.stress import observables
 
 from . import reference
 
 
-def sheared_engine(state, eta0):
-    p = sph.state_params(state, eta0=eta0)
+def sheared_engine(state, eta0, **changes):
+    p = sph.state_params(state, eta0=eta0, **changes)
     y = state.y.values
     vx = state.vx.values + streaming_velocity(y, p.shear_rate, p.box_length)
     return p, Integrator(p, state.x.values, y, vx, state.vy.values)
@@ -79,13 +80,40 @@ def test_stress_convention_gives_eta0(relaxed_ma01):
     assert other == pytest.approx(1 / 6, abs=0.03)
 
 
-def test_lattice_quadrature_of_eta_diss():
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_every_kernel_gives_eta0_as_the_support_grows(relaxed_ma01, kernel):
+    """eta_diss = eta0 for any normalised kernel, in the continuum: with v_ij =
+    shear_rate y e_x, sum_j y F^x -> n int d2r (eta0 m^2 / 3 rho^2) (w'/r)
+    (4 x^2 y^2 / r^2 + 5 y^2); the angles give 6 pi, and int_0^h w' r^2 dr =
+    -2 int_0^h w r dr = -1/pi, whatever the kernel. On a disordered configuration
+    (the relaxed state's positions, the imposed profile) the estimate is off by the
+    density's bias (enters squared) and the quadrature of w' on the neighbours. At
+    kappa = 3 these reach 2% (Lucy) to 14% (the quintic spline, whose smoothing
+    length h/3 is one spacing); at kappa = 6 (about 110 neighbours) they were
+    0.1-0.3%, so 1% must hold there, and the error must have shrunk from kappa = 3.
+    The other ordering, sum x F^y, gives eta0/6: far outside."""
+    x, y = relaxed_ma01.x.values, relaxed_ma01.y.values
+    error = {}
+    for kappa in (3.0, 6.0):
+        p = sph.Params(mach=0.1, eta0=0.1, kernel=kernel, kappa=kappa)
+        engine = Integrator(p, x, y, streaming_velocity(y, p.shear_rate, p.box_length), 0 * y)
+        values = observables(engine.measure(), p.mass, p.volume, p.n_particles)
+        error[kappa] = -values["P_xy_diss"] / (p.shear_rate * p.eta0) - 1
+    other = -values["P_xy_diss_transposed"] / (p.shear_rate * p.eta0)
+    assert abs(error[6.0]) < 0.01
+    assert abs(error[6.0]) < abs(error[3.0])
+    assert other == pytest.approx(1 / 6, abs=0.01)
+
+
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_lattice_quadrature_of_eta_diss(kernel):
     """On the affinely sheared lattice, eta_diss/eta0 equals the lattice sum that
-    replaces the continuum integral, computed here from the lattice vectors
-    alone (rtol 1e-12: same terms, other order); it differs from 1 by the
-    quadrature error of ~28 neighbours, which bounds the 3% above."""
+    replaces the continuum integral, computed here from the lattice vectors and
+    the textbook kernel alone (rtol 1e-12: same terms, other order); it differs
+    from 1 by the quadrature error of ~28 neighbours (1.0-3.1% with the four kernels),
+    which bounds the 3% of the Lucy test above."""
     from .conftest import affine_lattice
-    p = sph.Params(mach=0.1, eta0=0.2)
+    p = sph.Params(mach=0.1, eta0=0.2, kernel=kernel)
     engine = affine_lattice(p, 0.0)
     values = observables(engine.measure(), p.mass, p.volume, p.n_particles)
     dx = p.spacing
@@ -93,16 +121,16 @@ def test_lattice_quadrature_of_eta_diss():
     X, Y = np.meshgrid(k * dx, k * dx)
     r = np.hypot(X, Y)
     inside = (r > 0) & (r < p.h)
-    w, dw = reference.lucy(r[inside], p.h)
+    w, dw = reference.KERNELS[kernel](r[inside], p.h)
     X, Y, r = X[inside], Y[inside], r[inside]
-    rho = p.mass * (reference.lucy(np.zeros(1), p.h)[0][0] + w.sum())
+    rho = p.mass * (reference.KERNELS[kernel](np.zeros(1), p.h)[0][0] + w.sum())
     # per particle: (1/2) sum_j y F^x with v_ij = shear_rate y e_x
     per_particle = 0.5 * np.sum(p.eta0 * p.mass**2 * dw / (3 * rho**2 * r)
                                 * (4 * X * X * Y * Y / r**2 + 5 * Y * Y)) * p.shear_rate
     expected = -per_particle * p.n_particles / p.volume / (p.shear_rate * p.eta0)
     got = -values["P_xy_diss"] / (p.shear_rate * p.eta0)
     assert got == pytest.approx(expected, rel=1e-12)
-    assert 0.97 < got < 1.0
+    assert 0.96 < got < 1.0
 
 
 @pytest.fixture(scope="module")
@@ -131,6 +159,27 @@ def test_short_sheared_run_eta_diss_and_energy_balance(viscous_run):
     assert abs(diff.mean) < 3 * diff.stderr + 0.01 * total.mean()
     # the potential part is near 10% of eta0 at Ma 0.1 (paper, Sec. IV)
     assert 0.03 < eta["pot"].mean / p.eta0 < 0.3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kernel", list(KERNELS)[1:])
+def test_short_sheared_run_with_another_kernel(relaxed_ma01, kernel):
+    """Ma 0.1, eta0 = 0.1, 6000 steps with each kernel other than Lucy (from the Lucy
+    state relabelled; the first 1000 steps let it adjust): eta_diss/eta0 = 1 within
+    5%, the continuum value (see the convergence test) less the quadrature error of
+    the lattice (up to 3.1%) and the density's bias (up to 1%, squared); and the
+    energy balance holds as in the Lucy run above. Measured: 0.963-0.978."""
+    p = sph.state_params(relaxed_ma01, eta0=0.1, kernel=kernel)
+    series = sph.shear(relaxed_ma01.assign_attrs(kernel=kernel), p, steps=6000, sample_every=50,
+                       accel_every=0, progress=False)
+    assert series.attrs["kernel"] == kernel
+    keep = slice(20, None)
+    eta_diss = viscosity(series.P_xy_diss.values[keep], p.shear_rate)
+    assert eta_diss.mean / p.eta0 == pytest.approx(1.0, abs=0.05)
+    total = -(series.P_xy_kin + series.P_xy_pot + series.P_xy_diss).values[keep] / p.shear_rate
+    energy = series.dissipation.values[keep] / (p.shear_rate**2 * p.volume)
+    diff = block_average(energy - total)
+    assert abs(diff.mean) < 3 * diff.stderr + 0.01 * total.mean()
 
 
 @pytest.mark.slow

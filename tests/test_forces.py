@@ -80,3 +80,24 @@ def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel):
     assert rate == pytest.approx(norms.sum(axis=1).max(), rel=1e-9)
     assert np.linalg.eigvalsh(0.5 * (matrix + matrix.T)).max() <= 2 * rate
     np.testing.assert_allclose(matrix, matrix.T, atol=1e-9 * np.abs(matrix).max())
+
+
+@pytest.mark.parametrize("kernel", list(KERNELS)[1:])
+@pytest.mark.parametrize("kappa", [3.0, 4.5])
+def test_the_viscous_limit_of_a_kernel_follows_its_friction_rate(kernel, kappa):
+    """The viscous dt limit was measured with Lucy; another kernel's is divided by
+    lattice_friction(kernel) / lattice_friction(lucy). That ratio is the ratio of the
+    engine's friction rates on the square lattice (to 1e-12: the same sums in another
+    order), so the limit keeps the measured margin below the friction bound; and it
+    is above 1 for these three, whose w'/r is steeper near the centre."""
+    from sph.engine.timestep import choose_time_step, lattice_friction
+
+    from .conftest import affine_lattice
+    lucy, other = (sph.Params(mach=0.1, eta0=1.0, kappa=kappa, kernel=k) for k in ("lucy", kernel))
+    engine_ratio = (affine_lattice(other, 0.0).friction_rate()
+                    / affine_lattice(lucy, 0.0).friction_rate())
+    ratio = lattice_friction(kernel, kappa) / lattice_friction("lucy", kappa)
+    assert ratio == pytest.approx(engine_ratio, rel=1e-12)
+    assert ratio > 1
+    assert choose_time_step(other).limit_viscous == pytest.approx(
+        choose_time_step(lucy).limit_viscous / ratio, rel=1e-15)

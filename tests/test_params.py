@@ -18,6 +18,8 @@ from sph.engine.timestep import choose_time_step
     ("dt", -1.0, "dt = -1.0"),
     ("gamma", 0.5, "gamma = 0.5"),
     ("skin", 2.0, "skin = 2.0"),
+    ("kernel", "gauss", "kernel = 'gauss'"),
+    ("kernel", 3, "kernel = 3"),
 ])
 def test_bad_parameter_is_named_with_value_and_rule(field, value, words):
     with pytest.raises(sph.ParameterError, match="not allowed") as err:

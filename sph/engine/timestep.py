@@ -14,7 +14,10 @@ Limits, with h the kernel support:
   0.025 and 0.0175 ran the full 1.1e6 steps with D = eta_total shear_rate^2 L^2
   in every tenth and max/median of D 1.13 and 1.15. 0.0175 is the one below the
   Gershgorin bound met there. The paper's Ma 3 step exceeds it for eta0 above
-  about 0.067, and the Ma 0.1 step for eta0 above about 0.67;
+  about 0.067, and the Ma 0.1 step for eta0 above about 0.67. That is Lucy's
+  limit; another kernel's is divided by its friction rate on the square lattice
+  relative to Lucy's (:func:`lattice_friction`: at kappa = 3, 1.14 for the cubic
+  spline, 1.52 for the quintic, 1.23 for Wendland C2);
 - force:   dt <= 0.25 sqrt(h / |a|max), and
 - flow:    dt <= 0.125 h / |c|max (the peculiar velocity: in the kinetic regime
   it can exceed c_s), and
@@ -29,6 +32,10 @@ attributes say so and why.
 
 import math
 from dataclasses import dataclass
+
+import numpy as np
+
+from .kernel import KERNELS, kernel_w0
 
 PAPER_DT = {0.1: 2.3e-4, 3.0: 2.3e-3}
 PAPER_H = 3.0 / 32.0
@@ -73,6 +80,20 @@ def friction_limit(rate: float) -> float:
     return 1.0 / rate if rate > 0 else math.inf
 
 
+def lattice_friction(kernel: str, kappa: float) -> float:
+    """sum_j |w'(r_j)/r_j| / d^2 over the square lattice of spacing 1 with support kappa
+    (d = sum_j w(r_j), self term included): the friction rate of a lattice particle up
+    to the factor 3 eta0 / m, dimensionless, to compare kernels at one kappa."""
+    chosen, w0 = KERNELS[kernel], kernel_w0(kernel, kappa)
+    k = np.arange(-math.ceil(kappa), math.ceil(kappa) + 1)
+    x, y = np.meshgrid(k, k)
+    q = np.hypot(x, y).ravel() / kappa
+    q = q[(q > 0) & (q < 1)]
+    rate = sum(abs(chosen.dw_over_r(float(qj), w0, kappa)) for qj in q)
+    d = chosen.w(0.0, w0) + sum(chosen.w(float(qj), w0) for qj in q)
+    return rate / (d * d)
+
+
 def choose_time_step(params, eta0: float | None = None, factor: float = 1.0) -> TimeStep:
     """dt for ``params`` (a :class:`sph.run.params.Params`) at viscosity ``eta0``
     (default params.eta0), times ``factor``.
@@ -84,7 +105,9 @@ def choose_time_step(params, eta0: float | None = None, factor: float = 1.0) -> 
     eta0 = params.eta0 if eta0 is None else eta0
     h = params.h
     sound = SOUND_LIMIT * h / params.c_s
-    viscous = VISCOUS_LIMIT * params.rho0 * h * h / eta0
+    # the ratio first: exactly 1 for Lucy, whose limit stays the measured one to the bit
+    relative = lattice_friction(params.kernel, params.kappa) / lattice_friction("lucy", params.kappa)
+    viscous = VISCOUS_LIMIT * params.rho0 * h * h / eta0 / relative
     paper = next((dt for ma, dt in PAPER_DT.items() if math.isclose(params.mach, ma)), None)
     if params.dt is not None:
         dt, source = params.dt, "given"
