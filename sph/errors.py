@@ -8,6 +8,8 @@ SIGTERM or SIGINT arrived and the run saved a checkpoint (exit 128 + signal).
 
 import signal
 
+import numpy as np
+
 
 class InputError(ValueError):
     """An input is not allowed; the message names it, its value and what is allowed."""
@@ -23,6 +25,13 @@ class FileContractError(InputError):
 
 class ConfigError(InputError):
     """A campaign configuration is not allowed; the message names the key and the value."""
+
+
+def positive_int(name, value, minimum=1):
+    """``value`` as an int, or :class:`ParameterError` naming ``name`` unless an integer >= minimum."""
+    if not isinstance(value, int | np.integer) or isinstance(value, bool) or value < minimum:
+        raise ParameterError(f"{name} = {value!r} is not allowed: an integer >= {minimum} is required")
+    return int(value)
 
 
 class RunFailed(RuntimeError):

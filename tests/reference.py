@@ -45,6 +45,12 @@ def wendland_c2(r, h):
 
 KERNELS = {"lucy": lucy, "cubic": cubic, "quintic": quintic, "wendland-c2": wendland_c2}
 
+#: dissipative forces eta0 m^2 w'/(rho_i rho_j r) [along (e . v) e + plain v], by name:
+#: the paper's Eq. (5) (4/3, 5/3); Espanol & Revenga's 3D coefficients, 5/3 [v + (e . v) e];
+#: Morris et al. (1997), 2 v
+VISCOUS = {"espanol-revenga": (4 / 3, 5 / 3), "espanol-revenga-3d": (5 / 3, 5 / 3),
+           "morris": (0.0, 2.0)}
+
 
 def pair_geometry(x, y, vx, vy, L, shear_rate, offset):
     """r_ij and v_ij (i < j) to the nearest image of j, trying all nine."""
@@ -83,8 +89,9 @@ def forces(params, x, y, vx, vy, eta0, shear_rate, offset):
     ex, ey = dx / r, dy / r
     fc = -p.mass**2 * (pressure[i] / rho[i] ** 2 + pressure[j] / rho[j] ** 2) * dw
     ev = ex * dvx + ey * dvy
-    fd = eta0 * p.mass**2 * dw / (3 * rho[i] * rho[j] * r)
-    fdx, fdy = fd * (4 * ev * ex + 5 * dvx), fd * (4 * ev * ey + 5 * dvy)
+    along, plain = VISCOUS[p.viscous_force]
+    fd = eta0 * p.mass**2 * dw / (rho[i] * rho[j] * r)
+    fdx, fdy = fd * (along * ev * ex + plain * dvx), fd * (along * ev * ey + plain * dvy)
     fx = np.zeros(n)
     fy = np.zeros(n)
     for f, comp in ((fx, fc * ex + fdx), (fy, fc * ey + fdy)):

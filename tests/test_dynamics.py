@@ -7,6 +7,7 @@ import sph
 from sph.analysis.statistics import block_average, velocity_profile, viscosity
 from sph.engine.box import streaming_velocity
 from sph.engine.integrate import Integrator
+from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.kernel import KERNELS
 from sph.engine.stress import observables
 
@@ -80,29 +81,36 @@ def test_stress_convention_gives_eta0(relaxed_ma01):
     assert other == pytest.approx(1 / 6, abs=0.03)
 
 
-@pytest.mark.parametrize("kernel", KERNELS)
-def test_every_kernel_gives_eta0_as_the_support_grows(relaxed_ma01, kernel):
-    """eta_diss = eta0 for any normalised kernel, in the continuum: with v_ij =
-    shear_rate y e_x, sum_j y F^x -> n int d2r (eta0 m^2 / 3 rho^2) (w'/r)
-    (4 x^2 y^2 / r^2 + 5 y^2); the angles give 6 pi, and int_0^h w' r^2 dr =
-    -2 int_0^h w r dr = -1/pi, whatever the kernel. On a disordered configuration
-    (the relaxed state's positions, the imposed profile) the estimate is off by the
-    density's bias (enters squared) and the quadrature of w' on the neighbours. At
-    kappa = 3 these reach 2% (Lucy) to 14% (the quintic spline, whose smoothing
-    length h/3 is one spacing); at kappa = 6 (about 110 neighbours) they were
-    0.1-0.3%, so 1% must hold there, and the error must have shrunk from kappa = 3.
-    The other ordering, sum x F^y, gives eta0/6: far outside."""
+@pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS]
+                         + [("lucy", v) for v in list(VISCOUS_FORCES)[1:]])
+def test_eta_diss_of_every_model_as_the_support_grows(relaxed_ma01, kernel, viscous_force):
+    """A dissipative force eta0 m^2 w'/(rho_i rho_j r) [b (e . v) e + a v] gives
+    eta_diss / eta0 = (a + b/4) / 2 for any normalised kernel, in the continuum: with
+    v_ij = shear_rate y e_x, sum_j y F^x -> n int d2r (eta0 m^2 / rho^2) (w'/r)
+    (b x^2 y^2 / r^2 + a y^2); the angles give pi (b/4 + a), and int_0^h w' r^2 dr =
+    -2 int_0^h w r dr = -1/pi, whatever the kernel. So Eq. (5) (a = 5/3, b = 4/3) and
+    Morris's (a = 2, b = 0) give eta0, and the 3D coefficients in 2D (a = b = 5/3) give
+    25/24 eta0. The other ordering, sum x F^y, gives b/8 (eta0/6 for Eq. 5).
+    On a disordered configuration (the relaxed state's positions, the imposed profile)
+    the estimate is off by the density's bias (enters squared) and the quadrature of
+    w' on the neighbours. At kappa = 3 these reach 2% (Lucy) to 14% (the quintic
+    spline, whose smoothing length h/3 is one spacing); at kappa = 6 (about 110
+    neighbours) they were 0.1-0.3%, so 1% must hold there, and the error must have
+    shrunk from kappa = 3. (The a, b here are the reference's, tests/reference.py.)"""
+    along, plain = reference.VISCOUS[viscous_force]
     x, y = relaxed_ma01.x.values, relaxed_ma01.y.values
     error = {}
     for kappa in (3.0, 6.0):
-        p = sph.Params(mach=0.1, eta0=0.1, kernel=kernel, kappa=kappa)
+        p = sph.Params(mach=0.1, eta0=0.1, kernel=kernel, viscous_force=viscous_force,
+                       kappa=kappa)
         engine = Integrator(p, x, y, streaming_velocity(y, p.shear_rate, p.box_length), 0 * y)
         values = observables(engine.measure(), p.mass, p.volume, p.n_particles)
-        error[kappa] = -values["P_xy_diss"] / (p.shear_rate * p.eta0) - 1
+        eta_diss = -values["P_xy_diss"] / (p.shear_rate * p.eta0)
+        error[kappa] = eta_diss / ((plain + along / 4) / 2) - 1
     other = -values["P_xy_diss_transposed"] / (p.shear_rate * p.eta0)
     assert abs(error[6.0]) < 0.01
     assert abs(error[6.0]) < abs(error[3.0])
-    assert other == pytest.approx(1 / 6, abs=0.01)
+    assert other == pytest.approx(along / 8, abs=0.01)
 
 
 @pytest.mark.parametrize("kernel", KERNELS)
@@ -162,20 +170,24 @@ def test_short_sheared_run_eta_diss_and_energy_balance(viscous_run):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kernel", list(KERNELS)[1:])
-def test_short_sheared_run_with_another_kernel(relaxed_ma01, kernel):
-    """Ma 0.1, eta0 = 0.1, 6000 steps with each kernel other than Lucy (from the Lucy
-    state relabelled; the first 1000 steps let it adjust): eta_diss/eta0 = 1 within
-    5%, the continuum value (see the convergence test) less the quadrature error of
-    the lattice (up to 3.1%) and the density's bias (up to 1%, squared); and the
-    energy balance holds as in the Lucy run above. Measured: 0.963-0.978."""
-    p = sph.state_params(relaxed_ma01, eta0=0.1, kernel=kernel)
-    series = sph.shear(relaxed_ma01.assign_attrs(kernel=kernel), p, steps=6000, sample_every=50,
-                       accel_every=0, progress=False)
-    assert series.attrs["kernel"] == kernel
+@pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS][1:]
+                         + [("lucy", v) for v in list(VISCOUS_FORCES)[1:]])
+def test_short_sheared_run_of_another_model(relaxed_ma01, kernel, viscous_force):
+    """Ma 0.1, eta0 = 0.1, 6000 steps with each other kernel and viscous force (from the
+    paper-model state relabelled; the first 1000 steps let it adjust): eta_diss is the
+    continuum value (a + b/4)/2 eta0 of the convergence test above (eta0, or 25/24 eta0
+    for the 3D coefficients) less at most 5%: the quadrature error of ~28 neighbours
+    (1.0-3.1% on the lattice, a deficit with every kernel) and the density's bias (up
+    to 1%, squared). Measured: 2.2-3.7% below with the kernels. The energy balance
+    holds as in the run above."""
+    along, plain = reference.VISCOUS[viscous_force]
+    p = sph.state_params(relaxed_ma01, eta0=0.1, kernel=kernel, viscous_force=viscous_force)
+    state = relaxed_ma01.assign_attrs(kernel=kernel, viscous_force=viscous_force)
+    series = sph.shear(state, p, steps=6000, sample_every=50, accel_every=0, progress=False)
+    assert (series.attrs["kernel"], series.attrs["viscous_force"]) == (kernel, viscous_force)
     keep = slice(20, None)
     eta_diss = viscosity(series.P_xy_diss.values[keep], p.shear_rate)
-    assert eta_diss.mean / p.eta0 == pytest.approx(1.0, abs=0.05)
+    assert 0.95 < eta_diss.mean / p.eta0 / ((plain + along / 4) / 2) < 1.0
     total = -(series.P_xy_kin + series.P_xy_pot + series.P_xy_diss).values[keep] / p.shear_rate
     energy = series.dissipation.values[keep] / (p.shear_rate**2 * p.volume)
     diff = block_average(energy - total)

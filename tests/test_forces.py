@@ -5,6 +5,7 @@ import pytest
 
 import sph
 from sph.engine.integrate import Integrator
+from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.kernel import KERNELS
 from sph.engine.stress import OBSERVABLES
 
@@ -40,24 +41,45 @@ def test_engine_matches_all_images_reference(n_side, time, kernel):
     assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
 
 
-@pytest.mark.parametrize("kernel", KERNELS)
-def test_pair_forces_conserve_momentum_exactly(kernel):
+@pytest.mark.parametrize("viscous_force", list(VISCOUS_FORCES)[1:])
+@pytest.mark.parametrize("time", [0.0, 0.37])
+def test_every_viscous_force_matches_the_reference(viscous_force, time):
+    """The other viscous forces against their textbook forms in the all-images
+    reference, on random positions and velocities in a sheared box (1e-9 relative)."""
+    p = sph.Params(n_side=24, mach=3.0, eta0=0.3, viscous_force=viscous_force)
+    engine = Integrator(p, *random_configuration(p, seed=11), time=time)
+    obs = dict(zip(OBSERVABLES, engine.measure()))
+    ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
+                           engine.offset)
+    scale = np.abs(ref["fx"]).max()
+    np.testing.assert_allclose(engine.fx, ref["fx"], rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(engine.fy, ref["fy"], rtol=0, atol=1e-9 * scale)
+    wd = ref["W_diss"]
+    got = np.array([[obs["Wd_xx"], obs["Wd_xy"]], [obs["Wd_yx"], obs["Wd_yy"]]])
+    np.testing.assert_allclose(got, wd, rtol=1e-9, atol=1e-12 * np.abs(wd).max())
+    assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
+
+
+@pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS]
+                         + [("lucy", v) for v in list(VISCOUS_FORCES)[1:]])
+def test_pair_forces_conserve_momentum_exactly(kernel, viscous_force):
     """Each pair force is added to i and subtracted from j: sum F = 0 to round-off."""
-    p = sph.Params(n_side=24, mach=0.1, eta0=0.1, kernel=kernel)
+    p = sph.Params(n_side=24, mach=0.1, eta0=0.1, kernel=kernel, viscous_force=viscous_force)
     engine = Integrator(p, *random_configuration(p, seed=5), time=0.4)
     scale = np.abs(engine.fx).sum()
     assert abs(engine.fx.sum()) < 1e-12 * scale and abs(engine.fy.sum()) < 1e-12 * scale
 
 
-@pytest.mark.parametrize("kernel", KERNELS)
-def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel):
+@pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS]
+                         + [("lucy", v) for v in list(VISCOUS_FORCES)[1:]])
+def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel, viscous_force):
     """The friction force of Eq. (5) is linear in the velocities, a_diss = -A v. Built
     column by column from the all-images reference (random sheared configuration,
     N = 12^2), A's 2x2 blocks A_ij (i != j) have spectral norms k_ij whose largest row
     sum max_i sum_j k_ij is the engine's friction_rate (to 1e-9 relative: sums in
     another order), and no eigenvalue of A exceeds twice it (Gershgorin), so
     dt <= 1 / friction_rate keeps an explicit friction step stable."""
-    p = sph.Params(n_side=12, mach=3.0, eta0=0.3, kernel=kernel)
+    p = sph.Params(n_side=12, mach=3.0, eta0=0.3, kernel=kernel, viscous_force=viscous_force)
     x, y, vx, vy = random_configuration(p, seed=3)
     engine = Integrator(p, x, y, vx, vy, time=0.37)
     n = p.n_particles
@@ -82,22 +104,22 @@ def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel):
     np.testing.assert_allclose(matrix, matrix.T, atol=1e-9 * np.abs(matrix).max())
 
 
-@pytest.mark.parametrize("kernel", list(KERNELS)[1:])
+@pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS][1:]
+                         + [("quintic", v) for v in list(VISCOUS_FORCES)[1:]])
 @pytest.mark.parametrize("kappa", [3.0, 4.5])
-def test_the_viscous_limit_of_a_kernel_follows_its_friction_rate(kernel, kappa):
-    """The viscous dt limit was measured with Lucy; another kernel's is divided by
-    lattice_friction(kernel) / lattice_friction(lucy). That ratio is the ratio of the
-    engine's friction rates on the square lattice (to 1e-12: the same sums in another
-    order), so the limit keeps the measured margin below the friction bound; and it
-    is above 1 for these three, whose w'/r is steeper near the centre."""
-    from sph.engine.timestep import choose_time_step, lattice_friction
+def test_the_viscous_limit_follows_the_friction_rate(kernel, viscous_force, kappa):
+    """The viscous dt limit was measured with the paper's model (Lucy, Eq. 5); another
+    model's is divided by its friction rate relative to the paper's, taken from the
+    lattice sums of sph.engine.timestep.lattice_friction and the coefficients of the
+    viscous force. That ratio is the ratio of the engine's friction rates on the
+    square lattice (to 1e-12: the same sums in another order), so the limit keeps the
+    measured margin below the friction bound of every model."""
+    from sph.engine.timestep import choose_time_step
 
     from .conftest import affine_lattice
-    lucy, other = (sph.Params(mach=0.1, eta0=1.0, kappa=kappa, kernel=k) for k in ("lucy", kernel))
+    paper = sph.Params(mach=0.1, eta0=1.0, kappa=kappa)
+    other = paper.replace(kernel=kernel, viscous_force=viscous_force)
     engine_ratio = (affine_lattice(other, 0.0).friction_rate()
-                    / affine_lattice(lucy, 0.0).friction_rate())
-    ratio = lattice_friction(kernel, kappa) / lattice_friction("lucy", kappa)
-    assert ratio == pytest.approx(engine_ratio, rel=1e-12)
-    assert ratio > 1
-    assert choose_time_step(other).limit_viscous == pytest.approx(
-        choose_time_step(lucy).limit_viscous / ratio, rel=1e-15)
+                    / affine_lattice(paper, 0.0).friction_rate())
+    limit_ratio = choose_time_step(paper).limit_viscous / choose_time_step(other).limit_viscous
+    assert limit_ratio == pytest.approx(engine_ratio, rel=1e-12)

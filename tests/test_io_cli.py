@@ -13,8 +13,8 @@ from sph.data.provenance import sha256_file
 
 SERIES_VARS = {"P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy",
                "dissipation", "accel_x"}
-PARAM_ATTRS = {"eta0", "mach", "c_s", "n_particles", "kappa", "kernel", "h", "dt", "gamma",
-               "shear_rate", "rho0", "box_length", "seed", "steps"}
+PARAM_ATTRS = {"eta0", "mach", "c_s", "n_particles", "kappa", "kernel", "viscous_force", "h",
+               "dt", "gamma", "shear_rate", "rho0", "box_length", "seed", "steps"}
 PROVENANCE = {"sph_version", "git_commit", "git_dirty", "config_json", "config_sha256",
               "python_version", "numpy_version", "numba_version", "xarray_version",
               "netcdf4_version", "platform", "time_start", "time_end", "wall_seconds",
@@ -95,6 +95,8 @@ def test_info_prints_parameters_and_provenance(files, capsys):
     (["relax", "--mach", "1", "--n-side", "100000", "--out", "{tmp}/x.nc"], "n_side = 100000"),
     (["relax", "--mach", "1", "--kernel", "gauss", "--out", "{tmp}/x.nc"],
      "kernel = 'gauss' is not allowed: one of lucy, cubic, quintic, wendland-c2"),
+    (["relax", "--mach", "1", "--viscous-force", "monaghan", "--out", "{tmp}/x.nc"],
+     "viscous_force = 'monaghan' is not allowed: one of espanol-revenga, espanol-revenga-3d"),
     (["relax", "--mach", "3", "--n-side", "8", "--max-steps", "5", "--out", "{tmp}/x.nc"],
      "max_steps = 5"),
     (["shear", "{state}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
+from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.kernel import KERNELS, kernel_w0
 
 from . import reference
@@ -77,10 +78,13 @@ def test_compact_support_and_smooth_edge(kernel):
     assert np.all(np.diff(values) < 0) and values[0] > 0
 
 
-def test_the_schema_offers_exactly_the_engine_kernels():
-    """The config schema's kernel choices are the engine's, so a config cannot name a
-    kernel the engine lacks, nor miss one it has."""
+def test_the_schema_offers_exactly_the_engine_models():
+    """The config schema's kernel and viscous-force choices are the engine's, so a config
+    cannot name one the engine lacks, nor miss one it has; the defaults are the paper's."""
     schema = yaml.safe_load((Path(__file__).parents[1] / "workflow/schemas/config.schema.yaml")
                             .read_text())
-    kernel = schema["properties"]["model"]["properties"]["kernel"]
-    assert kernel["enum"] == ALL and kernel["default"] == ALL[0] == "lucy"
+    model = schema["properties"]["model"]["properties"]
+    assert model["kernel"]["enum"] == ALL and model["kernel"]["default"] == ALL[0] == "lucy"
+    forces = list(VISCOUS_FORCES)
+    assert model["viscous_force"]["enum"] == forces
+    assert model["viscous_force"]["default"] == forces[0] == "espanol-revenga"

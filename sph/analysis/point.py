@@ -24,8 +24,7 @@ import xarray as xr
 
 from ..data.contract import (COMPONENTS, KURTOSIS_BLOCKS, MODEL_ATTRS, PROVENANCE_VARIABLES,
                              RDF_BINS, RUN_DIMS, describe)
-from ..errors import ParameterError
-from ..run.params import positive_int
+from ..errors import ParameterError, positive_int
 from . import statistics as analysis
 
 #: a kept window is stationary when, for every component, its second half differs

@@ -4,13 +4,9 @@ in plain words (key, value, what is allowed)."""
 import math
 import re
 
+from ..data.contract import format_value
 from ..errors import ConfigError, ParameterError
 from ..run.params import Params
-
-
-def format_value(value: float) -> str:
-    """Canonical text of a grid value in paths and wildcards: 1e-05, 0.0003, 0.1, 3."""
-    return f"{float(value):g}"
 
 
 def _key_path(path) -> str:
@@ -169,6 +165,7 @@ def check_config(config: dict) -> None:
                 for mach in machs:
                     try:
                         Params(n_side=int(n_side), kappa=float(kappa), kernel=model["kernel"],
+                               viscous_force=model["viscous_force"],
                                gamma=float(model["gamma"]), mach=float(mach))
                     except ParameterError as err:
                         raise ConfigError(f"config error: {key}: {err}") from None

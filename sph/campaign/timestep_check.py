@@ -19,8 +19,8 @@ import numpy as np
 import xarray as xr
 
 from ..analysis.point import BURST_RATIO
+from ..data.contract import format_value
 from ..errors import ParameterError
-from .config import format_value
 
 CHECKED = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy")
 #: per-run flags that fail the check when either run lacks them (value 1 is good)

@@ -6,6 +6,7 @@ import os
 import sys
 
 from ..data.netcdf import read_dataset, write_dataset
+from ..engine.forces import VISCOUS_FORCES
 from ..engine.kernel import KERNELS
 from . import default_of
 from ..errors import SimulationError
@@ -31,6 +32,8 @@ def register(sub) -> None:
                    help="kernel support over lattice spacing, h = kappa L / n_side")
     r.add_argument("--kernel", default=_DEFAULTS.kernel,
                    help=f"smoothing kernel of support h: {', '.join(KERNELS)}")
+    r.add_argument("--viscous-force", default=_DEFAULTS.viscous_force,
+                   help=f"dissipative pair force: {', '.join(VISCOUS_FORCES)} (the paper's Eq. 5)")
     r.add_argument("--gamma", type=float, default=_DEFAULTS.gamma, help="EOS exponent (Eq. 6)")
     r.add_argument("--seed", type=int, default=_DEFAULTS.seed, help="seed of the perturbation")
     r.add_argument("--rho0", type=float, default=_DEFAULTS.rho0,
@@ -140,8 +143,9 @@ def _checkpointer(args) -> Checkpointer:
 
 
 def _relax(args) -> None:
-    params = Params(n_side=args.n_side, kappa=args.kappa, kernel=args.kernel, mach=args.mach,
-                    gamma=args.gamma, seed=args.seed, rho0=args.rho0, box_length=args.box_length,
+    params = Params(n_side=args.n_side, kappa=args.kappa, kernel=args.kernel,
+                    viscous_force=args.viscous_force, mach=args.mach, gamma=args.gamma,
+                    seed=args.seed, rho0=args.rho0, box_length=args.box_length,
                     shear_rate=args.shear_rate, skin=args.skin)
     state = relax(params, eta0=args.relax_eta0, displacement=args.displacement,
                   order_tol=args.order_tol, calm_tol=args.calm_tol, max_steps=args.max_steps,

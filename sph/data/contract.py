@@ -15,6 +15,12 @@ from collections import namedtuple
 
 import xarray as xr
 
+
+def format_value(value: float) -> str:
+    """Canonical text of a grid value in paths and wildcards: 1e-05, 0.0003, 0.1, 3."""
+    return f"{float(value):g}"
+
+
 #: parts of the shear stress, Eq. (7): P_xy_<part> in a series, eta_<part> in a point
 COMPONENTS = ("kin", "pot", "diss")
 VISCOSITIES = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy")
@@ -22,10 +28,11 @@ VISCOSITIES = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy")
 RUN_DIMS = ("mach", "eta0", "dt_factor", "seed")
 PROVENANCE_VARIABLES = ("git_commit", "code_sha256", "config_sha256")
 #: model and run attributes a point and a summary carry over from their series
-MODEL_ATTRS = ("n_side", "n_particles", "kappa", "kernel", "gamma", "h", "c_s", "rho0",
-               "box_length", "shear_rate", "steps", "sample_every", "accel_every")
+MODEL_ATTRS = ("n_side", "n_particles", "kappa", "kernel", "viscous_force", "gamma", "h", "c_s",
+               "rho0", "box_length", "shear_rate", "steps", "sample_every", "accel_every")
 #: attributes of a state that fix the model a run from it must have
-STATE_MODEL = ("n_side", "kappa", "kernel", "mach", "gamma", "rho0", "box_length")
+STATE_MODEL = ("n_side", "kappa", "kernel", "viscous_force", "mach", "gamma", "rho0",
+               "box_length")
 
 #: series variables along ``time`` (window means): long name and units
 SERIES_VARIABLES = {

@@ -13,7 +13,9 @@ Two passes over the Verlet list per force evaluation:
                [4 (e_ij . v_ij) e_ij + 5 v_ij]                          (Eq. 5)
 
    added to i and subtracted from j (momentum is conserved pair by pair).
-   v_ij includes the image velocity across the Lees-Edwards edge.
+   v_ij includes the image velocity across the Lees-Edwards edge. Eq. (5) is
+   one of the :data:`VISCOUS_FORCES`, all of the form
+   (eta0 m^2 / c) w'_ij / (rho_i rho_j r_ij) [b (e_ij . v_ij) e_ij + a v_ij].
 
 The same loop accumulates, split by force, the virial W^ab = sum_{i<j} r_ij^a F_ij^b
 and the dissipation rate D = -sum_{i<j} v_ij . F_ij^diss >= 0, so the stress
@@ -24,13 +26,65 @@ lists and the model as named tuples (:mod:`sph.engine.state`).
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.core.errors import TypingError
+from numba.extending import overload
 
 from .box import separation
 from .kernel import FASTMATH, kernel_dw_over_r, kernel_w
 from .stress import WC_XX, WC_XY, WC_YY, WD_XX, WD_XY, WD_YX, WD_YY, D
+
+
+class ViscousForce(NamedTuple):
+    """F^diss = (eta0 m^2 / c) w' / (rho_i rho_j r) [b (e . v) e + a v]: its a, b, c.
+
+    On the affine shear v_ij = shear_rate y_ij e_x of a uniform fluid, the
+    continuum limit of the (A5) stress gives eta_diss / eta0 = (a + b/4) / (2c)
+    for any normalised 2D kernel (the angles give pi a + pi b / 4, and
+    int_0^h w' r^2 dr = -1/pi). The pair's friction rate is (a + b) / c times
+    eta0 |w'| / (r m d_i d_j) (the largest eigenvalue of a I + b e e).
+    """
+
+    a: float
+    b: float
+    c: float
+
+    @property
+    def eta_diss_over_eta0(self) -> float:
+        """The continuum eta_diss / eta0 of this force in 2D."""
+        return (self.a + self.b / 4.0) / (2.0 * self.c)
+
+
+#: the dissipative pair forces by the name a config or a file gives; the first is the default
+VISCOUS_FORCES = {
+    # the paper's Eq. (5): Espanol & Revenga's form with the 2D coefficients -> eta0
+    "espanol-revenga": ViscousForce(5.0, 4.0, 3.0),
+    # the 3D coefficients used in 2D, 5/3 [v + (e . v) e] (LAMMPS sdpd/taitwater/isothermal,
+    # zeta = 0) -> 25/24 eta0
+    "espanol-revenga-3d": ViscousForce(5.0, 5.0, 3.0),
+    # Morris, Fox & Zhu (1997), 2 eta0 m^2 w' v / (rho_i rho_j r) -> eta0
+    "morris": ViscousForce(2.0, 0.0, 1.0),
+}
+
+
+def viscous_coefficients(viscous_force):
+    """(a, b, c) of the viscous force named ``viscous_force``; compiled code only."""
+    raise NotImplementedError("viscous_coefficients is resolved at compile time in numba code")
+
+
+@overload(viscous_coefficients, inline="always")
+def _viscous_coefficients(viscous_force):
+    if not isinstance(viscous_force, types.StringLiteral):
+        raise TypingError("the viscous force must be a literal string (numba.literally), "
+                          f"not {viscous_force}")
+    if viscous_force.literal_value not in VISCOUS_FORCES:
+        raise TypingError(f"no viscous force {viscous_force.literal_value!r}: one of "
+                          f"{', '.join(VISCOUS_FORCES)}")
+    a, b, c = VISCOUS_FORCES[viscous_force.literal_value]
+    return lambda viscous_force: (a, b, c)  # constants: folded into the loop
 
 
 @njit(cache=True, inline="always")
@@ -84,9 +138,11 @@ def density_pass(particles, lists, model, offset, kernel):
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def force_pass(particles, lists, model, obs, kernel):
+def force_pass(particles, lists, model, obs, kernel, viscous_force):
     """Pair forces into ``particles.fx``, ``fy`` [mass length/time^2]; virials into ``obs``.
 
+    ``kernel`` and ``viscous_force`` are names (:data:`sph.engine.kernel.KERNELS`,
+    :data:`VISCOUS_FORCES`) as literal strings: each pair compiles to its own loop.
     ``particles.pressure_term`` and ``inv_rho`` are scratch (p/rho^2 and 1/rho).
     ``error_model="numpy"``: a division by r^2 = 0 (coincident particles) gives
     inf, which the health check reports, instead of a test and branch every pair.
@@ -105,7 +161,8 @@ def force_pass(particles, lists, model, obs, kernel):
         fx[i] = 0.0
         fy[i] = 0.0
     m2 = mass * mass
-    diss = model.eta0 * m2 / 3.0
+    viscous_a, viscous_b, viscous_c = viscous_coefficients(viscous_force)
+    diss = model.eta0 * m2 / viscous_c
     inv_h = 1.0 / h
     wc_xx = 0.0
     wc_xy = 0.0
@@ -133,9 +190,9 @@ def force_pass(particles, lists, model, obs, kernel):
             dvy = vyi - vy[j]
             fc = -m2 * (pi_ + pressure_term[j]) * wr
             fd = diss * wr * ri * inv_rho[j]
-            along = 4.0 * (dx * dvx + dy * dvy) / (r * r)
-            fdx = fd * (along * dx + 5.0 * dvx)
-            fdy = fd * (along * dy + 5.0 * dvy)
+            along = viscous_b * (dx * dvx + dy * dvy) / (r * r)
+            fdx = fd * (along * dx + viscous_a * dvx)
+            fdy = fd * (along * dy + viscous_a * dvy)
             fpx = fc * dx + fdx
             fpy = fc * dy + fdy
             fxi += fpx

@@ -27,7 +27,7 @@ import numpy as np
 from numba import literally, njit
 
 from .box import image_offset, streaming_velocity, wrap
-from .forces import density_pass, force_pass
+from .forces import density_pass, force_pass, viscous_coefficients
 from .kernel import kernel_dw_over_r, kernel_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
 from .state import Model, PairLists, new_pair_lists, new_particles
@@ -53,19 +53,22 @@ def _rebuild(particles, lists, box_length, n_cells, offset, rc):
 
 
 @njit(cache=True)
-def _forces(particles, lists, model, offset, obs, kernel):
-    """Densities and forces with the kernel named ``kernel`` (compiled for each name)."""
+def _forces(particles, lists, model, offset, obs, kernel, viscous_force):
+    """Densities and forces with the kernel and viscous force so named (compiled for each)."""
     literally(kernel)
+    literally(viscous_force)
     n_compact = density_pass(particles, lists, model, offset, kernel)
-    force_pass(particles, lists, model, obs, kernel)
+    force_pass(particles, lists, model, obs, kernel, viscous_force)
     return n_compact
 
 
 @njit(cache=True)
-def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs, kernel):
+def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs, kernel,
+             viscous_force):
     """``n_steps`` steps of ``dt``; ``clock`` is (time, time since the build, largest
     displacement since the build). Returns the lists, the clock and the rebuilds."""
     literally(kernel)
+    literally(viscous_force)
     time, time_since_build, max_disp = clock
     x, y, vx, vy = particles.x, particles.y, particles.vx, particles.vy
     disp_x, disp_y, fx, fy = particles.disp_x, particles.disp_y, particles.fx, particles.fy
@@ -98,7 +101,7 @@ def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs, kern
             time_since_build = 0.0
             max_disp = 0.0
             rebuilds += 1
-        _forces(particles, lists, model, offset_now, obs, kernel)
+        _forces(particles, lists, model, offset_now, obs, kernel, viscous_force)
         for i in range(n):
             vx[i] += 0.5 * dt * fx[i] * inv_m
             vy[i] += 0.5 * dt * fy[i] * inv_m
@@ -107,14 +110,16 @@ def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs, kern
 
 
 @njit(cache=True)
-def _friction_rate(particles, lists, model, kernel):
+def _friction_rate(particles, lists, model, kernel, viscous_force):
     """max_i sum_j k_ij [1/time] over the compact list (:meth:`Integrator.friction_rate`)."""
     literally(kernel)
+    literally(viscous_force)
     first, neighbours, geo = lists.compact_first, lists.compact_j, lists.compact_geo
     d = particles.d
     n = d.shape[0]
     rate = np.zeros(n)
-    scale = 3.0 * model.eta0 / model.mass
+    viscous_a, viscous_b, viscous_c = viscous_coefficients(viscous_force)
+    scale = (viscous_a + viscous_b) / viscous_c * model.eta0 / model.mass
     for i in range(n):
         for k in range(first[i], first[i + 1]):
             j = neighbours[k]
@@ -158,9 +163,9 @@ class Integrator:
         h = params.h
         self.model = Model(box_length=float(params.box_length),
                            shear_rate=float(params.imposed_shear_rate), h=float(h),
-                           w0=kernel_w0(params.kernel, h), mass=float(params.mass), p0=float(params.p0),
-                           rho0=float(params.rho0), gamma=float(params.gamma),
-                           eta0=float(params.eta0))
+                           w0=kernel_w0(params.kernel, h), mass=float(params.mass),
+                           p0=float(params.p0), rho0=float(params.rho0),
+                           gamma=float(params.gamma), eta0=float(params.eta0))
         n = params.n_particles
         self.particles = new_particles(n)
         self.time = float(time)
@@ -262,7 +267,7 @@ class Integrator:
 
     def _forces(self, obs) -> int:
         return _forces(self.particles, self.lists, self.model, self.offset, obs,
-                       self.params.kernel)
+                       self.params.kernel, self.params.viscous_force)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
@@ -270,7 +275,7 @@ class Integrator:
         self.lists, clock, rebuilds = _advance(
             self.particles, self.lists, self.model, self.rc, self.n_cells,
             (self.time, self.time_since_build, self.max_disp), n_steps, dt, obs,
-            self.params.kernel)
+            self.params.kernel, self.params.viscous_force)
         self.time, self.time_since_build, self.max_disp = clock
         self.rebuilds += rebuilds
         self.steps += n_steps
@@ -316,12 +321,14 @@ class Integrator:
 
         k_ij = 3 eta0 |w'_ij| / (r_ij m d_i d_j) is the largest rate at which the pair's
         Eq. (5) force relaxes its relative velocity (the eigenvalue 9 of 4 e e + 5 I,
-        times eta0 m |w'| / (3 rho_i rho_j r)). By Gershgorin the friction matrix has no
+        times eta0 m |w'| / (3 rho_i rho_j r)); (a + b) / c instead of 3 for another
+        :class:`~sph.engine.forces.ViscousForce`. By Gershgorin the friction matrix has no
         eigenvalue above 2 max_i sum_j k_ij, so an explicit step is stable for the
         friction while dt <= 1 / this rate. On a lattice (Lucy) it is about 30 eta0 / h^2;
         particles in thinned regions (small d_i) raise it.
         """
-        return _friction_rate(self.particles, self.lists, self.model, self.params.kernel)
+        return _friction_rate(self.particles, self.lists, self.model, self.params.kernel,
+                              self.params.viscous_force)
 
     def by_id(self, values: np.ndarray) -> np.ndarray:
         """``values`` (in storage order) reordered by particle label."""

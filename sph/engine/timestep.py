@@ -17,7 +17,9 @@ Limits, with h the kernel support:
   about 0.067, and the Ma 0.1 step for eta0 above about 0.67. That is Lucy's
   limit; another kernel's is divided by its friction rate on the square lattice
   relative to Lucy's (:func:`lattice_friction`: at kappa = 3, 1.14 for the cubic
-  spline, 1.52 for the quintic, 1.23 for Wendland C2);
+  spline, 1.52 for the quintic, 1.23 for Wendland C2), and another viscous force's
+  by its friction coefficient (a + b) / c over Eq. (5)'s 3
+  (:class:`sph.engine.forces.ViscousForce`);
 - force:   dt <= 0.25 sqrt(h / |a|max), and
 - flow:    dt <= 0.125 h / |c|max (the peculiar velocity: in the kinetic regime
   it can exceed c_s), and
@@ -35,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .forces import VISCOUS_FORCES
 from .kernel import KERNELS, kernel_w0
 
 PAPER_DT = {0.1: 2.3e-4, 3.0: 2.3e-3}
@@ -105,8 +108,10 @@ def choose_time_step(params, eta0: float | None = None, factor: float = 1.0) -> 
     eta0 = params.eta0 if eta0 is None else eta0
     h = params.h
     sound = SOUND_LIMIT * h / params.c_s
-    # the ratio first: exactly 1 for Lucy, whose limit stays the measured one to the bit
-    relative = lattice_friction(params.kernel, params.kappa) / lattice_friction("lucy", params.kappa)
+    # the ratios first: exactly 1 for the paper's model, whose limit stays the measured one
+    viscous_force = VISCOUS_FORCES[params.viscous_force]
+    kernel = lattice_friction(params.kernel, params.kappa) / lattice_friction("lucy", params.kappa)
+    relative = kernel * ((viscous_force.a + viscous_force.b) / viscous_force.c / 3.0)
     viscous = VISCOUS_LIMIT * params.rho0 * h * h / eta0 / relative
     paper = next((dt for ma, dt in PAPER_DT.items() if math.isclose(params.mach, ma)), None)
     if params.dt is not None:

@@ -10,18 +10,9 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
+from ..engine.forces import VISCOUS_FORCES
 from ..engine.kernel import KERNELS
 from ..errors import ParameterError
-
-
-def positive_int(name, value, minimum=1):
-    """``value`` as an int, or :class:`ParameterError` naming ``name`` unless an integer >= minimum."""
-    if not isinstance(value, int | np.integer) or isinstance(value, bool) or value < minimum:
-        raise ParameterError(f"{name} = {value!r} is not allowed: an integer >= {minimum} is required")
-    return int(value)
-
 
 BOUNDARIES = ("lees-edwards", "periodic")
 
@@ -42,6 +33,8 @@ class Params:
     kappa       kernel support over lattice spacing, h = kappa L / n_side
     kernel      smoothing kernel of support h (:data:`sph.engine.kernel.KERNELS`; the
                 paper's is Lucy's)
+    viscous_force  the dissipative pair force (:data:`sph.engine.forces.VISCOUS_FORCES`;
+                the paper's is Eq. 5, "espanol-revenga")
     mach        Ma = shear_rate L / c_s
     eta0        input shear viscosity [mass/(length time)] (Eq. 5)
     gamma       exponent of the equation of state (Eq. 6)
@@ -58,6 +51,7 @@ class Params:
     n_side: int = 32
     kappa: float = 3.0
     kernel: str = "lucy"
+    viscous_force: str = "espanol-revenga"
     mach: float = 0.1
     eta0: float = 0.1
     gamma: float = 7.0
@@ -106,6 +100,8 @@ class Params:
         need("boundary", self.boundary in BOUNDARIES, f"one of {', '.join(BOUNDARIES)}")
         need("kernel", isinstance(self.kernel, str) and self.kernel in KERNELS,
              f"one of {', '.join(KERNELS)}")
+        need("viscous_force", isinstance(self.viscous_force, str)
+             and self.viscous_force in VISCOUS_FORCES, f"one of {', '.join(VISCOUS_FORCES)}")
         need("seed", isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0,
              "an integer >= 0 is required")
 
@@ -168,5 +164,6 @@ class Params:
                 value = attrs[name]
                 value = value.item() if hasattr(value, "item") else value
                 kwargs[name] = (int(value) if name in ("n_side", "seed") else
-                                str(value) if name in ("boundary", "kernel") else float(value))
+                                str(value) if name in ("boundary", "kernel", "viscous_force")
+                                else float(value))
         return cls(**kwargs)

@@ -13,11 +13,11 @@ from ..data.provenance import now, provenance_attrs
 from ..engine.integrate import Integrator
 from ..engine.timestep import choose_time_step
 from ..errors import (FileContractError, ParameterError, RelaxationError, RunInterrupted,
-                      SimulationError)
+                      SimulationError, positive_int)
 from .checkpoint import Checkpointer, deferred_signals, run_identity
 from .health import HealthLimits, diagnose
 from .lattice import lattice_order, perturbed_lattice
-from .params import Params, positive_int
+from .params import Params
 from .progress import Progress
 
 

@@ -18,10 +18,11 @@ from ..engine.box import streaming_velocity
 from ..engine.integrate import Integrator
 from ..engine.stress import observables
 from ..engine.timestep import choose_time_step, flow_limit, force_limit, friction_limit
-from ..errors import FileContractError, ParameterError, RunInterrupted, SimulationError
+from ..errors import (FileContractError, ParameterError, RunInterrupted, SimulationError,
+                      positive_int)
 from .checkpoint import Checkpointer, deferred_signals, run_identity
 from .health import HealthLimits, diagnose
-from .params import Params, positive_int
+from .params import Params
 from .progress import Progress
 from .relax import state_params
 

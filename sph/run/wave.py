@@ -21,8 +21,8 @@ import xarray as xr
 from ..data.provenance import now, provenance_attrs
 from ..engine.integrate import Integrator
 from ..engine.timestep import choose_time_step
-from ..errors import ParameterError, SimulationError
-from .params import Params, positive_int
+from ..errors import ParameterError, SimulationError, positive_int
+from .params import Params
 from .progress import Progress
 
 

@@ -6,7 +6,8 @@ import os
 import shlex
 import sys
 
-from sph.campaign.config import format_value, steps_at
+from sph.campaign.config import steps_at
+from sph.data.contract import format_value
 from sph.data.fingerprint import stage_fingerprint
 
 CAMPAIGN = config["campaign"]

@@ -53,5 +53,6 @@ rule relax:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "
         "--n-side {wildcards.n_side} --kappa {wildcards.kappa} "
-        "--kernel {params.model[kernel]} --gamma {params.model[gamma]} --relax-eta0 {params.relax[eta0]} "
+        "--kernel {params.model[kernel]} --viscous-force {params.model[viscous_force]} "
+        "--gamma {params.model[gamma]} --relax-eta0 {params.relax[eta0]} "
         "--max-steps {params.relax[max_steps]} --out {output.state} > {log} 2>&1"

@@ -42,6 +42,11 @@ properties:
         type: string
         enum: [lucy, cubic, quintic, wendland-c2]
         default: lucy
+      viscous_force:
+        description: "dissipative pair force: espanol-revenga (the paper's Eq. 5), espanol-revenga-3d (the 3D coefficients in 2D, 25/24 eta0), morris (Morris et al. 1997); see sph.engine.forces"
+        type: string
+        enum: [espanol-revenga, espanol-revenga-3d, morris]
+        default: espanol-revenga
       gamma:
         description: exponent of the equation of state (Eq. 6; not given in the paper, 7 is usual)
         type: number
