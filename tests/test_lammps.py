@@ -1,0 +1,106 @@
+"""Cross-check against LAMMPS (the ``lammps`` extra: the PyPI wheel with MPICH) where the
+models coincide: its SPH and DPD-SMOOTH pair styles use the Lucy kernel and the Tait
+EOS with gamma = 7,
+
+- ``sdpd/taitwater/isothermal`` (noise off): the 3D Espanol-Revenga coefficients,
+  our ``viscous_force="espanol-revenga-3d"``;
+- ``sph/taitwater/morris``: our ``viscous_force="morris"``.
+
+One configuration (a perturbed lattice with random velocities in a periodic box, our
+densities given to LAMMPS in the data file, since LAMMPS integrates the continuity
+equation) is written to a LAMMPS data file, and the pair forces are compared atom for
+atom. Under CI (CI=true) a missing LAMMPS fails rather than skips.
+"""
+
+import ctypes
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sph
+from sph.engine.integrate import Integrator
+from sph.run.lattice import square_lattice
+
+pytestmark = pytest.mark.lammps
+
+
+def _lammps():
+    """The lammps module; the wheel's MPICH library is loaded first (the wheel does not
+    put it on the loader's path)."""
+    mpi = Path(sys.prefix) / "lib" / "libmpi.so.12"
+    if mpi.exists():
+        ctypes.CDLL(str(mpi), ctypes.RTLD_GLOBAL)
+    try:
+        import lammps
+    except ImportError:
+        if os.environ.get("CI") == "true":
+            raise
+        pytest.skip("LAMMPS is not installed (pip install -e '.[lammps]')")
+    return lammps
+
+
+def write_data(path, engine, params):
+    """A LAMMPS data file (atom_style sph: id type rho esph cv x y z) of the engine's
+    particles, labelled by their ids, with our densities and velocities."""
+    rho = params.mass * engine.d
+    lines = ["sph-viscosity configuration", "", f"{params.n_particles} atoms", "1 atom types", "",
+             f"0 {params.box_length!r} xlo xhi", f"0 {params.box_length!r} ylo yhi",
+             "-0.5 0.5 zlo zhi", "", "Masses", "", f"1 {params.mass!r}", "", "Atoms # sph", ""]
+    lines += [f"{i + 1} 1 {r!r} 0.0 1.0 {x!r} {y!r} 0.0" for i, r, x, y in
+              zip(engine.ids.tolist(), rho.tolist(), engine.x.tolist(), engine.y.tolist())]
+    lines += ["", "Velocities", ""]
+    lines += [f"{i + 1} {vx!r} {vy!r} 0.0" for i, vx, vy in
+              zip(engine.ids.tolist(), engine.vx.tolist(), engine.vy.tolist())]
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
+def lammps_forces(lammps, data, params, style):
+    """Forces (by atom id) after one step of 1e-12: the SPH styles take the velocity the
+    integrator extrapolates (vest), which the step sets to v. The step moves a particle
+    by |v| 1e-12 L, which changes the forces by about 1e-10 of their scale."""
+    pair = {"sdpd": f"pair_style sdpd/taitwater/isothermal 1e-300 {params.eta0!r} 1",
+            "morris": "pair_style sph/taitwater/morris"}[style]
+    coeff = {"sdpd": f"pair_coeff * * {params.rho0!r} {params.c_s!r} {params.h!r}",
+             "morris": f"pair_coeff * * {params.rho0!r} {params.c_s!r} {params.eta0!r} "
+                       f"{params.h!r}"}[style]
+    lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
+    try:
+        for command in ("units lj", "dimension 2", "boundary p p p", "atom_style sph",
+                        "atom_modify map array", f"read_data {data}", pair, coeff,
+                        "neighbor 0.05 bin", "fix integrate all sph", "timestep 1e-12", "run 1"):
+            lmp.command(command)
+        nlocal = lmp.extract_global("nlocal")
+        forces = lmp.numpy.extract_atom("f")[:nlocal, :2].copy()
+        ids = lmp.numpy.extract_atom("id")[:nlocal].copy()
+    finally:
+        lmp.close()
+    return forces[np.argsort(ids)]
+
+
+@pytest.mark.parametrize("moving", [False, True])
+@pytest.mark.parametrize("viscous_force, style", [("espanol-revenga-3d", "sdpd"),
+                                                  ("morris", "morris")])
+def test_pair_forces_agree_with_lammps(tmp_path, viscous_force, style, moving):
+    """Force for force, on N = 16^2 with our densities, at rest (pressure forces only)
+    and with random velocities (then the viscous forces are nearly all of the force):
+    agreement within 1e-9 of the largest force. Measured: 1.2e-10 to 2.0e-10, from the
+    1e-12 step (with no step, the pressure forces at rest agreed to 1.5e-15). Another
+    model is far outside: the paper's
+    Eq. 5 against sdpd differs by 7% of the largest force, the 3D coefficients against
+    Morris's by 22%."""
+    lammps = _lammps()
+    p = sph.Params(n_side=16, mach=3.0, eta0=0.3, viscous_force=viscous_force,
+                   boundary="periodic")
+    rng = np.random.default_rng(3)
+    x, y = square_lattice(p)
+    x = (x + rng.uniform(-0.3, 0.3, x.size) * p.spacing) % p.box_length
+    y = (y + rng.uniform(-0.3, 0.3, y.size) * p.spacing) % p.box_length
+    vx, vy = rng.normal(0, 0.3, (2, x.size)) * moving
+    engine = Integrator(p, x, y, vx, vy)
+    write_data(tmp_path / "config.data", engine, p)
+    theirs = lammps_forces(lammps, tmp_path / "config.data", p, style)
+    ours = np.column_stack([engine.by_id(engine.fx), engine.by_id(engine.fy)])
+    assert np.abs(theirs - ours).max() < 1e-9 * np.abs(ours).max()
