@@ -29,12 +29,11 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit, types
-from numba.core.errors import TypingError
+from numba import njit
 from numba.extending import overload
 
 from .box import separation
-from .kernel import FASTMATH, kernel_dw_over_r, kernel_w
+from .kernel import FASTMATH, kernel_dw_over_r, kernel_w, literal_choice
 from .stress import WC_XX, WC_XY, WC_YY, WD_XX, WD_XY, WD_YX, WD_YY, D
 
 
@@ -51,11 +50,6 @@ class ViscousForce(NamedTuple):
     a: float
     b: float
     c: float
-
-    @property
-    def eta_diss_over_eta0(self) -> float:
-        """The continuum eta_diss / eta0 of this force in 2D."""
-        return (self.a + self.b / 4.0) / (2.0 * self.c)
 
 
 #: the dissipative pair forces by the name a config or a file gives; the first is the default
@@ -77,13 +71,7 @@ def viscous_coefficients(viscous_force):
 
 @overload(viscous_coefficients, inline="always")
 def _viscous_coefficients(viscous_force):
-    if not isinstance(viscous_force, types.StringLiteral):
-        raise TypingError("the viscous force must be a literal string (numba.literally), "
-                          f"not {viscous_force}")
-    if viscous_force.literal_value not in VISCOUS_FORCES:
-        raise TypingError(f"no viscous force {viscous_force.literal_value!r}: one of "
-                          f"{', '.join(VISCOUS_FORCES)}")
-    a, b, c = VISCOUS_FORCES[viscous_force.literal_value]
+    a, b, c = literal_choice(viscous_force, VISCOUS_FORCES, "viscous force")
     return lambda viscous_force: (a, b, c)  # constants: folded into the loop
 
 

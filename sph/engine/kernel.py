@@ -131,13 +131,14 @@ def kernel_w0(kernel: str, h: float) -> float:
     return chosen.a / (chosen.b * math.pi * h * h)
 
 
-def _chosen(kernel) -> Kernel:
-    """The kernel a compiled loop named by a literal string."""
-    if not isinstance(kernel, types.StringLiteral):
-        raise TypingError(f"the kernel must be a literal string (numba.literally), not {kernel}")
-    if kernel.literal_value not in KERNELS:
-        raise TypingError(f"no kernel {kernel.literal_value!r}: one of {', '.join(KERNELS)}")
-    return KERNELS[kernel.literal_value]
+def literal_choice(name, table: dict, what: str):
+    """The entry of ``table`` that a compiled loop names by the literal string type ``name``
+    (at typing time: the loop then compiles for that entry alone)."""
+    if not isinstance(name, types.StringLiteral):
+        raise TypingError(f"the {what} must be a literal string (numba.literally), not {name}")
+    if name.literal_value not in table:
+        raise TypingError(f"no {what} {name.literal_value!r}: one of {', '.join(table)}")
+    return table[name.literal_value]
 
 
 def kernel_w(kernel, q, w0):
@@ -152,11 +153,11 @@ def kernel_dw_over_r(kernel, q, w0, h):
 
 @overload(kernel_w, inline="always")
 def _kernel_w(kernel, q, w0):
-    w = _chosen(kernel).w
+    w = literal_choice(kernel, KERNELS, "kernel").w
     return lambda kernel, q, w0: w(q, w0)
 
 
 @overload(kernel_dw_over_r, inline="always")
 def _kernel_dw_over_r(kernel, q, w0, h):
-    dw_over_r = _chosen(kernel).dw_over_r
+    dw_over_r = literal_choice(kernel, KERNELS, "kernel").dw_over_r
     return lambda kernel, q, w0, h: dw_over_r(q, w0, h)
