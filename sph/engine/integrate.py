@@ -24,7 +24,7 @@ mean of the raw observables (:data:`sph.engine.stress.OBSERVABLES`) over them.
 import math
 
 import numpy as np
-from numba import literally, njit
+from numba import literally, njit, typeof, types
 
 from .box import image_offset, streaming_velocity, wrap
 from .forces import density_pass, force_pass, viscous_coefficients
@@ -128,6 +128,27 @@ def _friction_rate(particles, lists, model, kernel, viscous_force):
             rate[i] += k_ij
             rate[j] += k_ij
     return rate.max() if n else 0.0
+
+
+_SPECIALISED = {}
+
+
+def _call(dispatcher, *args):
+    """``dispatcher(*args)``, whose last two arguments name the kernel and the viscous force.
+
+    numba types a plain string from Python as a string, so every call of a function that
+    asks for them as literals (``literally``) would type it again before it finds the
+    compiled version: about 0.1 s a call. The compiled version for these literals and
+    argument types is looked up once and then called directly.
+    """
+    key = (dispatcher, tuple(typeof(a) for a in args[:-2]), args[-2:])
+    if key in _SPECIALISED:
+        return _SPECIALISED[key](*args)
+    result = dispatcher(*args)
+    wanted = (*key[1], *(types.literal(a) for a in args[-2:]))
+    _SPECIALISED[key] = next((dispatcher.overloads[s].entry_point for s in dispatcher.signatures
+                              if tuple(s) == wanted), dispatcher)
+    return result
 
 
 class Integrator:
@@ -266,14 +287,14 @@ class Integrator:
         self.max_disp = 0.0
 
     def _forces(self, obs) -> int:
-        return _forces(self.particles, self.lists, self.model, self.offset, obs,
+        return _call(_forces, self.particles, self.lists, self.model, self.offset, obs,
                        self.params.kernel, self.params.viscous_force)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
         obs = np.zeros(N_OBSERVABLES)
-        self.lists, clock, rebuilds = _advance(
-            self.particles, self.lists, self.model, self.rc, self.n_cells,
+        self.lists, clock, rebuilds = _call(
+            _advance, self.particles, self.lists, self.model, self.rc, self.n_cells,
             (self.time, self.time_since_build, self.max_disp), n_steps, dt, obs,
             self.params.kernel, self.params.viscous_force)
         self.time, self.time_since_build, self.max_disp = clock
@@ -327,8 +348,8 @@ class Integrator:
         friction while dt <= 1 / this rate. On a lattice (Lucy) it is about 30 eta0 / h^2;
         particles in thinned regions (small d_i) raise it.
         """
-        return _friction_rate(self.particles, self.lists, self.model, self.params.kernel,
-                              self.params.viscous_force)
+        return _call(_friction_rate, self.particles, self.lists, self.model,
+                     self.params.kernel, self.params.viscous_force)
 
     def by_id(self, values: np.ndarray) -> np.ndarray:
         """``values`` (in storage order) reordered by particle label."""
