@@ -288,7 +288,7 @@ class Integrator:
 
     def _forces(self, obs) -> int:
         return _call(_forces, self.particles, self.lists, self.model, self.offset, obs,
-                       self.params.kernel, self.params.viscous_force)
+                     self.params.kernel, self.params.viscous_force)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
