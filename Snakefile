@@ -41,7 +41,7 @@ include: "workflow/rules/timestep_check.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/wave.smk"
-include: "workflow/rules/resolution.smk"
+include: "workflow/rules/studies.smk"
 
 
 report: "workflow/report/workflow.rst"

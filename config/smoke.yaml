@@ -1,4 +1,5 @@
-# Smoke test for CI: tiny system, 2 eta0 x 2 Mach, 2000 steps (1-3 minutes with compile).
+# Smoke test for CI: tiny system, 2 eta0 x 2 Mach, 2000 steps, every study and one other
+# SPH scheme (a few minutes with compile).
 # Merged over config/config.yaml: snakemake --cores 2 --configfile config/smoke.yaml
 campaign: smoke
 title: "Smoke test: N = 16^2, 2000 steps (checks the plumbing, not the physics)"
@@ -36,3 +37,8 @@ size:
   eta0: [1.0e-2]
 figures:
   pdf_eta0: [1.0e-4, 1.0e-2]
+schemes:
+  models:
+    - {kernel: cubic, viscous_force: morris}
+  mach: [0.1]
+  eta0: [1.0e-2]

@@ -80,7 +80,8 @@ def test_compact_support_and_smooth_edge(kernel):
 
 def test_the_schema_offers_exactly_the_engine_models():
     """The config schema's kernel and viscous-force choices are the engine's, so a config
-    cannot name one the engine lacks, nor miss one it has; the defaults are the paper's."""
+    (model and the scheme study) cannot name one the engine lacks, nor miss one it has; the
+    defaults are the paper's."""
     schema = yaml.safe_load((Path(__file__).parents[1] / "workflow/schemas/config.schema.yaml")
                             .read_text())
     model = schema["properties"]["model"]["properties"]
@@ -88,3 +89,5 @@ def test_the_schema_offers_exactly_the_engine_models():
     forces = list(VISCOUS_FORCES)
     assert model["viscous_force"]["enum"] == forces
     assert model["viscous_force"]["default"] == forces[0] == "espanol-revenga"
+    scheme = schema["properties"]["schemes"]["properties"]["models"]["items"]["properties"]
+    assert scheme["kernel"]["enum"] == ALL and scheme["viscous_force"]["enum"] == forces

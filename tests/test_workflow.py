@@ -100,18 +100,18 @@ def check_runs_and_points(where: Path) -> None:
     results = where / "results/smoke"
     series = sorted((results / "shear").rglob("*.nc"))
     # mach x eta0 x dt factor at one seed, the resolution study's run at kappa 4, the
-    # size study's at n_side 12 and two replicas
-    assert len(series) == 2 * 2 * 2 + 1 + 1 + 2
+    # size study's at n_side 12, two replicas and the scheme study's other scheme
+    assert len(series) == 2 * 2 * 2 + 1 + 1 + 2 + 1
     with xr.open_dataset(series[0]) as ds:
         assert ds.attrs["sph_kind"] == "series" and "input_0_sha256" in ds.attrs
         assert ds["vx_deviation"].dims == ("time", "y_slab")
         assert ds["pair_count"].dims == ("rdf_time", "r_bin")
     # the run at dt/2 covers the same physical time as the one at dt
-    run = results / "shear/n16/kappa3/ma0.1/eta0.01"
+    run = results / "shear/lucy/espanol-revenga/n16/kappa3/ma0.1/eta0.01"
     with xr.open_dataset(run / "dt1_seed1.nc") as full, xr.open_dataset(run / "dt0.5_seed1.nc") as half:
         assert half.attrs["steps"] == 2 * full.attrs["steps"]
         assert half["time"].values[-1] == pytest.approx(full["time"].values[-1], rel=1e-9)
-    assert len(sorted((results / "points").rglob("*.nc"))) == 12
+    assert len(sorted((results / "points").rglob("*.nc"))) == 13
     lines = (results / "timestep_check.csv").read_text().splitlines()
     assert lines[0].startswith("mach,eta0,seed,component")
     assert len(lines) == 1 + 2 * 2 * 5
@@ -130,7 +130,7 @@ def check_figures_and_report(where: Path) -> None:
     captions."""
     reports = where / "reports/smoke"
     for stem in ("fig1_viscosity", "fig2_accel_pdf", "fig3_kurtosis", "fig4_snapshots",
-                 "fig_wave", "fig_profile", "fig_rdf", "fig_kappa", "fig_size"):
+                 "fig_wave", "fig_profile", "fig_rdf", "fig_kappa", "fig_size", "fig_schemes"):
         assert (reports / f"{stem}.png").read_bytes()[:4] == b"\x89PNG", stem
         assert (reports / f"{stem}.pdf").read_bytes()[:4] == b"%PDF", stem
     run = snakemake(where, "--configfile", "config/smoke.yaml", "--report",
@@ -152,6 +152,14 @@ def check_figures_and_report(where: Path) -> None:
         np.testing.assert_array_equal(study["n_side"], [12, 16])
         assert study["eta_kin"].dims == ("n_side", "mach", "eta0")
         assert np.all(np.isfinite(study["eta_kin"]))
+    with xr.open_dataset(where / "results/smoke/scheme_summary.nc") as study:
+        # the model's own scheme (the main grid's run) and the study's other one
+        assert sorted(study["scheme"].values) == ["cubic/morris", "lucy/espanol-revenga"]
+        assert study["eta_pot"].dims == ("scheme", "mach", "eta0")
+        assert np.all(np.isfinite(study["eta_pot"])) and np.all(study["eta_pot_stderr"] > 0)
+    other = where / "results/smoke/shear/cubic/morris/n16/kappa3/ma0.1/eta0.01"
+    with xr.open_dataset(other / "dt1_seed1.nc") as series:
+        assert (series.attrs["kernel"], series.attrs["viscous_force"]) == ("cubic", "morris")
     with xr.open_dataset(where / "results/smoke/summary.nc") as summary:
         assert summary["rdf"].dims == ("mach", "eta0", "r_bin")
         assert np.all(np.isfinite(summary["rdf"]))
@@ -192,6 +200,10 @@ BAD_CONFIGS = {
     "size study n_side too small": ("size: {n_side: [2]}\n", "size.n_side[0]"),
     "size study n_side not whole": ("size: {n_side: [16.5]}\n", "size.n_side[0]"),
     "size study box too small for its kernel": ("size: {n_side: [5]}\n", "size"),
+    "scheme study kernel unknown": ("schemes: {models: [{kernel: gauss, viscous_force: morris}]}\n",
+                                    "schemes.models[0].kernel = 'gauss'"),
+    "scheme study key missing": ("schemes: {models: [{kernel: cubic}]}\n", "schemes.models[0]"),
+    "scheme study Mach not finite": ("schemes: {mach: [.inf]}\n", "schemes.mach[0] = inf"),
 }
 
 
@@ -266,12 +278,13 @@ def test_nothing_reruns_unless_it_changed(smoke):
     assert dry_run_jobs(smoke, "config/smoke.yaml") == {}
     (smoke / "longer.yaml").write_text("shear: {steps: 2020}\n")
     jobs = dry_run_jobs(smoke, "config/smoke.yaml", "longer.yaml")
-    assert jobs.get("shear") == 12 and jobs.get("summarize") == 1
+    assert jobs.get("shear") == 13 and jobs.get("summarize") == 1
     assert "relax" not in jobs and "warm_numba_cache" not in jobs
 
 
 FIGURE_RULES = {"figure_viscosity", "figure_accel_pdf", "figure_kurtosis", "figure_snapshots",
-                "figure_profile", "figure_wave", "figure_kappa", "figure_rdf", "figure_size"}
+                "figure_profile", "figure_wave", "figure_kappa", "figure_rdf", "figure_size",
+                "figure_schemes"}
 RUN_RULES = {"warm_numba_cache", "relax", "shear", "wave"}
 
 

@@ -293,8 +293,8 @@ def study_findings(study: xr.Dataset, over: str) -> list[Finding]:
     the number of neighbours"); over kappa, eta_pot tends to zero as h grows. A run that
     blew up, drifts, has no blocking plateau or breaks the energy balance (the
     :data:`TRUST` flags) makes the claims at its (mach, eta0) "undecided"."""
-    if over not in STUDIES:
-        raise ValueError(f"over = {over!r}: a study varies one of {', '.join(STUDIES)}")
+    if over not in ("kappa", "n_side"):  # the paper says nothing of other SPH schemes
+        raise ValueError(f"over = {over!r}: the paper's claims are over kappa or n_side")
     out = []
     values = study[over].values
     label = STUDIES[over].label

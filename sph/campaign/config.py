@@ -1,6 +1,7 @@
 """Campaign configuration: the checks a JSON schema cannot state, and schema errors
 in plain words (key, value, what is allowed)."""
 
+import itertools
 import math
 import re
 
@@ -90,7 +91,8 @@ def normalise_numbers(config: dict, schema: dict) -> None:
 #: that bounds them
 _GRIDS = (("mach", "mach"), ("eta0", "eta0"), ("wave.mach", "mach"), ("wave.eta0", "eta0"),
           ("resolution.kappa", None), ("resolution.mach", "mach"), ("resolution.eta0", "eta0"),
-          ("size.n_side", "n_side"), ("size.mach", "mach"), ("size.eta0", "eta0"))
+          ("size.n_side", "n_side"), ("size.mach", "mach"), ("size.eta0", "eta0"),
+          ("schemes.mach", "mach"), ("schemes.eta0", "eta0"))
 
 
 def _check_grids(config: dict) -> None:
@@ -156,19 +158,19 @@ def check_config(config: dict) -> None:
                                       f"{point[key]!r} is not allowed: it must be one of the "
                                       f"grid's {key} {grid}")
     model, study, size = config["model"], config["resolution"], config["size"]
-    for key, n_sides, kappas, machs in (
-            ("model", [model["n_side"]], [model["kappa"]], config["mach"]),
-            ("resolution", [model["n_side"]], study["kappa"], study["mach"]),
-            ("size", size["n_side"], [model["kappa"]], size["mach"])):
-        for n_side in n_sides:
-            for kappa in kappas:
-                for mach in machs:
-                    try:
-                        Params(n_side=int(n_side), kappa=float(kappa), kernel=model["kernel"],
-                               viscous_force=model["viscous_force"],
-                               gamma=float(model["gamma"]), mach=float(mach))
-                    except ParameterError as err:
-                        raise ConfigError(f"config error: {key}: {err}") from None
+    own = [{"kernel": model["kernel"], "viscous_force": model["viscous_force"]}]
+    for key, n_sides, kappas, machs, schemes in (
+            ("model", [model["n_side"]], [model["kappa"]], config["mach"], own),
+            ("resolution", [model["n_side"]], study["kappa"], study["mach"], own),
+            ("size", size["n_side"], [model["kappa"]], size["mach"], own),
+            ("schemes", [model["n_side"]], [model["kappa"]], config["schemes"]["mach"],
+             config["schemes"]["models"])):
+        for n_side, kappa, mach, scheme in itertools.product(n_sides, kappas, machs, schemes):
+            try:
+                Params(n_side=int(n_side), kappa=float(kappa), **scheme,
+                       gamma=float(model["gamma"]), mach=float(mach))
+            except ParameterError as err:
+                raise ConfigError(f"config error: {key}: {err}") from None
     for i, mach in enumerate(config["wave"]["mach"]):
         if not _in_grid(mach, config["mach"]):
             raise ConfigError(f"config error: wave.mach[{i}] = {mach!r} is not allowed: it must "

@@ -16,7 +16,7 @@ fig_profile: the deviation of the mean velocity profile <v_x>(y) from the
       imposed shear_rate (y - L/2), per Mach number, and its rms against eta0.
 fig_rdf: g(r) against r / dx, per Mach number, one line per eta0.
 fig_study: a study beyond the main grid, eta_pot / eta0 (and eta_diss, eta_kin)
-      against kappa (fig_kappa) or against N (fig_size).
+      against kappa (fig_kappa), against N (fig_size) or across SPH schemes (fig_schemes).
 fig_wave: the shear-wave viscosity against eta0 beside the stress's.
 Points that failed the time-step check are circled in red, points whose kept
 window drifts are boxed in orange, both listed under the plot; points whose run blew up (``failed`` in the summary) are not drawn
@@ -352,39 +352,45 @@ def fig_rdf(summary: xr.Dataset, title: str = "", quick_look: bool = False):
     return fig
 
 
-#: the axis of a study's figure: its dimension -> (label, values drawn from the dimension)
+#: the axis of a study's figure: its dimension -> (label, positions of its values)
 STUDY_AXES = {"kappa": (r"$\kappa = h / \Delta x$", lambda v: v),
-              "n_side": (r"$N = n_{\rm side}^2$", lambda v: v.astype(float) ** 2)}
+              "n_side": (r"$N = n_{\rm side}^2$", lambda v: v.astype(float) ** 2),
+              "scheme": ("SPH scheme (kernel/viscous force)",
+                         lambda v: np.arange(len(v), dtype=float))}
 
 
 def fig_study(study: xr.Dataset, over: str, title: str = "", quick_look: bool = False):
-    """A study over ``over`` (kappa or n_side): eta_pot / eta0 (and eta_diss, eta_kin)
-    against kappa = h / dx or against N, one line per (Mach, eta0); the paper: eta_pot
-    tends to zero as kappa grows, eta_kin and eta_diss depend only weakly on either. Runs
-    whose blocking found no plateau are circled in red (their errors are lower bounds)."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    """A study over ``over`` (kappa, n_side or scheme): eta_pot / eta0 (and eta_diss,
+    eta_kin) against kappa = h / dx, against N or across SPH schemes, one series per
+    (Mach, eta0); the paper: eta_pot tends to zero as kappa grows, eta_kin and eta_diss
+    depend only weakly on either. Across schemes the markers are not joined (the axis is
+    not ordered) and each series is shifted a little so that the error bars do not hide
+    each other. Runs whose blocking found no plateau are circled in red (their errors are
+    lower bounds)."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2 if over != "scheme" else 5.0))
     x_label, axis = STUDY_AXES[over]
     x = axis(study[over].values)
+    joined = "-" if over != "scheme" else ""
+    series = [(mach, eta0) for mach in study["mach"].values for eta0 in study["eta0"].values
+              if np.isfinite(study["eta_pot"].sel(mach=mach, eta0=eta0).values).any()]
     k, flagged = 0, False
-    for mach in study["mach"].values:
-        for eta0 in study["eta0"].values:
-            point = study.sel(mach=mach, eta0=eta0)
-            if not np.isfinite(point["eta_pot"].values).any():
-                continue
-            label = f"Ma = {mach:g}, $\\eta_0$ = {eta0:g}"
-            axes[0].errorbar(x, point["eta_pot"] / eta0, yerr=point["eta_pot_stderr"] / eta0,
-                             fmt="s-", ms=4, capsize=2, color=f"C{k}", label=label)
-            short = point["eta_total_plateau"].values == 0
-            axes[0].plot(x[short], (point["eta_pot"] / eta0).values[short], "o", ms=11,
-                         mfc="none", mec="C3", mew=1.5,
-                         label=None if flagged or not short.any() else
-                         "no blocking plateau (run too short, error a lower bound)")
-            flagged = flagged or bool(short.any())
-            for name, fmt in (("eta_diss", "^-"), ("eta_kin", "o:")):
-                axes[1].errorbar(x, point[name] / eta0, yerr=point[f"{name}_stderr"] / eta0,
-                                 fmt=fmt, ms=4, capsize=2, color=f"C{k}",
-                                 label=f"{MARKERS[name][2]}, {label}")
-            k += 1
+    for mach, eta0 in series:
+        point = study.sel(mach=mach, eta0=eta0)
+        at = x if over != "scheme" or len(series) < 2 else x + 0.3 * (k / (len(series) - 1) - 0.5)
+        label = f"Ma = {mach:g}, $\\eta_0$ = {eta0:g}"
+        axes[0].errorbar(at, point["eta_pot"] / eta0, yerr=point["eta_pot_stderr"] / eta0,
+                         fmt="s" + joined, ms=4, capsize=2, color=f"C{k}", label=label)
+        short = point["eta_total_plateau"].values == 0
+        axes[0].plot(at[short], (point["eta_pot"] / eta0).values[short], "o", ms=11,
+                     mfc="none", mec="C3", mew=1.5,
+                     label=None if flagged or not short.any() else
+                     "no blocking plateau (run too short, error a lower bound)")
+        flagged = flagged or bool(short.any())
+        for name, fmt in (("eta_diss", "^" + joined), ("eta_kin", "o" + (":" if joined else ""))):
+            axes[1].errorbar(at, point[name] / eta0, yerr=point[f"{name}_stderr"] / eta0,
+                             fmt=fmt, ms=4, capsize=2, color=f"C{k}",
+                             label=f"{MARKERS[name][2]}, {label}")
+        k += 1
     axes[0].axhline(0.0, color="0.5", lw=0.8)
     axes[0].set_ylabel(r"$\eta_{\rm pot} / \eta_0$")
     axes[1].axhline(1.0, color="0.5", ls="--", lw=0.8)
@@ -395,6 +401,9 @@ def fig_study(study: xr.Dataset, over: str, title: str = "", quick_look: bool = 
             ax.set_xscale("log")
             ax.minorticks_off()
             ax.set_xticks(x, [f"${n}^2$" for n in study[over].values])
+        elif over == "scheme":
+            ax.set_xticks(x, list(study[over].values), rotation=30, ha="right", fontsize=7)
+            ax.set_xlim(-0.5, len(x) - 0.5)
         ax.legend(fontsize=6)
     _title(fig, title, quick_look)
     fig.tight_layout(rect=(0, 0, 1, 0.92))

@@ -1,5 +1,5 @@
 """Summaries of a campaign: the points over (mach, eta0) with the time-step verdicts,
-the studies over kappa and over N, and the shear-wave fits.
+the studies over kappa, over N and over schemes, and the shear-wave fits.
 
 Each is a pure function from datasets to a dataset; the CLI and the Snakemake
 workflow do the file handling. Replicas (seeds) are combined, and the
@@ -113,8 +113,8 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
 
 
 def study_summary(points: list[xr.Dataset], over: str, config: dict, inputs=()) -> xr.Dataset:
-    """Points of runs at several values of ``over`` (kappa or n_side; reference dt, one
-    seed) over (``over``, mach, eta0): the viscosities with their errors, <rho>, the runs'
+    """Points of runs at several values of ``over`` (kappa, n_side or scheme; reference
+    dt, one seed) over (``over``, mach, eta0): the viscosities with their errors, <rho>, the runs'
     flags (plateau, stationarity, energy balance, blow-up) and provenance."""
     if over not in STUDIES:
         raise ParameterError(f"over = {over!r}: a study varies one of {', '.join(STUDIES)}")
@@ -125,7 +125,7 @@ def study_summary(points: list[xr.Dataset], over: str, config: dict, inputs=()) 
     rows = []
     for p in points:
         row = p[names].isel(dt_factor=0, seed=0, drop=True)
-        rows.append(row.expand_dims({over: [np.asarray(p.attrs[over]).item()]}))
+        rows.append(row.expand_dims({over: [study.value(p.attrs)]}))
     out = xr.combine_by_coords(rows, combine_attrs="drop")
     describe(out)
     out[over].attrs["long_name"] = study.long_name

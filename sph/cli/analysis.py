@@ -55,11 +55,12 @@ def register(sub) -> None:
     ws.add_argument("--out", required=True, help="summary file to write (netCDF)")
     ws.set_defaults(handler=_wave_summary)
 
-    rs = sub.add_parser("study-summary", help="points of runs at several kappa, or several "
-                        "n_side, into one summary over it")
+    rs = sub.add_parser("study-summary", help="points of runs at several kappa, n_side or "
+                        "SPH schemes, into one summary over it")
     rs.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
     rs.add_argument("--over", required=True, choices=sorted(STUDIES),
-                    help="what the runs vary: kappa (resolution study) or n_side (size study)")
+                    help="what the runs vary: kappa (resolution study), n_side (size study) "
+                    "or scheme (kernel/viscous force; scheme study)")
     rs.add_argument("--config-json", default="{}", help="the study's configuration (JSON), "
                     "recorded in the provenance")
     rs.add_argument("--out", required=True, help="summary file to write (netCDF)")

@@ -6,15 +6,21 @@ from ..data.netcdf import read_dataset
 from ..errors import ParameterError
 
 
+#: the figures of the studies: figure -> (its option, the dimension of the study)
+STUDY_FIGURES = {"kappa": ("resolution", "kappa"), "size": ("sizes", "n_side"),
+                 "schemes": ("schemes", "scheme")}
+
+
 def register(sub) -> None:
     """Add the figure command to the subparsers ``sub``."""
     f = sub.add_parser("figures", help="draw one of the paper's figures (PNG, PDF, ...)")
     f.add_argument("figure", choices=["fig1", "fig2", "fig3", "fig4", "wave", "profile", "rdf",
-                                          "kappa", "size"])
+                                          "kappa", "size", "schemes"])
     f.add_argument("--waves", help="wave summary (wave; with --summary for the stress viscosity)")
     f.add_argument("--summary", help="summary file (fig1, fig2, fig3, profile, rdf)")
     f.add_argument("--resolution", help="resolution summary (kappa)")
     f.add_argument("--sizes", help="size summary (size)")
+    f.add_argument("--schemes", help="scheme summary (schemes)")
     f.add_argument("--series", nargs="*", default=[], help="series files with snapshots (fig4)")
     f.add_argument("--out", nargs="+", required=True, help="files to write; format from suffix")
     f.add_argument("--title", default="", help="label printed above the figure")
@@ -37,8 +43,8 @@ def _figures(args) -> None:
             raise ParameterError("the wave figure needs --waves and --summary")
         fig = figures.fig_wave(read_dataset(args.waves, kind="wave_summary"),
                                read_dataset(args.summary, kind="summary"), **style)
-    elif args.figure in ("kappa", "size"):
-        option, over = {"kappa": ("resolution", "kappa"), "size": ("sizes", "n_side")}[args.figure]
+    elif args.figure in STUDY_FIGURES:
+        option, over = STUDY_FIGURES[args.figure]
         if not getattr(args, option):
             raise ParameterError(f"the {args.figure} figure needs --{option}")
         fig = figures.fig_study(read_dataset(getattr(args, option), kind=STUDIES[over].kind),

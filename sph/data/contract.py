@@ -7,12 +7,14 @@ place. Units are in the project's scales: the box length L, the density rho0 and
 the inverse shear rate (mass = rho0 L^2).
 
 Kinds: state (``sph relax``), series (``sph shear``), checkpoint, point (``sph
-analyse``), timestep_check, summary (``sph summarize``), resolution_summary and
-size_summary (``sph study-summary``, :data:`STUDIES`), wave (``sph wave``), wave_summary.
+analyse``), timestep_check, summary (``sph summarize``), resolution_summary,
+size_summary and scheme_summary (``sph study-summary``, :data:`STUDIES`), wave (``sph
+wave``), wave_summary.
 """
 
 from collections import namedtuple
 
+import numpy as np
 import xarray as xr
 
 
@@ -65,19 +67,37 @@ REQUIRED = {
     "timestep_check": ("timestep_ok", "timestep_max_z", "timestep_failed", "timestep_z"),
     "resolution_summary": (*VISCOSITIES, "rho_mean"),
     "size_summary": (*VISCOSITIES, "rho_mean"),
+    "scheme_summary": (*VISCOSITIES, "rho_mean"),
     "wave": ("amplitude_sin", "amplitude_cos"),
     "wave_summary": ("eta_eff", "eta_eff_stderr", "fit_valid"),
 }
 
-#: the studies beyond the main grid, by the dimension each varies
-Study = namedtuple("Study", "kind varying long_name label what")
+def scheme_name(kernel: str, viscous_force: str) -> str:
+    """An SPH scheme's name in the scheme study and its figure: kernel/viscous force."""
+    return f"{kernel}/{viscous_force}"
+
+
+def _attribute(name: str):
+    return lambda attrs: np.asarray(attrs[name]).item()
+
+
+#: the studies beyond the main grid, by the dimension each varies; ``value`` gives a
+#: run's value of it from the run's attributes
+Study = namedtuple("Study", "kind varying long_name label what value")
 STUDIES = {
     "kappa": Study(kind="resolution_summary", varying=("kappa", "h"),
                    long_name="kernel support over particle spacing, h / dx",
-                   label="kappa = h/dx", what="Resolution study: viscosities against kappa"),
+                   label="kappa = h/dx", what="Resolution study: viscosities against kappa",
+                   value=_attribute("kappa")),
     "n_side": Study(kind="size_summary", varying=("n_side", "n_particles", "h", "spacing"),
                     long_name="particles per side (N = n_side^2)",
-                    label="n_side (N = n_side^2)", what="Size study: viscosities against N"),
+                    label="n_side (N = n_side^2)", what="Size study: viscosities against N",
+                    value=_attribute("n_side")),
+    "scheme": Study(kind="scheme_summary", varying=("kernel", "viscous_force"),
+                    long_name="SPH scheme, kernel/viscous force",
+                    label="scheme (kernel/viscous force)",
+                    what="Scheme study: the viscosities of SPH schemes",
+                    value=lambda attrs: scheme_name(attrs["kernel"], attrs["viscous_force"])),
 }
 
 #: what the analysed variables of a point and a summary mean

@@ -7,7 +7,9 @@ import shlex
 import sys
 
 from sph.campaign.config import steps_at
-from sph.data.contract import format_value
+from sph.data.contract import format_value, scheme_name
+from sph.engine.forces import VISCOUS_FORCES
+from sph.engine.kernel import KERNELS
 from sph.data.fingerprint import stage_fingerprint
 
 CAMPAIGN = config["campaign"]
@@ -21,6 +23,8 @@ BENCH = f"{RESULTS}/benchmarks"
 
 N_SIDE = str(config["model"]["n_side"])
 KAPPA = format_value(config["model"]["kappa"])
+# the model's scheme; every run's path starts with its kernel and viscous force
+SCHEME = {"kernel": config["model"]["kernel"], "viscous_force": config["model"]["viscous_force"]}
 DT_FACTORS = [1.0, config["timestep_check"]["dt_factor"]]
 # Code fingerprints per stage: an edit to the engine re-runs the simulations, an edit to
 # the analysis re-runs the analysis, an edit to the figure code only redraws.
@@ -48,6 +52,8 @@ ENGINE_MEM_MB = 600 + IN_JOB_SNAKEMAKE_MB
 
 
 wildcard_constraints:
+    kernel="|".join(KERNELS),
+    viscous_force="|".join(VISCOUS_FORCES),
     n_side=r"[0-9]+",
     kappa=r"[0-9.e+-]+",
     mach=r"[0-9.e+-]+",
@@ -67,15 +73,16 @@ SNAPSHOT_POINTS = [(format_value(p["mach"]), format_value(p["eta0"]))
                    for p in config["snapshots"]["points"]]
 
 WARMUP = f"{RESULTS}/warmup/numba_cache.txt"
-STATE = f"{RESULTS}/relax/n{{n_side}}/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.nc"
-RUN = "n{n_side}/kappa{kappa}/ma{mach}/eta{eta0}/dt{factor}_seed{seed}"
+PRERUN = "{kernel}/{viscous_force}/n{n_side}/kappa{kappa}/ma{mach}_seed{seed}"
+STATE = f"{RESULTS}/relax/{PRERUN}.nc"
+RUN = "{kernel}/{viscous_force}/n{n_side}/kappa{kappa}/ma{mach}/eta{eta0}/dt{factor}_seed{seed}"
 SERIES = f"{RESULTS}/shear/{RUN}.nc"
 POINT = f"{RESULTS}/points/{RUN}.nc"
-ALL_POINTS = expand(POINT, n_side=N_SIDE, kappa=KAPPA, mach=MACHS, eta0=ETA0S, factor=FACTORS, seed=SEEDS)
+ALL_POINTS = expand(POINT, **SCHEME, n_side=N_SIDE, kappa=KAPPA, mach=MACHS, eta0=ETA0S, factor=FACTORS, seed=SEEDS)
 TIMESTEP = f"{RESULTS}/timestep_check.nc"
 TIMESTEP_TABLE = f"{RESULTS}/timestep_check.csv"
 SUMMARY = f"{RESULTS}/summary.nc"
-SNAPSHOT_SERIES = [SERIES.format(n_side=N_SIDE, kappa=KAPPA, mach=m, eta0=e, factor=format_value(1.0),
+SNAPSHOT_SERIES = [SERIES.format(**SCHEME, n_side=N_SIDE, kappa=KAPPA, mach=m, eta0=e, factor=format_value(1.0),
                                  seed=SEEDS[0]) for m, e in SNAPSHOT_POINTS]
 
 WAVE_MACHS, WAVE_ETA0S = fmt(config["wave"]["mach"]), fmt(config["wave"]["eta0"])
@@ -87,24 +94,34 @@ ALL_WAVES = expand(WAVE, mach=WAVE_MACHS, eta0=WAVE_ETA0S)
 # the studies beyond the main grid: runs again at other kappa, or at other n_side (reference
 # dt, first seed); the runs at the model's own value are the main grid's
 STUDY = config["resolution"]
-RESOLUTION_POINTS = expand(POINT, n_side=N_SIDE, kappa=fmt(STUDY["kappa"]),
+RESOLUTION_POINTS = expand(POINT, **SCHEME, n_side=N_SIDE, kappa=fmt(STUDY["kappa"]),
                            mach=fmt(STUDY["mach"]), eta0=fmt(STUDY["eta0"]),
                            factor=format_value(1.0), seed=SEEDS[0])
 RESOLUTION = f"{RESULTS}/resolution_summary.nc"
-REPLICA_POINTS = [POINT.format(n_side=N_SIDE, kappa=KAPPA, mach=format_value(p["mach"]),
+REPLICA_POINTS = [POINT.format(**SCHEME, n_side=N_SIDE, kappa=KAPPA, mach=format_value(p["mach"]),
                                eta0=format_value(p["eta0"]), factor=format_value(1.0), seed=s)
                   for p in config["replicas"]["points"]
                   for s in config["replicas"]["seeds"] if str(s) not in SEEDS]
 SIZES = config["size"]
-SIZE_POINTS = expand(POINT, n_side=[str(n) for n in SIZES["n_side"]], kappa=KAPPA,
+SIZE_POINTS = expand(POINT, **SCHEME, n_side=[str(n) for n in SIZES["n_side"]], kappa=KAPPA,
                      mach=fmt(SIZES["mach"]), eta0=fmt(SIZES["eta0"]),
                      factor=format_value(1.0), seed=SEEDS[0])
 SIZE_SUMMARY = f"{RESULTS}/size_summary.nc"
+SCHEMES = config["schemes"]
+# the model's own scheme first, then the study's others, each once
+SCHEME_LIST = list({scheme_name(s["kernel"], s["viscous_force"]): s
+                    for s in [SCHEME, *SCHEMES["models"]]}.values())
+SCHEME_POINTS = [POINT.format(**s, n_side=N_SIDE, kappa=KAPPA, mach=m, eta0=e,
+                              factor=format_value(1.0), seed=SEEDS[0])
+                 for s in SCHEME_LIST for m in fmt(SCHEMES["mach"]) for e in fmt(SCHEMES["eta0"])]
+SCHEME_SUMMARY = f"{RESULTS}/scheme_summary.nc"
+RUN_SCHEMES = SCHEME_LIST if SCHEMES["models"] else [SCHEME]
 
 
 def snapshot_every(wildcards):
     """Steps between snapshots: count per run, on the sample grid; 0 where none are wanted."""
     if ((wildcards.mach, wildcards.eta0) not in SNAPSHOT_POINTS or wildcards.kappa != KAPPA
+            or (wildcards.kernel, wildcards.viscous_force) != tuple(SCHEME.values())
             or wildcards.n_side != N_SIDE or float(wildcards.factor) != 1.0):
         return 0
     shear = config["shear"]

@@ -1,5 +1,6 @@
 """Stage 4: the figures (PNG and PDF) in reports/<campaign>/, one rule per row of FIGURES:
-the paper's Figs. 1-4 from the summary and the snapshot runs, and the validation figures."""
+the paper's Figs. 1-4 from the summary and the snapshot runs, the validation figures, and
+the scheme study's."""
 
 # "--title=..." keeps a title that starts with "-" an argument; a function keeps Snakemake
 # from reading braces in it as wildcards
@@ -44,6 +45,9 @@ FIGURES = [
     {"rule": "figure_size", "command": "size", "stem": "fig_size",
      "caption": "fig_size", "category": "Validation", "label": "size",
      "inputs": {"sizes": SIZE_SUMMARY}, "drawn": bool(SIZES["n_side"])},
+    {"rule": "figure_schemes", "command": "schemes", "stem": "fig_schemes",
+     "caption": "fig_schemes", "category": "Beyond the paper", "label": "SPH schemes",
+     "inputs": {"schemes": SCHEME_SUMMARY}, "drawn": bool(SCHEMES["models"])},
 ]
 ALL_FIGURES = [f"{REPORTS}/{fig['stem']}.{ext}" for fig in FIGURES if fig.get("drawn", True)
                for ext in ("png", "pdf")]

@@ -1,4 +1,5 @@
-"""Stage 1: warm the numba cache once, then relax a perturbed lattice per (n_side, kappa, mach, seed)."""
+"""Stage 1: warm the numba cache once, then relax a perturbed lattice per (kernel, viscous
+force, n_side, kappa, mach, seed)."""
 
 
 rule warm_numba_cache:
@@ -12,6 +13,8 @@ rule warm_numba_cache:
     params:
         code=CODE["engine"],
         tmp=lambda wildcards, output: os.path.dirname(output.marker),
+        # each scheme the campaign runs compiles its own loops
+        schemes=" ".join(f"{s['kernel']},{s['viscous_force']}" for s in RUN_SCHEMES),
     log:
         f"{LOGS}/warm_numba_cache.log",
     benchmark:
@@ -20,10 +23,12 @@ rule warm_numba_cache:
         **job_resources(mem_mb=ENGINE_MEM_MB),
     shell:
         "(export NUMBA_NUM_THREADS={threads}; "
-        "sph relax --mach 3 --n-side 8 --kappa 2.5 --out {params.tmp}/state.nc --quiet && "
+        "for scheme in {params.schemes}; do IFS=, read kernel force <<< $scheme; "
+        "sph relax --mach 3 --n-side 8 --kappa 2.5 --kernel $kernel --viscous-force $force "
+        "--out {params.tmp}/state.nc --quiet && "
         "sph shear {params.tmp}/state.nc --eta0 0.01 --steps 20 --sample-every 10 "
         "--accel-every 10 --snapshot-every 10 --out {params.tmp}/series.nc --quiet && "
-        "rm {params.tmp}/state.nc {params.tmp}/series.nc && "
+        "rm {params.tmp}/state.nc {params.tmp}/series.nc || exit 1; done && "
         "echo 'numba cache warm for code {params.code}' > {output.marker}) > {log} 2>&1"
 
 
@@ -39,9 +44,9 @@ rule relax:
         model=config["model"],
         relax=config["relax"],
     log:
-        f"{LOGS}/relax/n{{n_side}}/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.log",
+        f"{LOGS}/relax/{PRERUN}.log",
     benchmark:
-        f"{BENCH}/relax/n{{n_side}}/kappa{{kappa}}/ma{{mach}}_seed{{seed}}.tsv"
+        f"{BENCH}/relax/{PRERUN}.tsv"
     priority: relax_priority
     resources:
         **job_resources(
@@ -53,6 +58,6 @@ rule relax:
         "export NUMBA_NUM_THREADS={threads}; "
         "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "
         "--n-side {wildcards.n_side} --kappa {wildcards.kappa} "
-        "--kernel {params.model[kernel]} --viscous-force {params.model[viscous_force]} "
+        "--kernel {wildcards.kernel} --viscous-force {wildcards.viscous_force} "
         "--gamma {params.model[gamma]} --relax-eta0 {params.relax[eta0]} "
         "--max-steps {params.relax[max_steps]} --out {output.state} > {log} 2>&1"

@@ -1,4 +1,5 @@
-"""Stage 2: sheared production runs, one per (n_side, kappa, mach, eta0, dt factor, seed)."""
+"""Stage 2: sheared production runs, one per (kernel, viscous force, n_side, kappa, mach,
+eta0, dt factor, seed)."""
 
 
 rule shear:

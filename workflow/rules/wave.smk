@@ -6,7 +6,7 @@ rule wave:
     left to decay without shear; the decay rate measures the viscosity the flow feels."""
     input:
         warm=WARMUP,
-        state=STATE.format(n_side=N_SIDE, kappa=KAPPA, mach="{mach}", seed=SEEDS[0]),
+        state=STATE.format(**SCHEME, n_side=N_SIDE, kappa=KAPPA, mach="{mach}", seed=SEEDS[0]),
     output:
         wave=WAVE,
     params:

@@ -40,12 +40,12 @@ properties:
       kernel:
         description: smoothing kernel of support h (paper lucy; see sph.engine.kernel)
         type: string
-        enum: [lucy, cubic, quintic, wendland-c2]
+        enum: &kernels [lucy, cubic, quintic, wendland-c2]
         default: lucy
       viscous_force:
         description: "dissipative pair force: espanol-revenga (the paper's Eq. 5), espanol-revenga-3d (the 3D coefficients in 2D, 25/24 eta0), morris (Morris et al. 1997); see sph.engine.forces"
         type: string
-        enum: [espanol-revenga, espanol-revenga-3d, morris]
+        enum: &viscous_forces [espanol-revenga, espanol-revenga-3d, morris]
         default: espanol-revenga
       gamma:
         description: exponent of the equation of state (Eq. 6; not given in the paper, 7 is usual)
@@ -243,6 +243,39 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         default: [1.0e-4]
+  schemes:
+    description: scheme study beyond the paper, the implicit viscosities of other SPH schemes (kernel and viscous force) at model's n_side and kappa; runs at the reference dt and the first seed, shear.steps each, from each scheme's own prerun; an empty models list runs none
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      models:
+        description: the schemes beside model's own (whose runs are the main grid's), each a kernel and a viscous force
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [kernel, viscous_force]
+          properties:
+            kernel:
+              description: smoothing kernel (as model.kernel)
+              type: string
+              enum: *kernels
+            viscous_force:
+              description: dissipative pair force (as model.viscous_force)
+              type: string
+              enum: *viscous_forces
+        default: []
+      mach:
+        description: Mach numbers of the study (each needs its prerun, so a scheme's runs start from its own relaxation)
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [0.1]
+      eta0:
+        description: input viscosities of the study
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [0.1]
   analysis:
     description: options of sph analyse (rule analyse, one job per run) - the PDF of a_x / sigma after the transient cut, pooled over the seeds in the summary and drawn in Fig. 2
     type: object
