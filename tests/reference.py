@@ -50,6 +50,41 @@ KERNELS = {"lucy": lucy, "cubic": cubic, "quintic": quintic, "wendland-c2": wend
 #: Morris et al. (1997), 2 v
 VISCOUS = {"espanol-revenga": (4 / 3, 5 / 3), "espanol-revenga-3d": (5 / 3, 5 / 3),
            "morris": (0.0, 2.0)}
+#: Monaghan's artificial viscosity (Monaghan 1992): epsilon h^2 = 0.01 h^2 (h the support,
+#: as in LAMMPS's sph/taitwater), and alpha = ALPHA_ETA0 eta0 / (rho0 c_s h) for eta0
+ARTIFICIAL_EPSILON = 0.01
+ALPHA_ETA0 = 16.0
+
+
+def monaghan_force(p, eta0, rho_i, rho_j, dw, r, ex, ey, dvx, dvy):
+    """F_i = -m^2 Pi_ij grad_i W, Pi_ij = -alpha c_s mu_ij / rho_bar, mu_ij = h (v . r) /
+    (r^2 + epsilon h^2) where v . r < 0 (approaching), else 0."""
+    alpha = ALPHA_ETA0 * eta0 / (p.rho0 * p.c_s * p.h)
+    vr = (ex * dvx + ey * dvy) * r
+    mu = np.where(vr < 0, p.h * vr / (r * r + ARTIFICIAL_EPSILON * p.h**2), 0.0)
+    pi_ij = -alpha * p.c_s * mu / (0.5 * (rho_i + rho_j))
+    return -p.mass**2 * pi_ij * dw * ex, -p.mass**2 * pi_ij * dw * ey
+
+
+def continuum_eta_diss(viscous_force, kernel):
+    """eta_diss / eta0 of a viscous force on the affine shear of a uniform fluid in the
+    continuum limit, in the (A5) ordering sum y F^x and in the other, sum x F^y.
+
+    With v_ij = shear_rate y e_x, sum_j y F^x -> n int d2r (eta0 m^2 / rho^2) (w'/r)
+    (along x^2 y^2 / r^2 + plain y^2): the angles give pi (along/4 + plain) and
+    int_0^h w' r^2 dr = -1/pi for any normalised kernel, so (plain + along/4) / 2; sum x
+    F^y gives along / 8. The artificial viscosity is the along term alone, with along =
+    16 (its alpha), on the approaching half of the angles (x y < 0): 16 / 16 = 1 in both
+    orderings, times the share of int w' r^2 dr that the regularisation r^2 / (r^2 +
+    epsilon h^2) keeps (by quadrature of the textbook kernel)."""
+    if viscous_force in VISCOUS:
+        along, plain = VISCOUS[viscous_force]
+        return (plain + along / 4) / 2, along / 8
+    r = np.linspace(0.0, 1.0, 200_001)
+    dw = KERNELS[kernel](r, 1.0)[1]
+    kept = np.trapezoid(dw * r**2 * r**2 / (r**2 + ARTIFICIAL_EPSILON), r)
+    share = kept / np.trapezoid(dw * r**2, r)
+    return share, share
 
 
 def pair_geometry(x, y, vx, vy, L, shear_rate, offset):
@@ -88,10 +123,13 @@ def forces(params, x, y, vx, vy, eta0, shear_rate, offset):
     pressure = p.p0 * ((rho / p.rho0) ** p.gamma - 1)
     ex, ey = dx / r, dy / r
     fc = -p.mass**2 * (pressure[i] / rho[i] ** 2 + pressure[j] / rho[j] ** 2) * dw
-    ev = ex * dvx + ey * dvy
-    along, plain = VISCOUS[p.viscous_force]
-    fd = eta0 * p.mass**2 * dw / (rho[i] * rho[j] * r)
-    fdx, fdy = fd * (along * ev * ex + plain * dvx), fd * (along * ev * ey + plain * dvy)
+    if p.viscous_force in VISCOUS:
+        ev = ex * dvx + ey * dvy
+        along, plain = VISCOUS[p.viscous_force]
+        fd = eta0 * p.mass**2 * dw / (rho[i] * rho[j] * r)
+        fdx, fdy = fd * (along * ev * ex + plain * dvx), fd * (along * ev * ey + plain * dvy)
+    else:
+        fdx, fdy = monaghan_force(p, eta0, rho[i], rho[j], dw, r, ex, ey, dvx, dvy)
     fx = np.zeros(n)
     fy = np.zeros(n)
     for f, comp in ((fx, fc * ex + fdx), (fy, fc * ey + fdy)):

@@ -85,19 +85,18 @@ def test_stress_convention_gives_eta0(relaxed_ma01):
                          + [("lucy", v) for v in list(VISCOUS_FORCES)[1:]])
 def test_eta_diss_of_every_model_as_the_support_grows(relaxed_ma01, kernel, viscous_force):
     """A dissipative force eta0 m^2 w'/(rho_i rho_j r) [b (e . v) e + a v] gives
-    eta_diss / eta0 = (a + b/4) / 2 for any normalised kernel, in the continuum: with
-    v_ij = shear_rate y e_x, sum_j y F^x -> n int d2r (eta0 m^2 / rho^2) (w'/r)
-    (b x^2 y^2 / r^2 + a y^2); the angles give pi (b/4 + a), and int_0^h w' r^2 dr =
-    -2 int_0^h w r dr = -1/pi, whatever the kernel. So Eq. (5) (a = 5/3, b = 4/3) and
-    Morris's (a = 2, b = 0) give eta0, and the 3D coefficients in 2D (a = b = 5/3) give
-    25/24 eta0. The other ordering, sum x F^y, gives b/8 (eta0/6 for Eq. 5).
-    On a disordered configuration (the relaxed state's positions, the imposed profile)
+    eta_diss / eta0 = (a + b/4) / 2 for any normalised kernel, in the continuum
+    (reference.continuum_eta_diss): Eq. (5) (a = 5/3, b = 4/3) and Morris's (a = 2,
+    b = 0) give eta0, and the 3D coefficients in 2D (a = b = 5/3) give 25/24 eta0. The
+    other ordering, sum x F^y, gives b/8 (eta0/6 for Eq. 5). Monaghan's artificial
+    viscosity (b = 16 on the approaching half of the angles) gives eta0 in both, less
+    the regularisation's 4.4% (Lucy). On a disordered configuration (the relaxed state's positions, the imposed profile)
     the estimate is off by the density's bias (enters squared) and the quadrature of
     w' on the neighbours. At kappa = 3 these reach 2% (Lucy) to 14% (the quintic
     spline, whose smoothing length h/3 is one spacing); at kappa = 6 (about 110
     neighbours) they were 0.1-0.3%, so 1% must hold there, and the error must have
     shrunk from kappa = 3. (The a, b here are the reference's, tests/reference.py.)"""
-    along, plain = reference.VISCOUS[viscous_force]
+    expected, expected_other = reference.continuum_eta_diss(viscous_force, kernel)
     x, y = relaxed_ma01.x.values, relaxed_ma01.y.values
     error = {}
     for kappa in (3.0, 6.0):
@@ -106,11 +105,11 @@ def test_eta_diss_of_every_model_as_the_support_grows(relaxed_ma01, kernel, visc
         engine = Integrator(p, x, y, streaming_velocity(y, p.shear_rate, p.box_length), 0 * y)
         values = observables(engine.measure(), p.mass, p.volume, p.n_particles)
         eta_diss = -values["P_xy_diss"] / (p.shear_rate * p.eta0)
-        error[kappa] = eta_diss / ((plain + along / 4) / 2) - 1
+        error[kappa] = eta_diss / expected - 1
     other = -values["P_xy_diss_transposed"] / (p.shear_rate * p.eta0)
     assert abs(error[6.0]) < 0.01
     assert abs(error[6.0]) < abs(error[3.0])
-    assert other == pytest.approx(along / 8, abs=0.01)
+    assert other == pytest.approx(expected_other, abs=0.01)
 
 
 @pytest.mark.parametrize("kernel", KERNELS)
@@ -175,19 +174,25 @@ def test_short_sheared_run_eta_diss_and_energy_balance(viscous_run):
 def test_short_sheared_run_of_another_model(relaxed_ma01, kernel, viscous_force):
     """Ma 0.1, eta0 = 0.1, 6000 steps with each other kernel and viscous force (from the
     paper-model state relabelled; the first 1000 steps let it adjust): eta_diss is the
-    continuum value (a + b/4)/2 eta0 of the convergence test above (eta0, or 25/24 eta0
-    for the 3D coefficients) less at most 5%: the quadrature error of ~28 neighbours
-    (1.0-3.1% on the lattice, a deficit with every kernel) and the density's bias (up
-    to 1%, squared). Measured: 2.2-3.7% below with the kernels. The energy balance
-    holds as in the run above."""
-    along, plain = reference.VISCOUS[viscous_force]
+    continuum value of the convergence test above (eta0; 25/24 eta0 for the 3D
+    coefficients) less at most 5%: the quadrature error of ~28 neighbours (1.0-3.1% on
+    the lattice, a deficit with every kernel) and the density's bias (up to 1%, squared).
+    Measured: 2.2-3.7% below with the kernels. The artificial viscosity (continuum
+    0.956 eta0) may fall up to 15% below: its switch on approaching pairs makes eta_diss
+    depend at first order on the anisotropy of the sheared pair distribution and on the
+    non-affine relative velocities, which cancel at first order in a force on every pair.
+    Measured: 0.916 of it; the affine profile on the run's own configurations gives
+    0.96-0.98 of it, against 0.988 on the relaxed one. The energy balance holds as in the run
+    above."""
+    lowest = 0.85 if viscous_force == "monaghan" else 0.95
+    expected = reference.continuum_eta_diss(viscous_force, kernel)[0]
     p = sph.state_params(relaxed_ma01, eta0=0.1, kernel=kernel, viscous_force=viscous_force)
     state = relaxed_ma01.assign_attrs(kernel=kernel, viscous_force=viscous_force)
     series = sph.shear(state, p, steps=6000, sample_every=50, accel_every=0, progress=False)
     assert (series.attrs["kernel"], series.attrs["viscous_force"]) == (kernel, viscous_force)
     keep = slice(20, None)
     eta_diss = viscosity(series.P_xy_diss.values[keep], p.shear_rate)
-    assert 0.95 < eta_diss.mean / p.eta0 / ((plain + along / 4) / 2) < 1.0
+    assert lowest < eta_diss.mean / p.eta0 / expected < 1.0
     total = -(series.P_xy_kin + series.P_xy_pot + series.P_xy_diss).values[keep] / p.shear_rate
     energy = series.dissipation.values[keep] / (p.shear_rate**2 * p.volume)
     diff = block_average(energy - total)

@@ -78,7 +78,10 @@ def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel, vi
     N = 12^2), A's 2x2 blocks A_ij (i != j) have spectral norms k_ij whose largest row
     sum max_i sum_j k_ij is the engine's friction_rate (to 1e-9 relative: sums in
     another order), and no eigenvalue of A exceeds twice it (Gershgorin), so
-    dt <= 1 / friction_rate keeps an explicit friction step stable."""
+    dt <= 1 / friction_rate keeps an explicit friction step stable. The artificial
+    viscosity acts on approaching pairs only; its A is that of every pair approaching,
+    the largest it can be: a(-u) - a(u) for a unit velocity u of one particle, since each
+    of its pairs approaches under exactly one of u and -u."""
     p = sph.Params(n_side=12, mach=3.0, eta0=0.3, kernel=kernel, viscous_force=viscous_force)
     x, y, vx, vy = random_configuration(p, seed=3)
     engine = Integrator(p, x, y, vx, vy, time=0.37)
@@ -90,11 +93,12 @@ def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel, vi
         return np.concatenate([f["fx"], f["fy"]]) / p.mass
 
     still = acceleration(zero, zero)
+    switched = viscous_force not in reference.VISCOUS
     matrix = np.empty((2 * n, 2 * n))
     for k in range(2 * n):
         v = np.zeros(2 * n)
         v[k] = 1.0
-        matrix[:, k] = still - acceleration(v[:n], v[n:])
+        matrix[:, k] = (acceleration(-v[:n], -v[n:]) if switched else still) - acceleration(v[:n], v[n:])
     blocks = matrix.reshape(2, n, 2, n).transpose(1, 3, 0, 2)  # [i, j] -> 2x2 block
     norms = np.linalg.norm(blocks, ord=2, axis=(2, 3))
     np.fill_diagonal(norms, 0.0)

@@ -4,7 +4,9 @@ EOS with gamma = 7,
 
 - ``sdpd/taitwater/isothermal`` (noise off): the 3D Espanol-Revenga coefficients,
   our ``viscous_force="espanol-revenga-3d"``;
-- ``sph/taitwater/morris``: our ``viscous_force="morris"``.
+- ``sph/taitwater/morris``: our ``viscous_force="morris"``;
+- ``sph/taitwater``: Monaghan's artificial viscosity, our ``viscous_force="monaghan"``
+  with its alpha.
 
 One configuration (a perturbed lattice with random velocities in a periodic box, our
 densities given to LAMMPS in the data file, since LAMMPS integrates the continuity
@@ -62,10 +64,12 @@ def lammps_forces(lammps, data, params, style):
     integrator extrapolates (vest), which the step sets to v. The step moves a particle
     by |v| 1e-12 L, which changes the forces by about 1e-10 of their scale."""
     pair = {"sdpd": f"pair_style sdpd/taitwater/isothermal 1e-300 {params.eta0!r} 1",
-            "morris": "pair_style sph/taitwater/morris"}[style]
-    coeff = {"sdpd": f"pair_coeff * * {params.rho0!r} {params.c_s!r} {params.h!r}",
-             "morris": f"pair_coeff * * {params.rho0!r} {params.c_s!r} {params.eta0!r} "
-                       f"{params.h!r}"}[style]
+            "morris": "pair_style sph/taitwater/morris",
+            "taitwater": "pair_style sph/taitwater"}[style]
+    # the last but one coefficient of the SPH styles: the viscosity, or alpha
+    viscosity = params.as_attrs().get("alpha", params.eta0)
+    coeff = {"sdpd": f"pair_coeff * * {params.rho0!r} {params.c_s!r} {params.h!r}"}.get(
+        style, f"pair_coeff * * {params.rho0!r} {params.c_s!r} {viscosity!r} {params.h!r}")
     lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
     try:
         for command in ("units lj", "dimension 2", "boundary p p p", "atom_style sph",
@@ -82,15 +86,15 @@ def lammps_forces(lammps, data, params, style):
 
 @pytest.mark.parametrize("moving", [False, True])
 @pytest.mark.parametrize("viscous_force, style", [("espanol-revenga-3d", "sdpd"),
-                                                  ("morris", "morris")])
+                                                  ("morris", "morris"),
+                                                  ("monaghan", "taitwater")])
 def test_pair_forces_agree_with_lammps(tmp_path, viscous_force, style, moving):
     """Force for force, on N = 16^2 with our densities, at rest (pressure forces only)
     and with random velocities (then the viscous forces are nearly all of the force):
     agreement within 1e-9 of the largest force. Measured: 1.2e-10 to 2.0e-10, from the
     1e-12 step (with no step, the pressure forces at rest agreed to 1.5e-15). Another
-    model is far outside: the paper's
-    Eq. 5 against sdpd differs by 7% of the largest force, the 3D coefficients against
-    Morris's by 22%."""
+    model is far outside: the paper's Eq. 5 against sdpd differs by 7% of the largest
+    force, the 3D coefficients against Morris's by 22%."""
     lammps = _lammps()
     p = sph.Params(n_side=16, mach=3.0, eta0=0.3, viscous_force=viscous_force,
                    boundary="periodic")

@@ -20,7 +20,7 @@ from sph.engine.timestep import choose_time_step
     ("skin", 2.0, "skin = 2.0"),
     ("kernel", "gauss", "kernel = 'gauss'"),
     ("kernel", 3, "kernel = 3"),
-    ("viscous_force", "monaghan", "viscous_force = 'monaghan'"),
+    ("viscous_force", "dpd", "viscous_force = 'dpd'"),
 ])
 def test_bad_parameter_is_named_with_value_and_rule(field, value, words):
     with pytest.raises(sph.ParameterError, match="not allowed") as err:

@@ -14,8 +14,10 @@ Two passes over the Verlet list per force evaluation:
 
    added to i and subtracted from j (momentum is conserved pair by pair).
    v_ij includes the image velocity across the Lees-Edwards edge. Eq. (5) is
-   one of the :data:`VISCOUS_FORCES`, all of the form
-   (eta0 m^2 / c) w'_ij / (rho_i rho_j r_ij) [b (e_ij . v_ij) e_ij + a v_ij].
+   one of the :data:`VISCOUS_FORCES`: those of the form
+   (eta0 m^2 / c) w'_ij / (rho_i rho_j r_ij) [b (e_ij . v_ij) e_ij + a v_ij]
+   (:class:`ViscousForce`) and Monaghan's artificial viscosity
+   (:class:`ArtificialViscosity`).
 
 The same loop accumulates, split by force, the virial W^ab = sum_{i<j} r_ij^a F_ij^b
 and the dissipation rate D = -sum_{i<j} v_ij . F_ij^diss >= 0, so the stress
@@ -51,6 +53,53 @@ class ViscousForce(NamedTuple):
     b: float
     c: float
 
+    def attrs(self, eta0: float, rho0: float, c_s: float, h: float) -> dict:
+        """What a run records of this force beyond its name: nothing."""
+        return {}
+
+    def lattice_rate(self, dw_over_r, q, d: float) -> float:
+        """The friction rate of a particle of a uniform lattice over eta0 / m, in lattice
+        units (spacing 1, m d = rho0 / rho0): (a + b) / c sum_j |w'/r| / d^2, from the
+        |w'/r| and q = r/h of its neighbours and its number density d."""
+        return (self.a + self.b) / self.c * sum(dw_over_r) / (d * d)
+
+
+class ArtificialViscosity(NamedTuple):
+    """Monaghan's artificial viscosity (Monaghan 1992), with alpha set by eta0:
+
+    F^diss = -m^2 Pi_ij w' e,   Pi_ij = -alpha c_s mu_ij / rho_bar,
+    mu_ij = h (r_ij . v_ij) / (r^2 + epsilon h^2) for approaching pairs (r . v < 0), else 0,
+
+    with rho_bar = (rho_i + rho_j) / 2, h the support, c_s the reference speed of
+    sound and epsilon = 0.01 (as LAMMPS's sph/taitwater, which is this force with the
+    Lucy kernel). It is the b term of :class:`ViscousForce` with b eta0 / c = alpha c_s h
+    rho0 on half of the directions: on the affine shear (r . v = shear_rate x y) the
+    switch keeps the quadrants x y < 0, half of the angular weight e_x^2 e_y^2, so
+    eta_diss = b eta0 / (16 c) = alpha rho0 c_s h / 16 (up to the regularisation, which
+    lowers it by 4.4% with the Lucy kernel). In a sheared run it is lower: the switch
+    makes eta_diss depend at first order on the anisotropy of the pair distribution and
+    on the non-affine relative velocities (0.88 eta0 at Ma 0.1, eta0 = 0.1 with Lucy,
+    tests/test_dynamics.py). ``scale`` = alpha rho0 c_s h / eta0 = 16
+    makes that eta0: a campaign sweeps eta0 as for the other forces, and the file records
+    alpha = 16 eta0 / (rho0 c_s h) (0.17 at Ma 0.1, eta0 = 0.01, h = 3/32). A pair's
+    friction rate is 2 scale eta0 |w'| r / (rho0 (d_i + d_j) (r^2 + epsilon h^2)) when it
+    approaches: about ``scale`` eta0 |w'| / (r m d^2) on a uniform fluid, against Eq.
+    (5)'s 3.
+    """
+
+    scale: float
+    epsilon: float
+
+    def attrs(self, eta0: float, rho0: float, c_s: float, h: float) -> dict:
+        """alpha = scale eta0 / (rho0 c_s h), the coefficient as the literature gives it."""
+        return {"alpha": self.scale * eta0 / (rho0 * c_s * h)}
+
+    def lattice_rate(self, dw_over_r, q, d: float) -> float:
+        """As :meth:`ViscousForce.lattice_rate`, every pair approaching: scale sum_j
+        |w'/r| q^2 / (q^2 + epsilon) / d (1/rho_bar: one power of the density)."""
+        return self.scale * sum(w * qj * qj / (qj * qj + self.epsilon)
+                                for w, qj in zip(dw_over_r, q)) / d
+
 
 #: the dissipative pair forces by the name a config or a file gives; the first is the default
 VISCOUS_FORCES = {
@@ -61,18 +110,90 @@ VISCOUS_FORCES = {
     "espanol-revenga-3d": ViscousForce(5.0, 5.0, 3.0),
     # Morris, Fox & Zhu (1997), 2 eta0 m^2 w' v / (rho_i rho_j r) -> eta0
     "morris": ViscousForce(2.0, 0.0, 1.0),
+    # Monaghan (1992), alpha = 16 eta0 / (rho0 c_s h) -> eta0 (less 4.4%, Lucy); LAMMPS
+    # sph/taitwater
+    "monaghan": ArtificialViscosity(16.0, 0.01),
 }
 
 
-def viscous_coefficients(viscous_force):
-    """(a, b, c) of the viscous force named ``viscous_force``; compiled code only."""
-    raise NotImplementedError("viscous_coefficients is resolved at compile time in numba code")
+def viscous_constants(viscous_force, eta0, m2, rho0, h):
+    """The loop constants of the viscous force named ``viscous_force``: its prefactor
+    [mass^2 length^2/time ...] and epsilon h^2; compiled code only."""
+    raise NotImplementedError("viscous_constants is resolved at compile time in numba code")
 
 
-@overload(viscous_coefficients, inline="always")
-def _viscous_coefficients(viscous_force):
-    a, b, c = literal_choice(viscous_force, VISCOUS_FORCES, "viscous force")
-    return lambda viscous_force: (a, b, c)  # constants: folded into the loop
+def viscous_pair(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, r, dvx, dvy):
+    """F_ij^diss (x, y) [mass length/time^2] of the viscous force named ``viscous_force``
+    on a pair (``wr`` = w'/r, r_ij = (dx, dy), v_ij = (dvx, dvy)); compiled code only."""
+    raise NotImplementedError("viscous_pair is resolved at compile time in numba code")
+
+
+def friction_scale(viscous_force, eta0, mass, rho0):
+    """The friction rate's prefactor [length^4/time]; compiled code only."""
+    raise NotImplementedError("friction_scale is resolved at compile time in numba code")
+
+
+def pair_friction(viscous_force, scaled_wr, d_i, d_j, r, h):
+    """A pair's friction rate [1/time] from friction_scale |w'/r|; compiled code only."""
+    raise NotImplementedError("pair_friction is resolved at compile time in numba code")
+
+
+def _chosen(viscous_force):
+    return literal_choice(viscous_force, VISCOUS_FORCES, "viscous force")
+
+
+# Each overload returns the chosen force's code with its coefficients as constants of
+# the closure, so LLVM folds them into the loop (read from the model at run time, the
+# paper's results differed in the last bit).
+@overload(viscous_constants, inline="always")
+def _viscous_constants(viscous_force, eta0, m2, rho0, h):
+    chosen = _chosen(viscous_force)
+    if isinstance(chosen, ViscousForce):
+        c = chosen.c
+        return lambda viscous_force, eta0, m2, rho0, h: (eta0 * m2 / c, 0.0)
+    scale, epsilon = 2.0 * chosen.scale, chosen.epsilon  # 1/rho_bar = 2/(rho_i + rho_j)
+    return lambda viscous_force, eta0, m2, rho0, h: (scale * eta0 * m2 / rho0, epsilon * h * h)
+
+
+@overload(viscous_pair, inline="always")
+def _viscous_pair(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, r, dvx, dvy):
+    chosen = _chosen(viscous_force)
+    if isinstance(chosen, ViscousForce):
+        a, b = chosen.a, chosen.b
+
+        def linear(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, r, dvx, dvy):
+            fd = constants[0] * wr * inv_rho_i * inv_rho_j
+            along = b * (dx * dvx + dy * dvy) / (r * r)
+            return fd * (along * dx + a * dvx), fd * (along * dy + a * dvy)
+        return linear
+
+    def artificial(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, r, dvx, dvy):
+        prefactor, epsilon_h2 = constants
+        approach = min(dx * dvx + dy * dvy, 0.0)
+        fd = (prefactor * wr * approach * inv_rho_i * inv_rho_j
+              / ((inv_rho_i + inv_rho_j) * (r * r + epsilon_h2)))
+        return fd * dx, fd * dy
+    return artificial
+
+
+@overload(friction_scale, inline="always")
+def _friction_scale(viscous_force, eta0, mass, rho0):
+    chosen = _chosen(viscous_force)
+    if isinstance(chosen, ViscousForce):
+        friction = (chosen.a + chosen.b) / chosen.c
+        return lambda viscous_force, eta0, mass, rho0: friction * eta0 / mass
+    scale = 2.0 * chosen.scale
+    return lambda viscous_force, eta0, mass, rho0: scale * eta0 / rho0
+
+
+@overload(pair_friction, inline="always")
+def _pair_friction(viscous_force, scaled_wr, d_i, d_j, r, h):
+    chosen = _chosen(viscous_force)
+    if isinstance(chosen, ViscousForce):
+        return lambda viscous_force, scaled_wr, d_i, d_j, r, h: scaled_wr / (d_i * d_j)
+    epsilon = chosen.epsilon
+    return lambda viscous_force, scaled_wr, d_i, d_j, r, h: (
+        scaled_wr * r * r / ((r * r + epsilon * h * h) * (d_i + d_j)))
 
 
 @njit(cache=True, inline="always")
@@ -149,8 +270,7 @@ def force_pass(particles, lists, model, obs, kernel, viscous_force):
         fx[i] = 0.0
         fy[i] = 0.0
     m2 = mass * mass
-    viscous_a, viscous_b, viscous_c = viscous_coefficients(viscous_force)
-    diss = model.eta0 * m2 / viscous_c
+    viscous = viscous_constants(viscous_force, model.eta0, m2, model.rho0, h)
     inv_h = 1.0 / h
     wc_xx = 0.0
     wc_xy = 0.0
@@ -177,10 +297,7 @@ def force_pass(particles, lists, model, obs, kernel, viscous_force):
             dvx = vxi - vx[j] - s * image_vx
             dvy = vyi - vy[j]
             fc = -m2 * (pi_ + pressure_term[j]) * wr
-            fd = diss * wr * ri * inv_rho[j]
-            along = viscous_b * (dx * dvx + dy * dvy) / (r * r)
-            fdx = fd * (along * dx + viscous_a * dvx)
-            fdy = fd * (along * dy + viscous_a * dvy)
+            fdx, fdy = viscous_pair(viscous_force, viscous, wr, ri, inv_rho[j], dx, dy, r, dvx, dvy)
             fpx = fc * dx + fdx
             fpy = fc * dy + fdy
             fxi += fpx

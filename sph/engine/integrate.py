@@ -27,7 +27,7 @@ import numpy as np
 from numba import literally, njit, typeof, types
 
 from .box import image_offset, streaming_velocity, wrap
-from .forces import density_pass, force_pass, viscous_coefficients
+from .forces import density_pass, force_pass, friction_scale, pair_friction
 from .kernel import kernel_dw_over_r, kernel_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
 from .state import Model, PairLists, new_pair_lists, new_particles
@@ -118,13 +118,12 @@ def _friction_rate(particles, lists, model, kernel, viscous_force):
     d = particles.d
     n = d.shape[0]
     rate = np.zeros(n)
-    viscous_a, viscous_b, viscous_c = viscous_coefficients(viscous_force)
-    scale = (viscous_a + viscous_b) / viscous_c * model.eta0 / model.mass
+    scale = friction_scale(viscous_force, model.eta0, model.mass, model.rho0)
     for i in range(n):
         for k in range(first[i], first[i + 1]):
             j = neighbours[k]
             k_ij = scale * abs(kernel_dw_over_r(kernel, geo[2, k] / model.h, model.w0, model.h))
-            k_ij /= d[i] * d[j]
+            k_ij = pair_friction(viscous_force, k_ij, d[i], d[j], geo[2, k], model.h)
             rate[i] += k_ij
             rate[j] += k_ij
     return rate.max() if n else 0.0

@@ -18,8 +18,8 @@ Limits, with h the kernel support:
   limit; another kernel's is divided by its friction rate on the square lattice
   relative to Lucy's (:func:`lattice_friction`: at kappa = 3, 1.14 for the cubic
   spline, 1.52 for the quintic, 1.23 for Wendland C2), and another viscous force's
-  by its friction coefficient (a + b) / c over Eq. (5)'s 3
-  (:class:`sph.engine.forces.ViscousForce`);
+  by its friction coefficient over Eq. (5)'s 3 ((a + b) / c of
+  :class:`sph.engine.forces.ViscousForce`, about 16 for the artificial viscosity);
 - force:   dt <= 0.25 sqrt(h / |a|max), and
 - flow:    dt <= 0.125 h / |c|max (the peculiar velocity: in the kinetic regime
   it can exceed c_s), and
@@ -83,18 +83,18 @@ def friction_limit(rate: float) -> float:
     return 1.0 / rate if rate > 0 else math.inf
 
 
-def lattice_friction(kernel: str, kappa: float) -> float:
-    """sum_j |w'(r_j)/r_j| / d^2 over the square lattice of spacing 1 with support kappa
-    (d = sum_j w(r_j), self term included): the friction rate of a lattice particle up
-    to the factor 3 eta0 / m, dimensionless, to compare kernels at one kappa."""
+def lattice_friction(kernel: str, viscous_force: str, kappa: float) -> float:
+    """The friction rate of a particle of the square lattice of spacing 1 with support
+    kappa, over eta0 / m (:meth:`sph.engine.forces.ViscousForce.lattice_rate`),
+    dimensionless, to compare models at one kappa."""
     chosen, w0 = KERNELS[kernel], kernel_w0(kernel, kappa)
     k = np.arange(-math.ceil(kappa), math.ceil(kappa) + 1)
     x, y = np.meshgrid(k, k)
     q = np.hypot(x, y).ravel() / kappa
-    q = q[(q > 0) & (q < 1)]
-    rate = sum(abs(chosen.dw_over_r(float(qj), w0, kappa)) for qj in q)
-    d = chosen.w(0.0, w0) + sum(chosen.w(float(qj), w0) for qj in q)
-    return rate / (d * d)
+    q = [float(qj) for qj in q[(q > 0) & (q < 1)]]
+    d = chosen.w(0.0, w0) + sum(chosen.w(qj, w0) for qj in q)
+    dw_over_r = [abs(chosen.dw_over_r(qj, w0, kappa)) for qj in q]
+    return VISCOUS_FORCES[viscous_force].lattice_rate(dw_over_r, q, d)
 
 
 def choose_time_step(params, eta0: float | None = None, factor: float = 1.0) -> TimeStep:
@@ -109,9 +109,8 @@ def choose_time_step(params, eta0: float | None = None, factor: float = 1.0) -> 
     h = params.h
     sound = SOUND_LIMIT * h / params.c_s
     # the ratios first: exactly 1 for the paper's model, whose limit stays the measured one
-    viscous_force = VISCOUS_FORCES[params.viscous_force]
-    kernel = lattice_friction(params.kernel, params.kappa) / lattice_friction("lucy", params.kappa)
-    relative = kernel * ((viscous_force.a + viscous_force.b) / viscous_force.c / 3.0)
+    relative = (lattice_friction(params.kernel, params.viscous_force, params.kappa)
+                / lattice_friction("lucy", "espanol-revenga", params.kappa))
     viscous = VISCOUS_LIMIT * params.rho0 * h * h / eta0 / relative
     paper = next((dt for ma, dt in PAPER_DT.items() if math.isclose(params.mach, ma)), None)
     if params.dt is not None:

@@ -151,7 +151,9 @@ class Params:
         """Every parameter and the derived quantities, for netCDF attributes."""
         attrs = {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
         attrs.update(n_particles=self.n_particles, h=self.h, mass=self.mass, c_s=self.c_s,
-                     p0=self.p0, spacing=self.spacing)
+                     p0=self.p0, spacing=self.spacing,
+                     **VISCOUS_FORCES[self.viscous_force].attrs(self.eta0, self.rho0, self.c_s,
+                                                                 self.h))
         return attrs
 
     @classmethod

@@ -43,9 +43,9 @@ properties:
         enum: &kernels [lucy, cubic, quintic, wendland-c2]
         default: lucy
       viscous_force:
-        description: "dissipative pair force: espanol-revenga (the paper's Eq. 5), espanol-revenga-3d (the 3D coefficients in 2D, 25/24 eta0), morris (Morris et al. 1997); see sph.engine.forces"
+        description: "dissipative pair force: espanol-revenga (the paper's Eq. 5), espanol-revenga-3d (the 3D coefficients in 2D, 25/24 eta0), morris (Morris et al. 1997), monaghan (Monaghan's artificial viscosity, alpha = 16 eta0 / (rho0 c_s h)); see sph.engine.forces"
         type: string
-        enum: &viscous_forces [espanol-revenga, espanol-revenga-3d, morris]
+        enum: &viscous_forces [espanol-revenga, espanol-revenga-3d, morris, monaghan]
         default: espanol-revenga
       gamma:
         description: exponent of the equation of state (Eq. 6; not given in the paper, 7 is usual)
