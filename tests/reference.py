@@ -43,7 +43,15 @@ def wendland_c2(r, h):
     return w0 * (1 - q) ** 4 * (1 + 4 * q), -20.0 * w0 / h * q * (1 - q) ** 3
 
 
-KERNELS = {"lucy": lucy, "cubic": cubic, "quintic": quintic, "wendland-c2": wendland_c2}
+def quadric(r, h):
+    """The quadric kernel of LAMMPS's sph/rhosum in 2D: 5/(pi h^2) (1 - r^2/h^2)^4."""
+    q = np.minimum(np.asarray(r) / h, 1.0)
+    w0 = 5.0 / (np.pi * h * h)
+    return w0 * (1 - q * q) ** 4, -8.0 * w0 / h * q * (1 - q * q) ** 3
+
+
+KERNELS = {"lucy": lucy, "cubic": cubic, "quintic": quintic, "wendland-c2": wendland_c2,
+           "quadric": quadric}
 
 #: dissipative forces eta0 m^2 w'/(rho_i rho_j r) [along (e . v) e + plain v], by name:
 #: the paper's Eq. (5) (4/3, 5/3); Espanol & Revenga's 3D coefficients, 5/3 [v + (e . v) e];

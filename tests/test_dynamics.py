@@ -117,8 +117,8 @@ def test_lattice_quadrature_of_eta_diss(kernel):
     """On the affinely sheared lattice, eta_diss/eta0 equals the lattice sum that
     replaces the continuum integral, computed here from the lattice vectors and
     the textbook kernel alone (rtol 1e-12: same terms, other order); it differs
-    from 1 by the quadrature error of ~28 neighbours (1.0-3.1% with the four kernels),
-    which bounds the 3% of the Lucy test above."""
+    from 1 by the quadrature error of ~28 neighbours (-3.1% to +0.2% with the five
+    kernels), which bounds the 3% of the Lucy test above."""
     from .conftest import affine_lattice
     p = sph.Params(mach=0.1, eta0=0.2, kernel=kernel)
     engine = affine_lattice(p, 0.0)
@@ -137,7 +137,7 @@ def test_lattice_quadrature_of_eta_diss(kernel):
     expected = -per_particle * p.n_particles / p.volume / (p.shear_rate * p.eta0)
     got = -values["P_xy_diss"] / (p.shear_rate * p.eta0)
     assert got == pytest.approx(expected, rel=1e-12)
-    assert 0.96 < got < 1.0
+    assert abs(got - 1.0) < 0.04
 
 
 @pytest.fixture(scope="module")
@@ -176,8 +176,9 @@ def test_short_sheared_run_of_another_model(relaxed_ma01, kernel, viscous_force)
     paper-model state relabelled; the first 1000 steps let it adjust): eta_diss is the
     continuum value of the convergence test above (eta0; 25/24 eta0 for the 3D
     coefficients) less at most 5%: the quadrature error of ~28 neighbours (1.0-3.1% on
-    the lattice, a deficit with every kernel) and the density's bias (up to 1%, squared).
-    Measured: 2.2-3.7% below with the kernels. The artificial viscosity (continuum
+    the lattice, a deficit with every kernel but the quadric's +0.2%) and the density's
+    bias (up to 1%, squared).
+    Measured: 1.3-3.7% below with the kernels. The artificial viscosity (continuum
     0.956 eta0) may fall up to 15% below: its switch on approaching pairs makes eta_diss
     depend at first order on the anisotropy of the sheared pair distribution and on the
     non-affine relative velocities, which cancel at first order in a force on every pair.

@@ -11,7 +11,8 @@ EOS with gamma = 7,
 One configuration (a perturbed lattice with random velocities in a periodic box, our
 densities given to LAMMPS in the data file, since LAMMPS integrates the continuity
 equation) is written to a LAMMPS data file, and the pair forces are compared atom for
-atom. Under CI (CI=true) a missing LAMMPS fails rather than skips.
+atom. The densities are compared where LAMMPS sums them, with ``sph/rhosum``, whose
+kernel is the quadric (1 - r^2/h^2)^4: our ``kernel="quadric"``. Under CI (CI=true) a missing LAMMPS fails rather than skips.
 """
 
 import ctypes
@@ -59,6 +60,33 @@ def write_data(path, engine, params):
     Path(path).write_text("\n".join(lines) + "\n")
 
 
+def run_one_step(lammps, data, commands, *names):
+    """The per-atom arrays ``names`` (x, y columns; by atom id) after ``commands`` and one
+    step of 1e-12 on the configuration in ``data``."""
+    lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
+    try:
+        for command in ("units lj", "dimension 2", "boundary p p p", "atom_style sph",
+                        "atom_modify map array", f"read_data {data}", *commands,
+                        "neighbor 0.05 bin", "fix integrate all sph", "timestep 1e-12", "run 1"):
+            lmp.command(command)
+        nlocal = lmp.extract_global("nlocal")
+        order = np.argsort(lmp.numpy.extract_atom("id")[:nlocal])
+        arrays = [lmp.numpy.extract_atom(name)[:nlocal].copy()[order] for name in names]
+    finally:
+        lmp.close()
+    return [a[:, :2] if a.ndim == 2 else a for a in arrays]
+
+
+def perturbed_configuration(params, moving):
+    """A lattice perturbed by up to 0.3 spacings, with random velocities if ``moving``."""
+    rng = np.random.default_rng(3)
+    x, y = square_lattice(params)
+    x = (x + rng.uniform(-0.3, 0.3, x.size) * params.spacing) % params.box_length
+    y = (y + rng.uniform(-0.3, 0.3, y.size) * params.spacing) % params.box_length
+    vx, vy = rng.normal(0, 0.3, (2, x.size)) * moving
+    return Integrator(params, x, y, vx, vy)
+
+
 def lammps_forces(lammps, data, params, style):
     """Forces (by atom id) after one step of 1e-12: the SPH styles take the velocity the
     integrator extrapolates (vest), which the step sets to v. The step moves a particle
@@ -70,18 +98,7 @@ def lammps_forces(lammps, data, params, style):
     viscosity = params.as_attrs().get("alpha", params.eta0)
     coeff = {"sdpd": f"pair_coeff * * {params.rho0!r} {params.c_s!r} {params.h!r}"}.get(
         style, f"pair_coeff * * {params.rho0!r} {params.c_s!r} {viscosity!r} {params.h!r}")
-    lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
-    try:
-        for command in ("units lj", "dimension 2", "boundary p p p", "atom_style sph",
-                        "atom_modify map array", f"read_data {data}", pair, coeff,
-                        "neighbor 0.05 bin", "fix integrate all sph", "timestep 1e-12", "run 1"):
-            lmp.command(command)
-        nlocal = lmp.extract_global("nlocal")
-        forces = lmp.numpy.extract_atom("f")[:nlocal, :2].copy()
-        ids = lmp.numpy.extract_atom("id")[:nlocal].copy()
-    finally:
-        lmp.close()
-    return forces[np.argsort(ids)]
+    return run_one_step(lammps, data, (pair, coeff), "f")[0]
 
 
 @pytest.mark.parametrize("moving", [False, True])
@@ -98,13 +115,26 @@ def test_pair_forces_agree_with_lammps(tmp_path, viscous_force, style, moving):
     lammps = _lammps()
     p = sph.Params(n_side=16, mach=3.0, eta0=0.3, viscous_force=viscous_force,
                    boundary="periodic")
-    rng = np.random.default_rng(3)
-    x, y = square_lattice(p)
-    x = (x + rng.uniform(-0.3, 0.3, x.size) * p.spacing) % p.box_length
-    y = (y + rng.uniform(-0.3, 0.3, y.size) * p.spacing) % p.box_length
-    vx, vy = rng.normal(0, 0.3, (2, x.size)) * moving
-    engine = Integrator(p, x, y, vx, vy)
+    engine = perturbed_configuration(p, moving)
     write_data(tmp_path / "config.data", engine, p)
     theirs = lammps_forces(lammps, tmp_path / "config.data", p, style)
     ours = np.column_stack([engine.by_id(engine.fx), engine.by_id(engine.fy)])
     assert np.abs(theirs - ours).max() < 1e-9 * np.abs(ours).max()
+
+
+@pytest.mark.parametrize("kernel", ["quadric", "lucy"])
+def test_densities_agree_with_lammps_rhosum(tmp_path, kernel):
+    """Density for density, N = 16^2: LAMMPS's sph/rhosum sums the quadric kernel,
+    self term included; ours with kernel="quadric" agrees within 1e-12 (sums of about
+    30 terms in another order). The Lucy kernel's densities differ by up to 1.6%."""
+    lammps = _lammps()
+    p = sph.Params(n_side=16, mach=3.0, kernel=kernel, boundary="periodic")
+    engine = perturbed_configuration(p, moving=False)
+    write_data(tmp_path / "config.data", engine, p)
+    theirs = run_one_step(lammps, tmp_path / "config.data",
+                          ("pair_style sph/rhosum 1", f"pair_coeff * * {p.h!r}"), "rho")[0]
+    gap = np.abs(theirs / engine.by_id(p.mass * engine.d) - 1).max()
+    if kernel == "quadric":
+        assert gap < 1e-12
+    else:  # the control: another kernel is far outside
+        assert gap > 1e-3

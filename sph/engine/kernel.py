@@ -1,4 +1,4 @@
-"""The 2D smoothing kernels, all of compact support h: Lucy (the paper's Eq. 2) and three others.
+"""The 2D smoothing kernels, all of compact support h: Lucy (the paper's Eq. 2) and four others.
 
 h is the *support* of the kernel (not the usual smoothing length): with
 kappa = h/dx = 3 a particle on a square lattice has about 28 neighbours. Each
@@ -10,7 +10,8 @@ kernel is w(r) = w0 f(q) with q = r/h and w0 = norm / h^2 [1/length^2], so that
   f = 2 (1 - q)^3 - (1 - 2q)_+^3, norm 40/(7 pi);
 - ``quintic`` (the M6 spline of Morris et al. 1997, smoothing length h/3):
   f = 243 (1 - q)^5 - 6 (2 - 3q)_+^5 + 15 (1 - 3q)_+^5, norm 63/(478 pi);
-- ``wendland-c2`` (Wendland 1995; Dehnen & Aly 2012): f = (1 - q)^4 (1 + 4q), norm 7/pi.
+- ``wendland-c2`` (Wendland 1995; Dehnen & Aly 2012): f = (1 - q)^4 (1 + 4q), norm 7/pi;
+- ``quadric`` (the density kernel of LAMMPS's sph/rhosum): f = (1 - q^2)^4, norm 5/pi.
 
 The forces need only w'(r)/r = w0 f'(q) / (q h^2), written here without the
 1/q where it cancels (q -> 0) so that no pair divides by zero. Every function
@@ -107,6 +108,21 @@ def wendland_c2_dw_over_r(q, w0, h):
     return -20.0 * w0 / (h * h) * omq * omq * omq
 
 
+@njit(cache=True, inline="always")
+def quadric_w(q, w0):
+    """Quadric w [1/length^2] at q = min(r/h, 1)."""
+    omq2 = 1.0 - q * q
+    omq4 = omq2 * omq2
+    return w0 * omq4 * omq4
+
+
+@njit(cache=True, inline="always")
+def quadric_dw_over_r(q, w0, h):
+    """Quadric w'(r)/r [1/length^4]: -8 w0 (1 - q^2)^3 / h^2."""
+    omq2 = 1.0 - q * q
+    return -8.0 * w0 / (h * h) * omq2 * omq2 * omq2
+
+
 class Kernel(NamedTuple):
     """One kernel: its compiled w and w'/r, and its normalisation w0 h^2 = a / (b pi)."""
 
@@ -122,6 +138,7 @@ KERNELS = {
     "cubic": Kernel(cubic_w, cubic_dw_over_r, 40.0, 7.0),
     "quintic": Kernel(quintic_w, quintic_dw_over_r, 63.0, 478.0),
     "wendland-c2": Kernel(wendland_c2_w, wendland_c2_dw_over_r, 7.0, 1.0),
+    "quadric": Kernel(quadric_w, quadric_dw_over_r, 5.0, 1.0),
 }
 
 

@@ -17,7 +17,8 @@ Limits, with h the kernel support:
   about 0.067, and the Ma 0.1 step for eta0 above about 0.67. That is Lucy's
   limit; another kernel's is divided by its friction rate on the square lattice
   relative to Lucy's (:func:`lattice_friction`: at kappa = 3, 1.14 for the cubic
-  spline, 1.52 for the quintic, 1.23 for Wendland C2), and another viscous force's
+  spline, 1.52 for the quintic, 1.23 for Wendland C2, 1.05 for the quadric), and
+  another viscous force's
   by its friction coefficient over Eq. (5)'s 3 ((a + b) / c of
   :class:`sph.engine.forces.ViscousForce`, about 16 for the artificial viscosity);
 - force:   dt <= 0.25 sqrt(h / |a|max), and

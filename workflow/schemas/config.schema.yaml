@@ -40,7 +40,7 @@ properties:
       kernel:
         description: smoothing kernel of support h (paper lucy; see sph.engine.kernel)
         type: string
-        enum: &kernels [lucy, cubic, quintic, wendland-c2]
+        enum: &kernels [lucy, cubic, quintic, wendland-c2, quadric]
         default: lucy
       viscous_force:
         description: "dissipative pair force: espanol-revenga (the paper's Eq. 5), espanol-revenga-3d (the 3D coefficients in 2D, 25/24 eta0), morris (Morris et al. 1997), monaghan (Monaghan's artificial viscosity, alpha = 16 eta0 / (rho0 c_s h)); see sph.engine.forces"
