@@ -12,7 +12,9 @@ One configuration (a perturbed lattice with random velocities in a periodic box,
 densities given to LAMMPS in the data file, since LAMMPS integrates the continuity
 equation) is written to a LAMMPS data file, and the pair forces are compared atom for
 atom. The densities are compared where LAMMPS sums them, with ``sph/rhosum``, whose
-kernel is the quadric (1 - r^2/h^2)^4: our ``kernel="quadric"``. Under CI (CI=true) a missing LAMMPS fails rather than skips.
+kernel is the quadric (1 - r^2/h^2)^4: our ``kernel="quadric"``. And a shear flow
+started from rest, driven by the Lees-Edwards boundary (``fix deform xy erate ... remap
+v`` in LAMMPS), is compared by its mean velocity profile. Under CI (CI=true) a missing LAMMPS fails rather than skips.
 """
 
 import ctypes
@@ -47,11 +49,14 @@ def _lammps():
 
 def write_data(path, engine, params):
     """A LAMMPS data file (atom_style sph: id type rho esph cv x y z) of the engine's
-    particles, labelled by their ids, with our densities and velocities."""
+    particles, labelled by their ids, with our densities and velocities; a triclinic
+    box of tilt 0 if the run is sheared (for fix deform)."""
     rho = params.mass * engine.d
+    tilt = ["0 0 0 xy xz yz"] if params.boundary == "lees-edwards" else []
     lines = ["sph-viscosity configuration", "", f"{params.n_particles} atoms", "1 atom types", "",
              f"0 {params.box_length!r} xlo xhi", f"0 {params.box_length!r} ylo yhi",
-             "-0.5 0.5 zlo zhi", "", "Masses", "", f"1 {params.mass!r}", "", "Atoms # sph", ""]
+             "-0.5 0.5 zlo zhi", *tilt, "", "Masses", "", f"1 {params.mass!r}", "",
+             "Atoms # sph", ""]
     lines += [f"{i + 1} 1 {r!r} 0.0 1.0 {x!r} {y!r} 0.0" for i, r, x, y in
               zip(engine.ids.tolist(), rho.tolist(), engine.x.tolist(), engine.y.tolist())]
     lines += ["", "Velocities", ""]
@@ -60,14 +65,15 @@ def write_data(path, engine, params):
     Path(path).write_text("\n".join(lines) + "\n")
 
 
-def run_one_step(lammps, data, commands, *names):
-    """The per-atom arrays ``names`` (x, y columns; by atom id) after ``commands`` and one
-    step of 1e-12 on the configuration in ``data``."""
+def run_one_step(lammps, data, commands, *names, steps=1, dt=1e-12):
+    """The per-atom arrays ``names`` (x, y columns; by atom id) after ``commands`` and
+    ``steps`` steps of ``dt`` (one of 1e-12) on the configuration in ``data``."""
     lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
     try:
         for command in ("units lj", "dimension 2", "boundary p p p", "atom_style sph",
                         "atom_modify map array", f"read_data {data}", *commands,
-                        "neighbor 0.05 bin", "fix integrate all sph", "timestep 1e-12", "run 1"):
+                        "neighbor 0.05 bin", "fix integrate all sph", f"timestep {dt!r}",
+                        f"run {steps}"):
             lmp.command(command)
         nlocal = lmp.extract_global("nlocal")
         order = np.argsort(lmp.numpy.extract_atom("id")[:nlocal])
@@ -77,12 +83,14 @@ def run_one_step(lammps, data, commands, *names):
     return [a[:, :2] if a.ndim == 2 else a for a in arrays]
 
 
-def perturbed_configuration(params, moving):
-    """A lattice perturbed by up to 0.3 spacings, with random velocities if ``moving``."""
+def perturbed_configuration(params, moving, displacement=0.3):
+    """A lattice perturbed by up to ``displacement`` spacings, with random velocities if
+    ``moving``."""
     rng = np.random.default_rng(3)
     x, y = square_lattice(params)
-    x = (x + rng.uniform(-0.3, 0.3, x.size) * params.spacing) % params.box_length
-    y = (y + rng.uniform(-0.3, 0.3, y.size) * params.spacing) % params.box_length
+    shift = displacement * params.spacing
+    x = (x + rng.uniform(-shift, shift, x.size)) % params.box_length
+    y = (y + rng.uniform(-shift, shift, y.size)) % params.box_length
     vx, vy = rng.normal(0, 0.3, (2, x.size)) * moving
     return Integrator(params, x, y, vx, vy)
 
@@ -138,3 +146,42 @@ def test_densities_agree_with_lammps_rhosum(tmp_path, kernel):
         assert gap < 1e-12
     else:  # the control: another kernel is far outside
         assert gap > 1e-3
+
+
+def slab_means(y, vx, box_length, slabs=8):
+    """<v_x> in ``slabs`` slabs of y."""
+    k = np.minimum((np.mod(y, box_length) / box_length * slabs).astype(int), slabs - 1)
+    return np.bincount(k, vx, slabs) / np.bincount(k, minlength=slabs)
+
+
+@pytest.mark.parametrize("viscous_force, eta0", [("morris", 0.1), ("morris", 0.104),
+                                                 ("espanol-revenga-3d", 0.1)])
+def test_shear_flow_from_rest_agrees_with_lammps(tmp_path, viscous_force, eta0):
+    """Lucy with Morris's force, N = 16^2, Ma 0.1: a fluid at rest sheared by the boundary
+    (our Lees-Edwards images; LAMMPS's fix deform xy erate 1 remap v), 2000 steps of 1e-4,
+    when momentum has diffused over a third of the box: the mean profile <v_x>(y) in 8
+    slabs agrees within 5e-4 of shear_rate L/2. LAMMPS's density follows the continuity
+    equation and its integrator is another; measured 1.3e-4. The run tests the
+    viscous transport and the boundary: with 4% more viscosity (eta0 = 0.104, or the 3D
+    coefficients' 25/24 eta0) ours differs by 9e-3."""
+    lammps = _lammps()
+    theirs_model = sph.Params(n_side=16, mach=0.1, eta0=0.1, viscous_force="morris")
+    p = theirs_model.replace(viscous_force=viscous_force, eta0=eta0)
+    start = perturbed_configuration(theirs_model, moving=False, displacement=0.1)
+    write_data(tmp_path / "config.data", start, theirs_model)
+    steps, dt = 2000, 1e-4
+    commands = ("pair_style sph/taitwater/morris",
+                f"pair_coeff * * {p.rho0!r} {p.c_s!r} {theirs_model.eta0!r} {p.h!r}",
+                "comm_modify vel yes",
+                f"fix shear all deform 1 xy erate {p.shear_rate!r} remap v")
+    x, v = run_one_step(lammps, tmp_path / "config.data", commands, "x", "v", steps=steps, dt=dt)
+    theirs = slab_means(x[:, 1], v[:, 0], p.box_length)
+    ours = Integrator(p, start.by_id(start.x), start.by_id(start.y), 0 * start.x, 0 * start.y)
+    ours.advance(steps, dt)
+    gap = np.abs(slab_means(ours.y, ours.vx, p.box_length) - theirs).max()
+    scale = p.shear_rate * p.box_length / 2
+    assert theirs[-1] > 0.7 * scale and abs(theirs[3]) < 0.05 * scale  # still diffusing
+    if (viscous_force, eta0) == ("morris", 0.1):
+        assert gap < 5e-4 * scale
+    else:  # the controls
+        assert gap > 4e-3 * scale
