@@ -59,8 +59,8 @@ class ViscousForce(NamedTuple):
 
     def lattice_rate(self, dw_over_r, q, d: float) -> float:
         """The friction rate of a particle of a uniform lattice over eta0 / m, in lattice
-        units (spacing 1, m d = rho0 / rho0): (a + b) / c sum_j |w'/r| / d^2, from the
-        |w'/r| and q = r/h of its neighbours and its number density d."""
+        units (spacing 1, so that rho / rho0 = d): (a + b) / c sum_j |w'/r| / d^2, from
+        the |w'/r| and q = r/h of its neighbours and its number density d."""
         return (self.a + self.b) / self.c * sum(dw_over_r) / (d * d)
 
 
@@ -118,7 +118,8 @@ VISCOUS_FORCES = {
 
 def viscous_constants(viscous_force, eta0, m2, rho0, h):
     """The loop constants of the viscous force named ``viscous_force``: its prefactor
-    [mass^2 length^2/time ...] and epsilon h^2; compiled code only."""
+    (eta0 m^2 / c, or 2 scale eta0 m^2 / rho0 for the artificial viscosity) and epsilon
+    h^2 [length^2] (0 for the others); compiled code only."""
     raise NotImplementedError("viscous_constants is resolved at compile time in numba code")
 
 

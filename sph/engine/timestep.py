@@ -18,9 +18,10 @@ Limits, with h the kernel support:
   limit; another kernel's is divided by its friction rate on the square lattice
   relative to Lucy's (:func:`lattice_friction`: at kappa = 3, 1.14 for the cubic
   spline, 1.52 for the quintic, 1.23 for Wendland C2, 1.05 for the quadric), and
-  another viscous force's
-  by its friction coefficient over Eq. (5)'s 3 ((a + b) / c of
-  :class:`sph.engine.forces.ViscousForce`, about 16 for the artificial viscosity);
+  another viscous force's by its friction rate relative to Eq. (5)'s on the same
+  lattice ((a + b) / c over 3 for :class:`sph.engine.forces.ViscousForce`: 10/9 for
+  the 3D coefficients, 2/3 for Morris's; 5.05 for the artificial viscosity, 16 over 3
+  less its regularisation);
 - force:   dt <= 0.25 sqrt(h / |a|max), and
 - flow:    dt <= 0.125 h / |c|max (the peculiar velocity: in the kinetic regime
   it can exceed c_s), and
