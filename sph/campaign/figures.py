@@ -367,7 +367,7 @@ def fig_study(study: xr.Dataset, over: str, title: str = "", quick_look: bool = 
     not ordered) and each series is shifted a little so that the error bars do not hide
     each other. Runs whose blocking found no plateau are circled in red (their errors are
     lower bounds)."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2 if over != "scheme" else 5.0))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2 if over != "scheme" else 6.5))
     x_label, axis = STUDY_AXES[over]
     x = axis(study[over].values)
     joined = "-" if over != "scheme" else ""
@@ -401,9 +401,12 @@ def fig_study(study: xr.Dataset, over: str, title: str = "", quick_look: bool = 
             ax.set_xscale("log")
             ax.minorticks_off()
             ax.set_xticks(x, [f"${n}^2$" for n in study[over].values])
-        elif over == "scheme":
+        elif over == "scheme":  # legends below: the points of a scheme fill its column
             ax.set_xticks(x, list(study[over].values), rotation=30, ha="right", fontsize=7)
             ax.set_xlim(-0.5, len(x) - 0.5)
+            ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.42), ncol=2,
+                      frameon=False)
+            continue
         ax.legend(fontsize=6)
     _title(fig, title, quick_look)
     fig.tight_layout(rect=(0, 0, 1, 0.92))
