@@ -9,7 +9,8 @@
 #   snakemake --cores 2 --configfile config/schemes.yaml
 # Each scheme relaxes its own prerun per Mach number. Cost: 7 schemes x 2 Mach x 2 eta0
 # runs of 200k steps, and the paper model's 4 again at dt/2 (400k steps): 32 runs of
-# about 3 min (6 at dt/2) on one core, about 1 hour on 2 cores (projected).
+# about 3 min (6 at dt/2) on one core, about 1 hour on 2 cores (6 of the schemes: 80
+# jobs in 52 minutes, measured).
 campaign: schemes
 title: "SPH schemes: N = 32^2, kappa = 3, 200k steps per run"
 quick_look: true
