@@ -74,7 +74,8 @@ def test_resolution_findings_follow_the_study():
 def test_size_findings_follow_the_study():
     """Over n_side 16 ... 64: eta_diss flat and eta_kin small agree (eta_pot makes no
     claim over N); eta_diss falling by 10% with N, or eta_kin at 0.3% of eta0 at
-    n_side = 16, disagree. A study over anything else is refused."""
+    n_side = 16, disagree. A study over anything else is refused, the scheme study's too
+    (the paper says nothing of other schemes)."""
     sizes = {"over": "n_side", "values": (16, 24, 32, 64)}
     good = study_findings(_study(FLAT, FLAT, **sizes), "n_side")
     assert len(good) == 2 and all(f.verdict.startswith("agrees") for f in good), good
@@ -82,22 +83,32 @@ def test_size_findings_follow_the_study():
     bad = study_findings(_study(FLAT, [1.0, 0.97, 0.94, 0.9], kin=[3e-3, 1e-4, 1e-4, 1e-4],
                                 **sizes), "n_side")
     assert all(f.verdict.startswith("disagrees") for f in bad), bad
-    with pytest.raises(ValueError, match="kappa, n_side"):
-        study_findings(_study(FLAT, FLAT), "gamma")
+    for other in ("gamma", "scheme"):
+        with pytest.raises(ValueError, match="kappa, n_side"):
+            study_findings(_study(FLAT, FLAT), other)
+
+
+SCHEMES = ("cubic/espanol-revenga", "lucy/espanol-revenga", "lucy/morris", "quintic/morris")
 
 
 @pytest.mark.parametrize("over, label", [("kappa", r"$\kappa = h / \Delta x$"),
-                                         ("n_side", r"$N = n_{\rm side}^2$")])
+                                         ("n_side", r"$N = n_{\rm side}^2$"),
+                                         ("scheme", "SPH scheme (kernel/viscous force)")])
 def test_a_study_figure_is_drawn_against_what_the_study_varies(over, label):
     """The figure of a study has its variable on the x axis of both panels (against N,
-    n_side^2), and one line per (Mach, eta0) in the legend."""
+    n_side^2; the schemes at 0, 1, 2, ..., ticked with their names), and one line per
+    (Mach, eta0) in the legend."""
     from sph.campaign.figures import fig_study, plt
-    values = (2.5, 3.0, 4.0, 5.0) if over == "kappa" else (16, 24, 32, 64)
+    values = {"kappa": (2.5, 3.0, 4.0, 5.0), "n_side": (16, 24, 32, 64), "scheme": SCHEMES}[over]
     fig = fig_study(_study(FALLING, FLAT, over=over, values=values), over)
     for ax in fig.axes:
         assert ax.get_xlabel() == label
     x = fig.axes[0].lines[0].get_xdata()
-    np.testing.assert_allclose(x, values if over == "kappa" else np.square(values))
+    expected = (np.arange(4) if over == "scheme" else np.square(values) if over == "n_side"
+                else values)
+    np.testing.assert_allclose(x, expected)
+    if over == "scheme":
+        assert [t.get_text() for t in fig.axes[0].get_xticklabels()] == list(SCHEMES)
     assert "Ma = 0.1" in fig.axes[0].get_legend().get_texts()[0].get_text()
     plt.close(fig)
 

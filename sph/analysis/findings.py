@@ -294,7 +294,7 @@ def study_findings(study: xr.Dataset, over: str) -> list[Finding]:
     blew up, drifts, has no blocking plateau or breaks the energy balance (the
     :data:`TRUST` flags) makes the claims at its (mach, eta0) "undecided"."""
     if over not in ("kappa", "n_side"):  # the paper says nothing of other SPH schemes
-        raise ValueError(f"over = {over!r}: the paper's claims are over kappa or n_side")
+        raise ValueError(f"over = {over!r}: the paper's claims are over one of kappa, n_side")
     out = []
     values = study[over].values
     label = STUDIES[over].label
