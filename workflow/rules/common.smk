@@ -8,9 +8,9 @@ import sys
 
 from sph.campaign.config import steps_at
 from sph.data.contract import format_value, scheme_name
+from sph.data.fingerprint import stage_fingerprint
 from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.kernel import KERNELS
-from sph.data.fingerprint import stage_fingerprint
 
 CAMPAIGN = config["campaign"]
 # the resolved config for the provenance of the summaries; given to params through a

@@ -41,7 +41,7 @@ rule relax:
         state=STATE,
     params:
         code=CODE["run"],
-        model=config["model"],
+        gamma=config["model"]["gamma"],  # the scheme is in the wildcards
         relax=config["relax"],
     log:
         f"{LOGS}/relax/{PRERUN}.log",
@@ -59,5 +59,5 @@ rule relax:
         "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "
         "--n-side {wildcards.n_side} --kappa {wildcards.kappa} "
         "--kernel {wildcards.kernel} --viscous-force {wildcards.viscous_force} "
-        "--gamma {params.model[gamma]} --relax-eta0 {params.relax[eta0]} "
+        "--gamma {params.gamma} --relax-eta0 {params.relax[eta0]} "
         "--max-steps {params.relax[max_steps]} --out {output.state} > {log} 2>&1"
