@@ -367,26 +367,27 @@ def fig_study(study: xr.Dataset, over: str, title: str = "", quick_look: bool = 
     not ordered) and each series is shifted a little so that the error bars do not hide
     each other. Runs whose blocking found no plateau are circled in red (their errors are
     lower bounds)."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2 if over != "scheme" else 6.5))
+    categorical = over == "scheme"
+    fig, axes = plt.subplots(1, 2, figsize=(10, 6.5 if categorical else 4.2))
     x_label, axis = STUDY_AXES[over]
     x = axis(study[over].values)
-    joined = "-" if over != "scheme" else ""
+    line, dotted = ("", "") if categorical else ("-", ":")
     series = [(mach, eta0) for mach in study["mach"].values for eta0 in study["eta0"].values
               if np.isfinite(study["eta_pot"].sel(mach=mach, eta0=eta0).values).any()]
     k, flagged = 0, False
     for mach, eta0 in series:
         point = study.sel(mach=mach, eta0=eta0)
-        at = x if over != "scheme" or len(series) < 2 else x + 0.3 * (k / (len(series) - 1) - 0.5)
+        at = x + 0.3 * (k / (len(series) - 1) - 0.5) if categorical and len(series) > 1 else x
         label = f"Ma = {mach:g}, $\\eta_0$ = {eta0:g}"
         axes[0].errorbar(at, point["eta_pot"] / eta0, yerr=point["eta_pot_stderr"] / eta0,
-                         fmt="s" + joined, ms=4, capsize=2, color=f"C{k}", label=label)
+                         fmt="s" + line, ms=4, capsize=2, color=f"C{k}", label=label)
         short = point["eta_total_plateau"].values == 0
         axes[0].plot(at[short], (point["eta_pot"] / eta0).values[short], "o", ms=11,
                      mfc="none", mec="C3", mew=1.5,
                      label=None if flagged or not short.any() else
                      "no blocking plateau (run too short, error a lower bound)")
         flagged = flagged or bool(short.any())
-        for name, fmt in (("eta_diss", "^" + joined), ("eta_kin", "o" + (":" if joined else ""))):
+        for name, fmt in (("eta_diss", "^" + line), ("eta_kin", "o" + dotted)):
             axes[1].errorbar(at, point[name] / eta0, yerr=point[f"{name}_stderr"] / eta0,
                              fmt=fmt, ms=4, capsize=2, color=f"C{k}",
                              label=f"{MARKERS[name][2]}, {label}")
@@ -401,7 +402,7 @@ def fig_study(study: xr.Dataset, over: str, title: str = "", quick_look: bool = 
             ax.set_xscale("log")
             ax.minorticks_off()
             ax.set_xticks(x, [f"${n}^2$" for n in study[over].values])
-        elif over == "scheme":  # legends below: the points of a scheme fill its column
+        elif categorical:  # legends below: the points of a scheme fill its column
             ax.set_xticks(x, list(study[over].values), rotation=30, ha="right", fontsize=7)
             ax.set_xlim(-0.5, len(x) - 0.5)
             ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.42), ncol=2,
