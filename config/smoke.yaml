@@ -39,6 +39,6 @@ figures:
   pdf_eta0: [1.0e-4, 1.0e-2]
 schemes:
   models:
-    - {kernel: cubic, viscous_force: morris}
+    - {kernel: cubic, viscous_force: morris, density: continuity}
   mach: [0.1]
   eta0: [1.0e-2]

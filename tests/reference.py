@@ -115,8 +115,23 @@ def pair_geometry(x, y, vx, vy, L, shear_rate, offset):
     return i, j, dx, dy, dvx, vy[i] - vy[j], np.sqrt(r2)
 
 
-def forces(params, x, y, vx, vy, eta0, shear_rate, offset):
-    """Densities, pair forces summed per particle, and the virial tensors."""
+def continuity_rate(params, x, y, vx, vy, shear_rate, offset):
+    """The summation density's rate dd_i/dt = sum_j w'(r_ij) (r_ij . v_ij) / r_ij
+    [1/(length^2 time)], the continuity equation's right-hand side."""
+    p = params
+    i, j, dx, dy, dvx, dvy, r = pair_geometry(x, y, vx, vy, p.box_length, shear_rate, offset)
+    inside = r < p.h
+    dw = KERNELS[p.kernel](r[inside], p.h)[1]
+    pair = dw / r[inside] * (dx[inside] * dvx[inside] + dy[inside] * dvy[inside])
+    rate = np.zeros(len(x))
+    np.add.at(rate, i[inside], pair)
+    np.add.at(rate, j[inside], pair)
+    return rate
+
+
+def forces(params, x, y, vx, vy, eta0, shear_rate, offset, d=None):
+    """Densities (summed, or ``d`` as given), pair forces summed per particle, and the
+    virial tensors."""
     p = params
     i, j, dx, dy, dvx, dvy, r = pair_geometry(x, y, vx, vy, p.box_length, shear_rate, offset)
     inside = r < p.h
@@ -124,9 +139,10 @@ def forces(params, x, y, vx, vy, eta0, shear_rate, offset):
     kernel = KERNELS[p.kernel]
     w, dw = kernel(r, p.h)
     n = len(x)
-    d = np.full(n, kernel(np.zeros(1), p.h)[0][0])
-    np.add.at(d, i, w)
-    np.add.at(d, j, w)
+    if d is None:
+        d = np.full(n, kernel(np.zeros(1), p.h)[0][0])
+        np.add.at(d, i, w)
+        np.add.at(d, j, w)
     rho = p.mass * d
     pressure = p.p0 * ((rho / p.rho0) ** p.gamma - 1)
     ex, ey = dx / r, dy / r

@@ -46,7 +46,8 @@ def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3
     attrs = {"sph_kind": "series", "shear_rate": SHEAR_RATE, "box_length": 1.0, "mach": mach,
              "eta0": eta0, "dt_factor": dt_factor, "seed": 1, "dt": 1e-3 * dt_factor,
              "n_side": 16, "n_particles": 256, "spacing": 1 / 16, "kappa": 3.0, "gamma": 7.0,
-             "kernel": "lucy", "viscous_force": "espanol-revenga", "h": 0.1875,
+             "kernel": "lucy", "viscous_force": "espanol-revenga",
+             "density": "summation", "h": 0.1875,
              "c_s": 1 / 3, "rho0": 1.0, "steps": 10 * n, "sample_every": 10, "accel_every": 10,
              "git_commit": "abc", "code_sha256": "0" * 64, "config_sha256": "1" * 64}
     coords = {"time": time, "y_slab": SLABS, "rdf_time": sample_times,

@@ -16,6 +16,7 @@ from sph.errors import RunInterrupted
 from sph.run.checkpoint import Checkpointer
 from sph.cli import main
 from sph.run.health import HealthLimits
+from sph.engine.integrate import Integrator
 
 DATA = ("P_xy_kin", "P_xy_pot", "P_xy_diss", "rho_mean", "kinetic_energy", "dissipation",
         "accel_x", "sample_time", "pair_count", "snapshot_x", "snapshot_rho")
@@ -240,3 +241,27 @@ def test_truncated_or_corrupt_files_are_refused(state_file, tmp_path):
     sph.read_dataset(state_file).drop_vars("vy").to_netcdf(incomplete)
     with pytest.raises(sph.FileContractError, match="without vy"):
         sph.read_dataset(incomplete, kind="state")
+
+
+@pytest.mark.parametrize("density", ["summation", "continuity"])
+def test_engine_saved_mid_run_continues_bit_for_bit(density):
+    """An integrator restored from :meth:`save` halfway through 400 steps at Ma 3 (list
+    rebuilds and reorders on the way) ends where the uninterrupted one does, to the bit
+    (in the same blocks of steps: the skin adapts at their ends):
+    with the continuity density too, whose densities are a state that the save holds and
+    every reorder carries."""
+    params = sph.Params(n_side=16, mach=3.0, eta0=3e-4, density=density)
+    rng = np.random.default_rng(7)
+    x, y = sph.run.lattice.perturbed_lattice(params, 0.3, rng)
+    vx, vy = params.c_s * rng.standard_normal((2, params.n_particles))
+    dt = sph.engine.timestep.choose_time_step(params).dt
+    whole = Integrator(params, x, y, vx, vy)
+    halves = Integrator(params, x, y, vx, vy)
+    for engine in (whole, halves):
+        engine.advance(200, dt)
+    whole.advance(200, dt)
+    resumed = Integrator.restore(params, halves.save())
+    resumed.advance(200, dt)
+    assert resumed.rebuilds > 1
+    for name in ("x", "vx", "d", "fx", "ids"):
+        assert np.array_equal(getattr(resumed, name), getattr(whole, name)), name

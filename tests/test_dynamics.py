@@ -10,6 +10,7 @@ from sph.engine.integrate import Integrator
 from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.kernel import KERNELS
 from sph.engine.stress import observables
+from sph.engine.timestep import choose_time_step
 
 from . import reference
 
@@ -112,6 +113,25 @@ def test_eta_diss_of_every_model_as_the_support_grows(relaxed_ma01, kernel, visc
     assert other == pytest.approx(expected_other, abs=0.01)
 
 
+def test_continuity_density_tracks_the_summation_to_first_order(relaxed_ma01):
+    """The continuity equation is the time derivative of the summation (Eq. 1), so the
+    continuity density of a run departs from the summation density of its configuration
+    only by the time integration, O(dt) with the rate at the step's end. Ma 0.1, eta0 =
+    0.1, 0.1 shear times at dt, dt/2 and dt/4: the largest relative departure is below
+    1e-4 at dt (measured 2.3e-5) and halves with dt (ratio 2 within 10%; measured 2.00)."""
+    departures = []
+    for factor in (1.0, 0.5, 0.25):
+        p, engine = sheared_engine(relaxed_ma01, 0.1, density="continuity")
+        dt = choose_time_step(p, factor=factor).dt
+        engine.advance(int(round(0.1 / (p.shear_rate * dt))), dt)
+        summed = Integrator(p.replace(density="summation"), engine.x, engine.y, engine.vx,
+                            engine.vy, time=engine.time)
+        departures.append(np.abs(engine.d / summed.by_id(summed.d) - 1).max())
+    assert departures[0] < 1e-4
+    for coarse, fine in zip(departures, departures[1:]):
+        assert coarse / fine == pytest.approx(2.0, rel=0.1)
+
+
 @pytest.mark.parametrize("kernel", KERNELS)
 def test_lattice_quadrature_of_eta_diss(kernel):
     """On the affinely sheared lattice, eta_diss/eta0 equals the lattice sum that
@@ -169,16 +189,18 @@ def test_short_sheared_run_eta_diss_and_energy_balance(viscous_run):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS][1:]
-                         + [("lucy", v) for v in list(VISCOUS_FORCES)[1:]])
-def test_short_sheared_run_of_another_model(relaxed_ma01, kernel, viscous_force):
-    """Ma 0.1, eta0 = 0.1, 6000 steps with each other kernel and viscous force (from the
-    paper-model state relabelled; the first 1000 steps let it adjust): eta_diss is the
+@pytest.mark.parametrize("kernel, viscous_force, density",
+                         [(k, "espanol-revenga", "summation") for k in KERNELS][1:]
+                         + [("lucy", v, "summation") for v in list(VISCOUS_FORCES)[1:]]
+                         + [("lucy", "espanol-revenga", "continuity")])
+def test_short_sheared_run_of_another_model(relaxed_ma01, kernel, viscous_force, density):
+    """Ma 0.1, eta0 = 0.1, 6000 steps with each other kernel, viscous force and density
+    (from the paper-model state relabelled; the first 1000 steps let it adjust): eta_diss is the
     continuum value of the convergence test above (eta0; 25/24 eta0 for the 3D
     coefficients) less at most 5%: the quadrature error of ~28 neighbours (1.0-3.1% on
     the lattice, a deficit with every kernel but the quadric's +0.2%) and the density's
     bias (up to 1%, squared).
-    Measured: 1.3-3.7% below with the kernels. The artificial viscosity (continuum
+    Measured: 1.3-3.7% below with the kernels, 2.2% with the continuity density. The artificial viscosity (continuum
     0.956 eta0) may fall up to 15% below: its switch on approaching pairs makes eta_diss
     depend at first order on the anisotropy of the sheared pair distribution and on the
     non-affine relative velocities, which cancel at first order in a force on every pair.
@@ -187,10 +209,11 @@ def test_short_sheared_run_of_another_model(relaxed_ma01, kernel, viscous_force)
     above."""
     lowest = 0.85 if viscous_force == "monaghan" else 0.95
     expected = reference.continuum_eta_diss(viscous_force, kernel)[0]
-    p = sph.state_params(relaxed_ma01, eta0=0.1, kernel=kernel, viscous_force=viscous_force)
-    state = relaxed_ma01.assign_attrs(kernel=kernel, viscous_force=viscous_force)
+    scheme = {"kernel": kernel, "viscous_force": viscous_force, "density": density}
+    p = sph.state_params(relaxed_ma01, eta0=0.1, **scheme)
+    state = relaxed_ma01.assign_attrs(**scheme)
     series = sph.shear(state, p, steps=6000, sample_every=50, accel_every=0, progress=False)
-    assert (series.attrs["kernel"], series.attrs["viscous_force"]) == (kernel, viscous_force)
+    assert {name: series.attrs[name] for name in scheme} == scheme
     keep = slice(20, None)
     eta_diss = viscosity(series.P_xy_diss.values[keep], p.shear_rate)
     assert lowest < eta_diss.mean / p.eta0 / expected < 1.0

@@ -8,6 +8,7 @@ from sph.engine.integrate import Integrator
 from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.kernel import KERNELS
 from sph.engine.stress import OBSERVABLES
+from sph.engine.timestep import choose_time_step
 
 from . import reference
 from .conftest import random_configuration
@@ -58,6 +59,31 @@ def test_every_viscous_force_matches_the_reference(viscous_force, time):
     got = np.array([[obs["Wd_xx"], obs["Wd_xy"]], [obs["Wd_yx"], obs["Wd_yy"]]])
     np.testing.assert_allclose(got, wd, rtol=1e-9, atol=1e-12 * np.abs(wd).max())
     assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
+
+
+@pytest.mark.parametrize("kernel", ["lucy", "cubic"])
+def test_continuity_density_advances_at_the_reference_rate(kernel):
+    """One step with the continuity density, random positions and velocities in a sheared
+    box: the density grows by dt times the all-images reference rate sum_j (w'/r)
+    (r_ij . v_ij) at the step's end positions and half-step velocities (v - dt a / 2),
+    to 1e-9 of the largest (measured 1e-13); the forces are the reference's with those
+    densities (1e-9, as above)."""
+    p = sph.Params(n_side=24, mach=3.0, eta0=0.3, kernel=kernel, density="continuity")
+    engine = Integrator(p, *random_configuration(p, seed=3), time=0.37)
+    dt = choose_time_step(p).dt
+    before = engine.by_id(engine.d)
+    engine.advance(1, dt)
+    half_vx = engine.vx - 0.5 * dt * engine.fx / p.mass
+    half_vy = engine.vy - 0.5 * dt * engine.fy / p.mass
+    rate = reference.continuity_rate(p, engine.x, engine.y, half_vx, half_vy, p.shear_rate,
+                                     engine.offset)
+    got = (engine.d - before[engine.ids]) / dt
+    assert np.abs(got - rate).max() < 1e-9 * np.abs(rate).max()
+    ref = reference.forces(p, engine.x, engine.y, half_vx, half_vy, p.eta0, p.shear_rate,
+                           engine.offset, d=engine.d)
+    scale = np.abs(ref["fx"]).max()
+    np.testing.assert_allclose(engine.fx, ref["fx"], rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(engine.fy, ref["fy"], rtol=0, atol=1e-9 * scale)
 
 
 @pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS]

@@ -27,6 +27,7 @@ import pytest
 
 import sph
 from sph.engine.integrate import Integrator
+from sph.engine.timestep import choose_time_step
 from sph.run.lattice import square_lattice
 
 pytestmark = pytest.mark.lammps
@@ -95,10 +96,11 @@ def perturbed_configuration(params, moving, displacement=0.3):
     return Integrator(params, x, y, vx, vy)
 
 
-def lammps_forces(lammps, data, params, style):
-    """Forces (by atom id) after one step of 1e-12: the SPH styles take the velocity the
-    integrator extrapolates (vest), which the step sets to v. The step moves a particle
-    by |v| 1e-12 L, which changes the forces by about 1e-10 of their scale."""
+def lammps_forces(lammps, data, params, style, name="f"):
+    """Forces (by atom id; or the per-atom array ``name``) after one step of 1e-12: the
+    SPH styles take the velocity the integrator extrapolates (vest), which the step sets
+    to v. The step moves a particle by |v| 1e-12 L, which changes the forces by about
+    1e-10 of their scale."""
     pair = {"sdpd": f"pair_style sdpd/taitwater/isothermal 1e-300 {params.eta0!r} 1",
             "morris": "pair_style sph/taitwater/morris",
             "taitwater": "pair_style sph/taitwater"}[style]
@@ -106,7 +108,7 @@ def lammps_forces(lammps, data, params, style):
     viscosity = params.as_attrs().get("alpha", params.eta0)
     coeff = {"sdpd": f"pair_coeff * * {params.rho0!r} {params.c_s!r} {params.h!r}"}.get(
         style, f"pair_coeff * * {params.rho0!r} {params.c_s!r} {viscosity!r} {params.h!r}")
-    return run_one_step(lammps, data, (pair, coeff), "f")[0]
+    return run_one_step(lammps, data, (pair, coeff), name)[0]
 
 
 @pytest.mark.parametrize("moving", [False, True])
@@ -128,6 +130,31 @@ def test_pair_forces_agree_with_lammps(tmp_path, viscous_force, style, moving):
     theirs = lammps_forces(lammps, tmp_path / "config.data", p, style)
     ours = np.column_stack([engine.by_id(engine.fx), engine.by_id(engine.fy)])
     assert np.abs(theirs - ours).max() < 1e-9 * np.abs(ours).max()
+
+
+def test_continuity_rate_agrees_with_lammps_drho(tmp_path):
+    """The continuity density's rate, N = 16^2 with random velocities: our one step's
+    m (d(t + dt) - d(t)) / dt, whose rate sees the step's end positions and half-step
+    velocities, against LAMMPS's drho (sph/taitwater/morris, which integrates the
+    continuity equation) on that configuration: within 1e-8 of the largest (the 1e-12
+    step moves it by about 1e-10; our difference of densities loses about 1e-13).
+    Measured: 8.8e-11. With the summation density, the same step's change differs by
+    2.7% (it follows the positions along the step, not the rate at its end)."""
+    lammps = _lammps()
+    p = sph.Params(n_side=16, mach=3.0, eta0=0.3, viscous_force="morris", density="continuity",
+                   boundary="periodic")
+    engine = perturbed_configuration(p, moving=True)
+    before = engine.d.copy()
+    dt = choose_time_step(p).dt
+    engine.advance(1, dt)
+    assert engine.rebuilds == 0  # the storage order is unchanged
+    ours = p.mass * (engine.d - before) / dt
+    # the configuration the rate saw, labelled by storage slot
+    at_rate = Integrator(p, engine.x, engine.y, engine.vx - 0.5 * dt * engine.fx / p.mass,
+                         engine.vy - 0.5 * dt * engine.fy / p.mass)
+    write_data(tmp_path / "config.data", at_rate, p)
+    theirs = lammps_forces(lammps, tmp_path / "config.data", p, "morris", name="drho")
+    assert np.abs(theirs - ours).max() < 1e-8 * np.abs(ours).max()
 
 
 @pytest.mark.parametrize("kernel", ["quadric", "lucy"])

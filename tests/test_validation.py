@@ -88,7 +88,8 @@ def test_size_findings_follow_the_study():
             study_findings(_study(FLAT, FLAT), other)
 
 
-SCHEMES = ("cubic/espanol-revenga", "lucy/espanol-revenga", "lucy/morris", "quintic/morris")
+SCHEMES = ("cubic/espanol-revenga/summation", "lucy/espanol-revenga/summation",
+           "lucy/morris/summation", "lucy/espanol-revenga/continuity")
 
 
 @pytest.mark.parametrize("over, label", [("kappa", r"$\kappa = h / \Delta x$"),

@@ -107,7 +107,7 @@ def check_runs_and_points(where: Path) -> None:
         assert ds["vx_deviation"].dims == ("time", "y_slab")
         assert ds["pair_count"].dims == ("rdf_time", "r_bin")
     # the run at dt/2 covers the same physical time as the one at dt
-    run = results / "shear/lucy/espanol-revenga/n16/kappa3/ma0.1/eta0.01"
+    run = results / "shear/lucy/espanol-revenga/summation/n16/kappa3/ma0.1/eta0.01"
     with xr.open_dataset(run / "dt1_seed1.nc") as full, xr.open_dataset(run / "dt0.5_seed1.nc") as half:
         assert half.attrs["steps"] == 2 * full.attrs["steps"]
         assert half["time"].values[-1] == pytest.approx(full["time"].values[-1], rel=1e-9)
@@ -154,10 +154,10 @@ def check_figures_and_report(where: Path) -> None:
         assert np.all(np.isfinite(study["eta_kin"]))
     with xr.open_dataset(where / "results/smoke/scheme_summary.nc") as study:
         # the model's own scheme (the main grid's run) and the study's other one
-        assert sorted(study["scheme"].values) == ["cubic/morris", "lucy/espanol-revenga"]
+        assert sorted(study["scheme"].values) == ["cubic/morris/continuity", "lucy/espanol-revenga/summation"]
         assert study["eta_pot"].dims == ("scheme", "mach", "eta0")
         assert np.all(np.isfinite(study["eta_pot"])) and np.all(study["eta_pot_stderr"] > 0)
-    other = where / "results/smoke/shear/cubic/morris/n16/kappa3/ma0.1/eta0.01"
+    other = where / "results/smoke/shear/cubic/morris/continuity/n16/kappa3/ma0.1/eta0.01"
     with xr.open_dataset(other / "dt1_seed1.nc") as series:
         assert (series.attrs["kernel"], series.attrs["viscous_force"]) == ("cubic", "morris")
     with xr.open_dataset(where / "results/smoke/summary.nc") as summary:

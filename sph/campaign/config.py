@@ -158,7 +158,7 @@ def check_config(config: dict) -> None:
                                       f"{point[key]!r} is not allowed: it must be one of the "
                                       f"grid's {key} {grid}")
     model, study, size = config["model"], config["resolution"], config["size"]
-    own = [{"kernel": model["kernel"], "viscous_force": model["viscous_force"]}]
+    own = [{name: model[name] for name in ("kernel", "viscous_force", "density")}]
     for key, n_sides, kappas, machs, schemes in (
             ("model", [model["n_side"]], [model["kappa"]], config["mach"], own),
             ("resolution", [model["n_side"]], study["kappa"], study["mach"], own),

@@ -6,7 +6,7 @@ import os
 import sys
 
 from ..data.netcdf import read_dataset, write_dataset
-from ..engine.forces import VISCOUS_FORCES
+from ..engine.forces import DENSITIES, VISCOUS_FORCES
 from ..engine.kernel import KERNELS
 from . import default_of
 from ..errors import SimulationError
@@ -34,6 +34,8 @@ def register(sub) -> None:
                    help=f"smoothing kernel of support h: {', '.join(KERNELS)}")
     r.add_argument("--viscous-force", default=_DEFAULTS.viscous_force,
                    help=f"dissipative pair force: {', '.join(VISCOUS_FORCES)} (the paper's Eq. 5)")
+    r.add_argument("--density", default=_DEFAULTS.density,
+                   help=f"density: {', '.join(DENSITIES)} (the paper's Eq. 1)")
     r.add_argument("--gamma", type=float, default=_DEFAULTS.gamma, help="EOS exponent (Eq. 6)")
     r.add_argument("--seed", type=int, default=_DEFAULTS.seed, help="seed of the perturbation")
     r.add_argument("--rho0", type=float, default=_DEFAULTS.rho0,
@@ -144,7 +146,7 @@ def _checkpointer(args) -> Checkpointer:
 
 def _relax(args) -> None:
     params = Params(n_side=args.n_side, kappa=args.kappa, kernel=args.kernel,
-                    viscous_force=args.viscous_force, mach=args.mach, gamma=args.gamma,
+                    viscous_force=args.viscous_force, density=args.density, mach=args.mach, gamma=args.gamma,
                     seed=args.seed, rho0=args.rho0, box_length=args.box_length,
                     shear_rate=args.shear_rate, skin=args.skin)
     state = relax(params, eta0=args.relax_eta0, displacement=args.displacement,

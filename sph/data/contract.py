@@ -30,11 +30,11 @@ VISCOSITIES = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy")
 RUN_DIMS = ("mach", "eta0", "dt_factor", "seed")
 PROVENANCE_VARIABLES = ("git_commit", "code_sha256", "config_sha256")
 #: model and run attributes a point and a summary carry over from their series
-MODEL_ATTRS = ("n_side", "n_particles", "kappa", "kernel", "viscous_force", "gamma", "h", "c_s",
-               "rho0", "box_length", "shear_rate", "steps", "sample_every", "accel_every")
+MODEL_ATTRS = ("n_side", "n_particles", "kappa", "kernel", "viscous_force", "density", "gamma",
+               "h", "c_s", "rho0", "box_length", "shear_rate", "steps", "sample_every", "accel_every")
 #: attributes of a state that fix the model a run from it must have
-STATE_MODEL = ("n_side", "kappa", "kernel", "viscous_force", "mach", "gamma", "rho0",
-               "box_length")
+STATE_MODEL = ("n_side", "kappa", "kernel", "viscous_force", "density", "mach", "gamma",
+               "rho0", "box_length")
 
 #: series variables along ``time`` (window means): long name and units
 SERIES_VARIABLES = {
@@ -72,9 +72,9 @@ REQUIRED = {
     "wave_summary": ("eta_eff", "eta_eff_stderr", "fit_valid"),
 }
 
-def scheme_name(kernel: str, viscous_force: str) -> str:
-    """An SPH scheme's name in the scheme study and its figure: kernel/viscous force."""
-    return f"{kernel}/{viscous_force}"
+def scheme_name(kernel: str, viscous_force: str, density: str) -> str:
+    """An SPH scheme's name in the scheme study and its figure: kernel/viscous force/density."""
+    return f"{kernel}/{viscous_force}/{density}"
 
 
 def _attribute(name: str):
@@ -93,11 +93,12 @@ STUDIES = {
                     long_name="particles per side (N = n_side^2)",
                     label="n_side (N = n_side^2)", what="Size study: viscosities against N",
                     value=_attribute("n_side")),
-    "scheme": Study(kind="scheme_summary", varying=("kernel", "viscous_force"),
-                    long_name="SPH scheme, kernel/viscous force",
-                    label="scheme (kernel/viscous force)",
+    "scheme": Study(kind="scheme_summary", varying=("kernel", "viscous_force", "density"),
+                    long_name="SPH scheme, kernel/viscous force/density",
+                    label="scheme (kernel/viscous force/density)",
                     what="Scheme study: the viscosities of SPH schemes",
-                    value=lambda attrs: scheme_name(attrs["kernel"], attrs["viscous_force"])),
+                    value=lambda attrs: scheme_name(attrs["kernel"], attrs["viscous_force"],
+                                                    attrs["density"])),
 }
 
 #: what the analysed variables of a point and a summary mean

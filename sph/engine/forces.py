@@ -3,8 +3,9 @@
 Two passes over the Verlet list per force evaluation:
 
 1. :func:`density_pass`: number density d_i = sum_k w(r_ik), self term
-   included (Eq. 1), and a compact list of the pairs inside the support h with
-   their geometry (dx, dy, r, image), so the second pass does no geometry.
+   included (Eq. 1), or its continuity-equation update (:data:`DENSITIES`), and a
+   compact list of the pairs inside the support h with their geometry (dx, dy, r,
+   image), so the second pass does no geometry.
 2. :func:`force_pass`: p_i = p0 [(rho_i/rho0)^gamma - 1] (Eq. 6) with
    rho_i = m d_i, then for every pair once
 
@@ -116,6 +117,46 @@ VISCOUS_FORCES = {
 }
 
 
+#: how the number density is obtained, by the name a config or a file gives; the first is
+#: the default
+DENSITIES = {
+    "summation": "d_i = sum_j w(r_ij), self term included (Eq. 1)",
+    # the time derivative of the summation: exact for exact time integration, so the two
+    # differ by the integration error, O(dt) (the rate sees r at the step's end with the
+    # half-step velocity, as the forces do)
+    "continuity": "d_i(t + dt) = d_i(t) + dt sum_j (w'_ij / r_ij) (r_ij . v_ij), a state "
+                  "integrated from the summation density of the run's first configuration",
+}
+
+
+def density_start(density, d_old, w_self):
+    """A particle's density before its pairs are added: the self term w(0) (summation)
+    or its density at the last step (continuity); compiled code only."""
+    raise NotImplementedError("density_start is resolved at compile time in numba code")
+
+
+def pair_density(density, kernel, q, w0, h, dt_r_dot_v):
+    """What a pair adds to each of its densities [1/length^2]: w(q) (summation) or
+    dt (w'/r) (r_ij . v_ij) (continuity), from q = min(r/h, 1) and dt (r_ij . v_ij)
+    [length^2]; compiled code only."""
+    raise NotImplementedError("pair_density is resolved at compile time in numba code")
+
+
+@overload(density_start, inline="always")
+def _density_start(density, d_old, w_self):
+    if literal_choice(density, DENSITIES, "density") == DENSITIES["summation"]:
+        return lambda density, d_old, w_self: w_self
+    return lambda density, d_old, w_self: d_old
+
+
+@overload(pair_density, inline="always")
+def _pair_density(density, kernel, q, w0, h, dt_r_dot_v):
+    if literal_choice(density, DENSITIES, "density") == DENSITIES["summation"]:
+        return lambda density, kernel, q, w0, h, dt_r_dot_v: kernel_w(kernel, q, w0)
+    return lambda density, kernel, q, w0, h, dt_r_dot_v: (
+        kernel_dw_over_r(kernel, q, w0, h) * dt_r_dot_v)
+
+
 def viscous_constants(viscous_force, eta0, m2, rho0, h):
     """The loop constants of the viscous force named ``viscous_force``: its prefactor
     (eta0 m^2 / c, or 2 scale eta0 m^2 / rho0 for the artificial viscosity) and epsilon
@@ -204,22 +245,26 @@ def eos_pressure(rho, p0, rho0, gamma):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def density_pass(particles, lists, model, offset, kernel):
+def density_pass(particles, lists, model, offset, dt, kernel, density):
     """Number densities into ``particles.d``; the pairs with r < h into the compact list.
 
     Input and output lists are compressed rows (see
     :func:`sph.engine.neighbours.build_pairs`); ``compact_geo`` rows are dx, dy,
     r and the image sign s. Branch-free: every listed pair is written, and the
-    write position advances only when r < h. ``kernel`` is the kernel's name as a
-    literal string (:mod:`sph.engine.kernel`). Returns the number of pairs inside h.
+    write position advances only when r < h. ``kernel`` and ``density`` are names
+    (:data:`sph.engine.kernel.KERNELS`, :data:`DENSITIES`) as literal strings; the
+    continuity density advances by ``dt`` [time] with the velocities as they are
+    (dt = 0 leaves it). Returns the number of pairs inside h.
     """
-    x, y, d = particles.x, particles.y, particles.d
+    x, y, vx, vy, d = particles.x, particles.y, particles.vx, particles.vy, particles.d
     first, neighbours = lists.first, lists.neighbours
     compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
     box_length, h, w0 = model.box_length, model.h, model.w0
+    image_vx = model.shear_rate * box_length
     n = x.shape[0]
+    w_self = kernel_w(kernel, 0.0, w0)
     for i in range(n):
-        d[i] = kernel_w(kernel, 0.0, w0)
+        d[i] = density_start(density, d[i], w_self)
     h2 = h * h
     inv_h = 1.0 / h
     n_compact = np.uint64(0)
@@ -233,7 +278,8 @@ def density_pass(particles, lists, model, offset, kernel):
             dx, dy, s = separation(xi, yi, x[j], y[j], box_length, offset)
             r2 = dx * dx + dy * dy
             r = math.sqrt(r2)
-            w = kernel_w(kernel, min(r * inv_h, 1.0), w0)
+            r_dot_v = dx * (vx[i] - vx[j] - s * image_vx) + dy * (vy[i] - vy[j])
+            w = pair_density(density, kernel, min(r * inv_h, 1.0), w0, h, dt * r_dot_v)
             di += w
             d[j] += w
             compact_j[n_compact] = j

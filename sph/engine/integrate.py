@@ -4,6 +4,7 @@ One step of length dt:
 
     v <- v + (dt/2) a(r, v~)            half kick
     r <- r + dt v                      drift (and Lees-Edwards wrap)
+    d <- d + dt d'(r, v)               a continuity density only: its rate at the new r
     a <- F(r, v) / m                   forces at the new r, with v~ = v the half-step velocity
     v <- v + (dt/2) a                  half kick
 
@@ -53,22 +54,25 @@ def _rebuild(particles, lists, box_length, n_cells, offset, rc):
 
 
 @njit(cache=True)
-def _forces(particles, lists, model, offset, obs, kernel, viscous_force):
-    """Densities and forces with the kernel and viscous force so named (compiled for each)."""
+def _forces(particles, lists, model, offset, obs, dt, kernel, viscous_force, density):
+    """Densities (the continuity density advanced by ``dt``) and forces with the kernel,
+    viscous force and density so named (compiled for each)."""
     literally(kernel)
     literally(viscous_force)
-    n_compact = density_pass(particles, lists, model, offset, kernel)
+    literally(density)
+    n_compact = density_pass(particles, lists, model, offset, dt, kernel, density)
     force_pass(particles, lists, model, obs, kernel, viscous_force)
     return n_compact
 
 
 @njit(cache=True)
 def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs, kernel,
-             viscous_force):
+             viscous_force, density):
     """``n_steps`` steps of ``dt``; ``clock`` is (time, time since the build, largest
     displacement since the build). Returns the lists, the clock and the rebuilds."""
     literally(kernel)
     literally(viscous_force)
+    literally(density)
     time, time_since_build, max_disp = clock
     x, y, vx, vy = particles.x, particles.y, particles.vx, particles.vy
     disp_x, disp_y, fx, fy = particles.disp_x, particles.disp_y, particles.fx, particles.fy
@@ -101,7 +105,7 @@ def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs, kern
             time_since_build = 0.0
             max_disp = 0.0
             rebuilds += 1
-        _forces(particles, lists, model, offset_now, obs, kernel, viscous_force)
+        _forces(particles, lists, model, offset_now, obs, dt, kernel, viscous_force, density)
         for i in range(n):
             vx[i] += 0.5 * dt * fx[i] * inv_m
             vy[i] += 0.5 * dt * fy[i] * inv_m
@@ -133,18 +137,23 @@ _SPECIALISED = {}
 
 
 def _call(dispatcher, *args):
-    """``dispatcher(*args)``, whose last two arguments name the kernel and the viscous force.
+    """``dispatcher(*args)``, whose trailing string arguments name the scheme (kernel,
+    viscous force, density).
 
     numba types a plain string from Python as a string, so every call of a function that
     asks for them as literals (``literally``) would type it again before it finds the
     compiled version: about 0.1 s a call. The compiled version for these literals and
     argument types is looked up once and then called directly.
     """
-    key = (dispatcher, tuple(typeof(a) for a in args[:-2]), args[-2:])
+    n_values = len(args)
+    while n_values and isinstance(args[n_values - 1], str):
+        n_values -= 1
+    values, names = args[:n_values], args[n_values:]
+    key = (dispatcher, tuple(typeof(a) for a in values), names)
     if key in _SPECIALISED:
         return _SPECIALISED[key](*args)
     result = dispatcher(*args)
-    wanted = (*key[1], *(types.literal(a) for a in args[-2:]))
+    wanted = (*key[1], *(types.literal(a) for a in names))
     _SPECIALISED[key] = next((dispatcher.overloads[s].entry_point for s in dispatcher.signatures
                               if tuple(s) == wanted), dispatcher)
     return result
@@ -161,7 +170,8 @@ class Integrator:
     per-particle array in label order.
     """
 
-    #: particle arrays a checkpoint holds (the scratch arrays are recomputed)
+    #: particle arrays a checkpoint holds (the scratch arrays are recomputed; d is the
+    #: continuity density's state)
     SAVED = ("x", "y", "vx", "vy", "disp_x", "disp_y", "ids", "d", "fx", "fy")
 
     def __init__(self, params, x, y, vx, vy, time=0.0):
@@ -176,6 +186,7 @@ class Integrator:
         wrap(self.x, self.y, self.vx, params.box_length, self.offset,
              self.model.shear_rate * params.box_length)
         self._rebuild()
+        self._forces(np.zeros(N_OBSERVABLES), density="summation")  # the continuity density's start
         self.measure()
 
     def _allocate(self, params, time):
@@ -285,9 +296,12 @@ class Integrator:
         self.time_since_build = 0.0
         self.max_disp = 0.0
 
-    def _forces(self, obs) -> int:
-        return _call(_forces, self.particles, self.lists, self.model, self.offset, obs,
-                     self.params.kernel, self.params.viscous_force)
+    def _forces(self, obs, density=None) -> int:
+        """Densities and forces of the current configuration (a continuity density as it
+        is, or ``density`` so named instead of the run's)."""
+        return _call(_forces, self.particles, self.lists, self.model, self.offset, obs, 0.0,
+                     self.params.kernel, self.params.viscous_force,
+                     density or self.params.density)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
@@ -295,7 +309,7 @@ class Integrator:
         self.lists, clock, rebuilds = _call(
             _advance, self.particles, self.lists, self.model, self.rc, self.n_cells,
             (self.time, self.time_since_build, self.max_disp), n_steps, dt, obs,
-            self.params.kernel, self.params.viscous_force)
+            self.params.kernel, self.params.viscous_force, self.params.density)
         self.time, self.time_since_build, self.max_disp = clock
         self.rebuilds += rebuilds
         self.steps += n_steps

@@ -37,8 +37,8 @@ def _cell(u, n_cells):
 def sort_by_cell(particles, box_length, n_cells):
     """Reorder the particles by cell (row-major); returns the cell start offsets.
 
-    Positions, velocities, displacements and labels are permuted; densities and
-    forces are not (the caller recomputes them after a rebuild).
+    Positions, velocities, displacements, densities (the continuity density is a state)
+    and labels are permuted; forces are not (the caller recomputes them after a rebuild).
     """
     x, y = particles.x, particles.y
     n = x.shape[0]
@@ -57,7 +57,8 @@ def sort_by_cell(particles, box_length, n_cells):
     for i in range(n):
         order[fill[cell[i]]] = i
         fill[cell[i]] += 1
-    for values in (x, y, particles.vx, particles.vy, particles.disp_x, particles.disp_y):
+    for values in (x, y, particles.vx, particles.vy, particles.disp_x, particles.disp_y,
+                   particles.d):
         values[:] = values[order]
     particles.ids[:] = particles.ids[order]
     return start

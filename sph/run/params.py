@@ -10,7 +10,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from ..engine.forces import VISCOUS_FORCES
+from ..engine.forces import DENSITIES, VISCOUS_FORCES
 from ..engine.kernel import KERNELS
 from ..errors import ParameterError
 
@@ -35,6 +35,7 @@ class Params:
                 paper's is Lucy's)
     viscous_force  the dissipative pair force (:data:`sph.engine.forces.VISCOUS_FORCES`;
                 the paper's is Eq. 5, "espanol-revenga")
+    density     summation (Eq. 1, the paper's) or continuity (:data:`sph.engine.forces.DENSITIES`)
     mach        Ma = shear_rate L / c_s
     eta0        input shear viscosity [mass/(length time)] (Eq. 5)
     gamma       exponent of the equation of state (Eq. 6)
@@ -52,6 +53,7 @@ class Params:
     kappa: float = 3.0
     kernel: str = "lucy"
     viscous_force: str = "espanol-revenga"
+    density: str = "summation"
     mach: float = 0.1
     eta0: float = 0.1
     gamma: float = 7.0
@@ -102,6 +104,8 @@ class Params:
              f"one of {', '.join(KERNELS)}")
         need("viscous_force", isinstance(self.viscous_force, str)
              and self.viscous_force in VISCOUS_FORCES, f"one of {', '.join(VISCOUS_FORCES)}")
+        need("density", isinstance(self.density, str) and self.density in DENSITIES,
+             f"one of {', '.join(DENSITIES)}")
         need("seed", isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0,
              "an integer >= 0 is required")
 
@@ -166,6 +170,6 @@ class Params:
                 value = attrs[name]
                 value = value.item() if hasattr(value, "item") else value
                 kwargs[name] = (int(value) if name in ("n_side", "seed") else
-                                str(value) if name in ("boundary", "kernel", "viscous_force")
+                                str(value) if name in ("boundary", "kernel", "viscous_force", "density")
                                 else float(value))
         return cls(**kwargs)

@@ -9,7 +9,7 @@ import sys
 from sph.campaign.config import steps_at
 from sph.data.contract import format_value, scheme_name
 from sph.data.fingerprint import stage_fingerprint
-from sph.engine.forces import VISCOUS_FORCES
+from sph.engine.forces import DENSITIES, VISCOUS_FORCES
 from sph.engine.kernel import KERNELS
 
 CAMPAIGN = config["campaign"]
@@ -23,8 +23,8 @@ BENCH = f"{RESULTS}/benchmarks"
 
 N_SIDE = str(config["model"]["n_side"])
 KAPPA = format_value(config["model"]["kappa"])
-# the model's scheme; every run's path starts with its kernel and viscous force
-SCHEME = {"kernel": config["model"]["kernel"], "viscous_force": config["model"]["viscous_force"]}
+# the model's scheme; every run's path starts with its kernel, viscous force and density
+SCHEME = {name: config["model"][name] for name in ("kernel", "viscous_force", "density")}
 DT_FACTORS = [1.0, config["timestep_check"]["dt_factor"]]
 # Code fingerprints per stage: an edit to the engine re-runs the simulations, an edit to
 # the analysis re-runs the analysis, an edit to the figure code only redraws.
@@ -54,6 +54,7 @@ ENGINE_MEM_MB = 600 + IN_JOB_SNAKEMAKE_MB
 wildcard_constraints:
     kernel="|".join(KERNELS),
     viscous_force="|".join(VISCOUS_FORCES),
+    density="|".join(DENSITIES),
     n_side=r"[0-9]+",
     kappa=r"[0-9.e+-]+",
     mach=r"[0-9.e+-]+",
@@ -73,9 +74,9 @@ SNAPSHOT_POINTS = [(format_value(p["mach"]), format_value(p["eta0"]))
                    for p in config["snapshots"]["points"]]
 
 WARMUP = f"{RESULTS}/warmup/numba_cache.txt"
-PRERUN = "{kernel}/{viscous_force}/n{n_side}/kappa{kappa}/ma{mach}_seed{seed}"
+PRERUN = "{kernel}/{viscous_force}/{density}/n{n_side}/kappa{kappa}/ma{mach}_seed{seed}"
 STATE = f"{RESULTS}/relax/{PRERUN}.nc"
-RUN = "{kernel}/{viscous_force}/n{n_side}/kappa{kappa}/ma{mach}/eta{eta0}/dt{factor}_seed{seed}"
+RUN = "{kernel}/{viscous_force}/{density}/n{n_side}/kappa{kappa}/ma{mach}/eta{eta0}/dt{factor}_seed{seed}"
 SERIES = f"{RESULTS}/shear/{RUN}.nc"
 POINT = f"{RESULTS}/points/{RUN}.nc"
 ALL_POINTS = expand(POINT, **SCHEME, n_side=N_SIDE, kappa=KAPPA, mach=MACHS, eta0=ETA0S, factor=FACTORS, seed=SEEDS)
@@ -109,8 +110,7 @@ SIZE_POINTS = expand(POINT, **SCHEME, n_side=[str(n) for n in SIZES["n_side"]], 
 SIZE_SUMMARY = f"{RESULTS}/size_summary.nc"
 SCHEMES = config["schemes"]
 # the model's own scheme first, then the study's others, each once
-SCHEME_LIST = list({scheme_name(s["kernel"], s["viscous_force"]): s
-                    for s in [SCHEME, *SCHEMES["models"]]}.values())
+SCHEME_LIST = list({scheme_name(**s): s for s in [SCHEME, *SCHEMES["models"]]}.values())
 SCHEME_POINTS = [POINT.format(**s, n_side=N_SIDE, kappa=KAPPA, mach=m, eta0=e,
                               factor=format_value(1.0), seed=SEEDS[0])
                  for s in SCHEME_LIST for m in fmt(SCHEMES["mach"]) for e in fmt(SCHEMES["eta0"])]
@@ -121,7 +121,7 @@ RUN_SCHEMES = SCHEME_LIST if SCHEMES["models"] else [SCHEME]
 def snapshot_every(wildcards):
     """Steps between snapshots: count per run, on the sample grid; 0 where none are wanted."""
     if ((wildcards.mach, wildcards.eta0) not in SNAPSHOT_POINTS or wildcards.kappa != KAPPA
-            or (wildcards.kernel, wildcards.viscous_force) != tuple(SCHEME.values())
+            or tuple(wildcards[name] for name in SCHEME) != tuple(SCHEME.values())
             or wildcards.n_side != N_SIDE or float(wildcards.factor) != 1.0):
         return 0
     shear = config["shear"]

@@ -1,5 +1,5 @@
 """Stage 1: warm the numba cache once, then relax a perturbed lattice per (kernel, viscous
-force, n_side, kappa, mach, seed)."""
+force, density, n_side, kappa, mach, seed)."""
 
 
 rule warm_numba_cache:
@@ -14,7 +14,7 @@ rule warm_numba_cache:
         code=CODE["engine"],
         tmp=lambda wildcards, output: os.path.dirname(output.marker),
         # each scheme the campaign runs compiles its own loops
-        schemes=" ".join(f"{s['kernel']},{s['viscous_force']}" for s in RUN_SCHEMES),
+        schemes=" ".join(",".join(s[name] for name in SCHEME) for s in RUN_SCHEMES),
     log:
         f"{LOGS}/warm_numba_cache.log",
     benchmark:
@@ -23,8 +23,9 @@ rule warm_numba_cache:
         **job_resources(mem_mb=ENGINE_MEM_MB),
     shell:
         "(export NUMBA_NUM_THREADS={threads}; "
-        "for scheme in {params.schemes}; do IFS=, read kernel force <<< $scheme; "
+        "for scheme in {params.schemes}; do IFS=, read kernel force density <<< $scheme; "
         "sph relax --mach 3 --n-side 8 --kappa 2.5 --kernel $kernel --viscous-force $force "
+        "--density $density "
         "--out {params.tmp}/state.nc --quiet && "
         "sph shear {params.tmp}/state.nc --eta0 0.01 --steps 20 --sample-every 10 "
         "--accel-every 10 --snapshot-every 10 --out {params.tmp}/series.nc --quiet && "
@@ -59,5 +60,6 @@ rule relax:
         "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "
         "--n-side {wildcards.n_side} --kappa {wildcards.kappa} "
         "--kernel {wildcards.kernel} --viscous-force {wildcards.viscous_force} "
+        "--density {wildcards.density} "
         "--gamma {params.gamma} --relax-eta0 {params.relax[eta0]} "
         "--max-steps {params.relax[max_steps]} --out {output.state} > {log} 2>&1"

@@ -47,6 +47,11 @@ properties:
         type: string
         enum: &viscous_forces [espanol-revenga, espanol-revenga-3d, morris, monaghan]
         default: espanol-revenga
+      density:
+        description: "number density: summation (the paper's Eq. 1) or continuity (integrated from the summation density of a run's first configuration, d_i += dt sum_j (w'_ij / r_ij) r_ij . v_ij); see sph.engine.forces"
+        type: string
+        enum: &densities [summation, continuity]
+        default: summation
       gamma:
         description: exponent of the equation of state (Eq. 6; not given in the paper, 7 is usual)
         type: number
@@ -244,13 +249,13 @@ properties:
         items: {type: number, exclusiveMinimum: 0}
         default: [1.0e-4]
   schemes:
-    description: scheme study beyond the paper, the implicit viscosities of other SPH schemes (kernel and viscous force) at model's n_side and kappa; runs at the reference dt and the first seed, shear.steps each, from each scheme's own prerun; an empty models list runs none
+    description: scheme study beyond the paper, the implicit viscosities of other SPH schemes (kernel, viscous force and density) at model's n_side and kappa; runs at the reference dt and the first seed, shear.steps each, from each scheme's own prerun; an empty models list runs none
     type: object
     additionalProperties: false
     default: {}
     properties:
       models:
-        description: the schemes beside model's own (whose runs are the main grid's), each a kernel and a viscous force
+        description: the schemes beside model's own (whose runs are the main grid's), each a kernel, a viscous force and a density (summation unless given)
         type: array
         items:
           type: object
@@ -265,6 +270,11 @@ properties:
               description: dissipative pair force (as model.viscous_force)
               type: string
               enum: *viscous_forces
+            density:
+              description: number density (as model.density)
+              type: string
+              enum: *densities
+              default: summation
         default: []
       mach:
         description: Mach numbers of the study (each needs its prerun, so a scheme's runs start from its own relaxation)
