@@ -189,18 +189,21 @@ def test_short_sheared_run_eta_diss_and_energy_balance(viscous_run):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kernel, viscous_force, density",
-                         [(k, "espanol-revenga", "summation") for k in KERNELS][1:]
-                         + [("lucy", v, "summation") for v in list(VISCOUS_FORCES)[1:]]
-                         + [("lucy", "espanol-revenga", "continuity")])
-def test_short_sheared_run_of_another_model(relaxed_ma01, kernel, viscous_force, density):
-    """Ma 0.1, eta0 = 0.1, 6000 steps with each other kernel, viscous force and density
-    (from the paper-model state relabelled; the first 1000 steps let it adjust): eta_diss is the
+@pytest.mark.parametrize("kernel, viscous_force, density, gamma",
+                         [(k, "espanol-revenga", "summation", 7.0) for k in KERNELS][1:]
+                         + [("lucy", v, "summation", 7.0) for v in list(VISCOUS_FORCES)[1:]]
+                         + [("lucy", "espanol-revenga", "continuity", 7.0),
+                            ("lucy", "espanol-revenga", "summation", 3.0)])
+def test_short_sheared_run_of_another_model(relaxed_ma01, kernel, viscous_force, density, gamma):
+    """Ma 0.1, eta0 = 0.1, 6000 steps with each other kernel, viscous force, density and
+    EOS exponent (from the paper-model state relabelled; the first 1000 steps let it
+    adjust): eta_diss is the
     continuum value of the convergence test above (eta0; 25/24 eta0 for the 3D
     coefficients) less at most 5%: the quadrature error of ~28 neighbours (1.0-3.1% on
     the lattice, a deficit with every kernel but the quadric's +0.2%) and the density's
     bias (up to 1%, squared).
-    Measured: 1.3-3.7% below with the kernels, 2.2% with the continuity density. The artificial viscosity (continuum
+    Measured: 1.3-3.7% below with the kernels, 2.2% with the continuity density and with
+    gamma = 3. The artificial viscosity (continuum
     0.956 eta0) may fall up to 15% below: its switch on approaching pairs makes eta_diss
     depend at first order on the anisotropy of the sheared pair distribution and on the
     non-affine relative velocities, which cancel at first order in a force on every pair.
@@ -209,7 +212,8 @@ def test_short_sheared_run_of_another_model(relaxed_ma01, kernel, viscous_force,
     above."""
     lowest = 0.85 if viscous_force == "monaghan" else 0.95
     expected = reference.continuum_eta_diss(viscous_force, kernel)[0]
-    scheme = {"kernel": kernel, "viscous_force": viscous_force, "density": density}
+    scheme = {"kernel": kernel, "viscous_force": viscous_force, "density": density,
+              "gamma": gamma}
     p = sph.state_params(relaxed_ma01, eta0=0.1, **scheme)
     state = relaxed_ma01.assign_attrs(**scheme)
     series = sph.shear(state, p, steps=6000, sample_every=50, accel_every=0, progress=False)

@@ -61,6 +61,23 @@ def test_every_viscous_force_matches_the_reference(viscous_force, time):
     assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
 
 
+@pytest.mark.parametrize("gamma", [1.0, 3.0, 7.5])
+def test_any_eos_exponent_matches_the_reference(gamma):
+    """The EOS exponent of Eq. (6) is any gamma >= 1: forces and virials against the
+    all-images reference with p = p0 [(rho/rho0)^gamma - 1] (1e-9 relative, as above)."""
+    p = sph.Params(n_side=24, mach=3.0, eta0=0.3, gamma=gamma)
+    engine = Integrator(p, *random_configuration(p, seed=13), time=0.37)
+    obs = dict(zip(OBSERVABLES, engine.measure()))
+    ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
+                           engine.offset)
+    scale = np.abs(ref["fx"]).max()
+    np.testing.assert_allclose(engine.fx, ref["fx"], rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(engine.fy, ref["fy"], rtol=0, atol=1e-9 * scale)
+    wc = ref["W_cons"]
+    got = np.array([[obs["Wc_xx"], obs["Wc_xy"]], [obs["Wc_xy"], obs["Wc_yy"]]])
+    np.testing.assert_allclose(got, wc, rtol=1e-9, atol=1e-12 * np.abs(wc).max())
+
+
 @pytest.mark.parametrize("kernel", ["lucy", "cubic"])
 def test_continuity_density_advances_at_the_reference_rate(kernel):
     """One step with the continuity density, random positions and velocities in a sheared
