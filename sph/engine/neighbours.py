@@ -126,10 +126,24 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
                     col0, width = int(math.floor(cx + shift)) - reach, 2 * reach + 2
                 else:
                     image, col0, width = 0, cx - reach, 2 * reach + 1
+                    if reach <= cx < n_cells - reach:  # the common case: one run, no image
+                        if row * n_cells + cx + reach >= cy * n_cells + cx:
+                            run_first[n_runs] = row * n_cells + cx - reach
+                            run_last[n_runs] = row * n_cells + cx + reach
+                            x_shift[n_runs] = 0.0
+                            y_shift[n_runs] = 0.0
+                            n_runs += 1
+                        continue
                 for k in range(width):
                     col = col0 + k
-                    wraps = (col + 2 * n_cells) // n_cells - 2  # col0 >= -n_cells - reach
-                    cj = row * n_cells + col - wraps * n_cells
+                    wraps = 0  # the x image of the column (no division: it is slow)
+                    while col < 0:
+                        col += n_cells
+                        wraps -= 1
+                    while col >= n_cells:
+                        col -= n_cells
+                        wraps += 1
+                    cj = row * n_cells + col
                     shift_x = image * offset + wraps * box_length
                     if k > 0 and cj == run_last[n_runs - 1] + 1 and shift_x == x_shift[n_runs - 1]:
                         run_last[n_runs - 1] = cj
