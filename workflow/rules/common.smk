@@ -33,7 +33,7 @@ CODE = {stage: stage_fingerprint(stage) for stage in ("engine", "run", "analysis
 shell.prefix(f"set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.executable))}:$PATH; ")
 # Measured on one core: about 3e6 particle-steps/s (python -m sph.bench, N = 1024) on a
 # fast machine, 1.2e6 in a campaign's run on the development machine (Xeon @ 2.00 GHz, two
-# runs side by side as fast each as one alone), and up to 1.65 times less in the kinetic
+# runs side by side as fast each as one alone), and up to 1.45 times less in the kinetic
 # regime (Ma 3, eta0 <= 1e-4: a list rebuild nearly every step). Hence the margin of 8 on
 # 2.5e6. The cost grows with the number of neighbours, as kappa^2 (measured at kappa = 3).
 PARTICLE_STEPS_PER_SECOND = 2.5e6
