@@ -14,6 +14,26 @@ from . import reference
 from .conftest import random_configuration
 
 
+def assert_forces_match(engine, ref):
+    """The engine's forces equal the reference's to 1e-9 of the largest (sums of a few
+    thousand terms in a different order)."""
+    scale = np.abs(ref["fx"]).max()
+    np.testing.assert_allclose(engine.fx, ref["fx"], rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(engine.fy, ref["fy"], rtol=0, atol=1e-9 * scale)
+
+
+def assert_virial_matches(obs, ref, force):
+    """The virial W^ab of the conservative ("cons") or dissipative ("diss") force equals
+    the reference's to 1e-9 relative."""
+    if force == "cons":
+        got = np.array([[obs["Wc_xx"], obs["Wc_xy"]], [obs["Wc_xy"], obs["Wc_yy"]]])
+    else:
+        got = np.array([[obs["Wd_xx"], obs["Wd_xy"]], [obs["Wd_yx"], obs["Wd_yy"]]])
+    want = ref["W_cons" if force == "cons" else "W_diss"]
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-12 * np.abs(want).max())
+
+
+
 @pytest.mark.parametrize("kernel", KERNELS)
 @pytest.mark.parametrize("n_side", [12, 24])  # brute-force pair search / cell list
 @pytest.mark.parametrize("time", [0.0, 0.37, 1.8])
@@ -31,14 +51,9 @@ def test_engine_matches_all_images_reference(n_side, time, kernel):
                            engine.offset)
     assert engine.n_interacting == len(ref["pairs"][0])
     np.testing.assert_allclose(engine.d, ref["d"], rtol=1e-12)
-    scale = np.abs(ref["fx"]).max()
-    np.testing.assert_allclose(engine.fx, ref["fx"], rtol=0, atol=1e-9 * scale)
-    np.testing.assert_allclose(engine.fy, ref["fy"], rtol=0, atol=1e-9 * scale)
-    wc, wd = ref["W_cons"], ref["W_diss"]
-    got_c = np.array([[obs["Wc_xx"], obs["Wc_xy"]], [obs["Wc_xy"], obs["Wc_yy"]]])
-    got_d = np.array([[obs["Wd_xx"], obs["Wd_xy"]], [obs["Wd_yx"], obs["Wd_yy"]]])
-    np.testing.assert_allclose(got_c, wc, rtol=1e-9, atol=1e-12 * np.abs(wc).max())
-    np.testing.assert_allclose(got_d, wd, rtol=1e-9, atol=1e-12 * np.abs(wd).max())
+    assert_forces_match(engine, ref)
+    assert_virial_matches(obs, ref, "cons")
+    assert_virial_matches(obs, ref, "diss")
     assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
 
 
@@ -52,12 +67,8 @@ def test_every_viscous_force_matches_the_reference(viscous_force, time):
     obs = dict(zip(OBSERVABLES, engine.measure()))
     ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
                            engine.offset)
-    scale = np.abs(ref["fx"]).max()
-    np.testing.assert_allclose(engine.fx, ref["fx"], rtol=0, atol=1e-9 * scale)
-    np.testing.assert_allclose(engine.fy, ref["fy"], rtol=0, atol=1e-9 * scale)
-    wd = ref["W_diss"]
-    got = np.array([[obs["Wd_xx"], obs["Wd_xy"]], [obs["Wd_yx"], obs["Wd_yy"]]])
-    np.testing.assert_allclose(got, wd, rtol=1e-9, atol=1e-12 * np.abs(wd).max())
+    assert_forces_match(engine, ref)
+    assert_virial_matches(obs, ref, "diss")
     assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
 
 
@@ -70,12 +81,8 @@ def test_any_eos_exponent_matches_the_reference(gamma):
     obs = dict(zip(OBSERVABLES, engine.measure()))
     ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
                            engine.offset)
-    scale = np.abs(ref["fx"]).max()
-    np.testing.assert_allclose(engine.fx, ref["fx"], rtol=0, atol=1e-9 * scale)
-    np.testing.assert_allclose(engine.fy, ref["fy"], rtol=0, atol=1e-9 * scale)
-    wc = ref["W_cons"]
-    got = np.array([[obs["Wc_xx"], obs["Wc_xy"]], [obs["Wc_xy"], obs["Wc_yy"]]])
-    np.testing.assert_allclose(got, wc, rtol=1e-9, atol=1e-12 * np.abs(wc).max())
+    assert_forces_match(engine, ref)
+    assert_virial_matches(obs, ref, "cons")
 
 
 @pytest.mark.parametrize("kernel", ["lucy", "cubic"])
@@ -98,9 +105,7 @@ def test_continuity_density_advances_at_the_reference_rate(kernel):
     assert np.abs(got - rate).max() < 1e-9 * np.abs(rate).max()
     ref = reference.forces(p, engine.x, engine.y, half_vx, half_vy, p.eta0, p.shear_rate,
                            engine.offset, d=engine.d)
-    scale = np.abs(ref["fx"]).max()
-    np.testing.assert_allclose(engine.fx, ref["fx"], rtol=0, atol=1e-9 * scale)
-    np.testing.assert_allclose(engine.fy, ref["fy"], rtol=0, atol=1e-9 * scale)
+    assert_forces_match(engine, ref)
 
 
 @pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS]

@@ -203,6 +203,10 @@ BAD_CONFIGS = {
     "scheme study kernel unknown": ("schemes: {models: [{kernel: gauss, viscous_force: morris}]}\n",
                                     "schemes.models[0].kernel = 'gauss'"),
     "scheme study key missing": ("schemes: {models: [{kernel: cubic}]}\n", "schemes.models[0]"),
+    "scheme study density unknown": ("schemes: {models: [{kernel: cubic, viscous_force: morris, "
+                                     "density: pressure}]}\n",
+                                     "schemes.models[0].density = 'pressure'"),
+    "model density unknown": ("model: {density: pressure}\n", "density = 'pressure'"),
     "scheme study Mach not finite": ("schemes: {mach: [.inf]}\n", "schemes.mach[0] = inf"),
 }
 
@@ -326,6 +330,19 @@ def dry_run_priorities(where: Path, *configs: str) -> list[tuple[str, dict, floa
         elif words[:1] == ["priority:"]:
             jobs[-1][2] = float(words[1])
     return [tuple(job) for job in jobs]
+
+
+def test_a_scheme_without_a_density_has_the_summation(tmp_path):
+    """A scheme study's model that names no density relaxes and runs with the summation
+    density (the schema's default), one that names it with its own."""
+    where = workflow_copy(tmp_path)
+    (where / "schemes.yaml").write_text(
+        "schemes: {models: [{kernel: cubic, viscous_force: morris},\n"
+        "  {kernel: cubic, viscous_force: morris, density: continuity}]}\n")
+    jobs = dry_run_priorities(where, "config/smoke.yaml", "schemes.yaml")
+    densities = {w["density"] for rule, w, _ in jobs
+                 if rule == "relax" and (w["kernel"], w["viscous_force"]) == ("cubic", "morris")}
+    assert densities == {"summation", "continuity"}
 
 
 def test_the_costliest_runs_are_scheduled_first(tmp_path):

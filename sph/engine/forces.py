@@ -142,16 +142,22 @@ def pair_density(density, kernel, q, w0, h, dt_r_dot_v):
     raise NotImplementedError("pair_density is resolved at compile time in numba code")
 
 
+def _summed(density) -> bool:
+    """True if the literal string type ``density`` names the summation density."""
+    literal_choice(density, DENSITIES, "density")
+    return density.literal_value == "summation"
+
+
 @overload(density_start, inline="always")
 def _density_start(density, d_old, w_self):
-    if literal_choice(density, DENSITIES, "density") == DENSITIES["summation"]:
+    if _summed(density):
         return lambda density, d_old, w_self: w_self
     return lambda density, d_old, w_self: d_old
 
 
 @overload(pair_density, inline="always")
 def _pair_density(density, kernel, q, w0, h, dt_r_dot_v):
-    if literal_choice(density, DENSITIES, "density") == DENSITIES["summation"]:
+    if _summed(density):
         return lambda density, kernel, q, w0, h, dt_r_dot_v: kernel_w(kernel, q, w0)
     return lambda density, kernel, q, w0, h, dt_r_dot_v: (
         kernel_dw_over_r(kernel, q, w0, h) * dt_r_dot_v)
