@@ -265,3 +265,29 @@ def test_engine_saved_mid_run_continues_bit_for_bit(density):
     assert resumed.rebuilds > 1
     for name in ("x", "vx", "d", "fx", "ids"):
         assert np.array_equal(getattr(resumed, name), getattr(whole, name)), name
+
+
+@pytest.mark.parametrize("blocks_before_save", [1, 2])
+def test_engine_saved_while_building_the_pairs_at_every_step_continues_bit_for_bit(
+        blocks_before_save):
+    """In the kinetic regime (Ma 3, eta0 = 1e-5, peculiar velocities of 3 c_s) the list
+    lasts about a step and the engine builds the pairs inside h at every step instead.
+    Saved when it has just chosen that (1 block of 200 steps) or while in it (2), and
+    restored, it ends where the uninterrupted run does, to the bit."""
+    params = sph.Params(n_side=16, mach=3.0, eta0=1e-5)
+    rng = np.random.default_rng(5)
+    x, y = sph.run.lattice.perturbed_lattice(params, 0.3, rng)
+    vx, vy = 3.0 * params.c_s * rng.standard_normal((2, params.n_particles))
+    dt = sph.engine.timestep.choose_time_step(params).dt
+    whole = Integrator(params, x, y, vx, vy)
+    halves = Integrator(params, x, y, vx, vy)
+    for _ in range(blocks_before_save):
+        whole.advance(200, dt)
+        halves.advance(200, dt)
+    assert halves.direct and halves.lists_direct == (blocks_before_save == 2)
+    whole.advance(200, dt)
+    resumed = Integrator.restore(params, halves.save())
+    resumed.advance(200, dt)
+    assert resumed.lists_direct
+    for name in ("x", "vx", "d", "fx", "ids"):
+        assert np.array_equal(getattr(resumed, name), getattr(whole, name)), name

@@ -6,7 +6,7 @@ import pytest
 import sph
 from sph.analysis.statistics import block_average, velocity_profile, viscosity
 from sph.engine.box import streaming_velocity
-from sph.engine.integrate import Integrator
+from sph.engine.integrate import DIRECT_WINDOWS, Integrator
 from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.kernel import KERNELS
 from sph.engine.stress import observables
@@ -259,3 +259,33 @@ def test_same_seed_same_output_bit_for_bit():
     for name in ("P_xy_kin", "P_xy_pot", "P_xy_diss", "accel_x"):
         assert np.array_equal(r1[name].values, r2[name].values)
     assert not np.array_equal(s1.x.values, s3.x.values)
+
+
+def test_the_pairs_are_built_at_every_step_only_while_a_list_would_not_last(relaxed_small_ma3,
+                                                                            relaxed_ma01):
+    """Kinetic regime (Ma 3, eta0 = 1e-5, peculiar velocities of 3 c_s): after a window
+    of 64 steps with a rebuild nearly every step, the engine builds the pairs inside h
+    at every step from the next step on. A calm flow (Ma 0.1, eta0 = 0.01) put in that
+    mode goes back to a Verlet list after DIRECT_WINDOWS windows, which then lasts
+    many steps."""
+    p, engine = sheared_engine(relaxed_small_ma3, 1e-5)
+    rng = np.random.default_rng(3)
+    engine.vx[:] += 3.0 * p.c_s * rng.standard_normal(p.n_particles)
+    engine.vy[:] += 3.0 * p.c_s * rng.standard_normal(p.n_particles)
+    dt = choose_time_step(p).dt
+    engine.advance(64, dt)
+    assert engine.direct and not engine.lists_direct
+    before = engine.rebuilds
+    engine.advance(64, dt)
+    assert engine.lists_direct and engine.rebuilds - before == 64
+
+    p, calm = sheared_engine(relaxed_ma01, 1e-2)
+    calm.direct = True
+    dt = choose_time_step(p).dt
+    for _ in range(DIRECT_WINDOWS):
+        assert calm.direct
+        calm.advance(64, dt)
+    assert not calm.direct
+    before = calm.rebuilds
+    calm.advance(640, dt)
+    assert not calm.lists_direct and calm.rebuilds - before <= 640 / 8

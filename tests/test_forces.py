@@ -34,6 +34,21 @@ def assert_virial_matches(obs, ref, force):
 
 
 
+def assert_all_match_the_reference(p, engine, raw):
+    """Densities (1e-12), forces, virials and dissipation (1e-9) of ``engine``, with the
+    raw observables ``raw``, equal the all-images reference's, and so do its pairs
+    inside h in number; compared in the engine's order (it wraps and reorders)."""
+    obs = dict(zip(OBSERVABLES, raw))
+    ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
+                           engine.offset)
+    assert engine.n_interacting == len(ref["pairs"][0])
+    np.testing.assert_allclose(engine.d, ref["d"], rtol=1e-12)
+    assert_forces_match(engine, ref)
+    assert_virial_matches(obs, ref, "cons")
+    assert_virial_matches(obs, ref, "diss")
+    assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
+
+
 @pytest.mark.parametrize("kernel", KERNELS)
 @pytest.mark.parametrize("n_side", [12, 24])  # brute-force pair search / cell list
 @pytest.mark.parametrize("time", [0.0, 0.37, 1.8])
@@ -45,16 +60,24 @@ def test_engine_matches_all_images_reference(n_side, time, kernel):
     p = sph.Params(n_side=n_side, mach=3.0, eta0=0.3, kernel=kernel)
     x, y, vx, vy = random_configuration(p, seed=n_side)
     engine = Integrator(p, x, y, vx, vy, time=time)
-    obs = dict(zip(OBSERVABLES, engine.measure()))
-    # the engine wraps and reorders particles; compare in its order
-    ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
-                           engine.offset)
-    assert engine.n_interacting == len(ref["pairs"][0])
-    np.testing.assert_allclose(engine.d, ref["d"], rtol=1e-12)
-    assert_forces_match(engine, ref)
-    assert_virial_matches(obs, ref, "cons")
-    assert_virial_matches(obs, ref, "diss")
-    assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
+    assert_all_match_the_reference(p, engine, engine.measure())
+
+
+@pytest.mark.parametrize("n_side", [12, 24])  # brute-force pair search / cell list
+@pytest.mark.parametrize("time", [0.0, 0.37, 1.8])
+def test_pairs_built_at_every_step_match_the_reference(n_side, time):
+    """Where a Verlet list would last one step (the kinetic regime), the engine builds
+    the pairs inside h directly, their geometry from the cell images of the build
+    instead of the minimum image: on the same random sheared configurations the
+    densities, forces, virials and dissipation equal the all-images reference (1e-9,
+    as above), after a step of zero length in that mode."""
+    p = sph.Params(n_side=n_side, mach=3.0, eta0=0.3)
+    engine = Integrator(p, *random_configuration(p, seed=n_side), time=time)
+    engine.direct = True
+    obs = engine.advance(1, 0.0)
+    assert engine.lists_direct
+    assert_all_match_the_reference(p, engine, obs)
+    assert engine.n_pairs == engine.n_interacting
 
 
 @pytest.mark.parametrize("viscous_force", list(VISCOUS_FORCES)[1:])

@@ -1,11 +1,12 @@
 """SPH density, equation of state and pair forces, Eqs. (1) and (4)-(6).
 
-Two passes over the Verlet list per force evaluation:
+A force evaluation takes the compact list of the pairs inside the support h with
+their geometry (dx, dy, r, image): :func:`pair_geometry` finds them in the Verlet
+list, or the list build writes it directly where a list would last one step
+(:mod:`sph.engine.neighbours`). Then two passes over it, which do no geometry:
 
 1. :func:`density_pass`: number density d_i = sum_k w(r_ik), self term
-   included (Eq. 1), or its continuity-equation update (:data:`DENSITIES`), and a
-   compact list of the pairs inside the support h with their geometry (dx, dy, r,
-   image), so the second pass does no geometry.
+   included (Eq. 1), or its continuity-equation update (:data:`DENSITIES`).
 2. :func:`force_pass`: p_i = p0 [(rho_i/rho0)^gamma - 1] (Eq. 6) with
    rho_i = m d_i, then for every pair once
 
@@ -251,52 +252,68 @@ def eos_pressure(rho, p0, rho0, gamma):
 
 
 @njit(cache=True, fastmath=FASTMATH)
-def density_pass(particles, lists, model, offset, dt, kernel, density):
-    """Number densities into ``particles.d``; the pairs with r < h into the compact list.
+def pair_geometry(particles, lists, model, offset):
+    """The pairs of the Verlet list inside h into the compact list, with dx, dy, r
+    [length] and the image sign s (:func:`sph.engine.box.separation`).
 
-    Input and output lists are compressed rows (see
-    :func:`sph.engine.neighbours.build_pairs`); ``compact_geo`` rows are dx, dy,
-    r and the image sign s. Branch-free: every listed pair is written, and the
-    write position advances only when r < h. ``kernel`` and ``density`` are names
-    (:data:`sph.engine.kernel.KERNELS`, :data:`DENSITIES`) as literal strings; the
-    continuity density advances by ``dt`` [time] with the velocities as they are
-    (dt = 0 leaves it). Returns the number of pairs inside h.
+    Compressed rows (see :func:`sph.engine.neighbours.build_pairs`), in list order.
+    Branch-free: every listed pair is written, and the write position advances only
+    when r < h. Returns the number of pairs inside h.
     """
-    x, y, vx, vy, d = particles.x, particles.y, particles.vx, particles.vy, particles.d
+    x, y = particles.x, particles.y
     first, neighbours = lists.first, lists.neighbours
     compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
-    box_length, h, w0 = model.box_length, model.h, model.w0
-    image_vx = model.shear_rate * box_length
+    box_length, h = model.box_length, model.h
     n = x.shape[0]
-    w_self = kernel_w(kernel, 0.0, w0)
-    for i in range(n):
-        d[i] = density_start(density, d[i], w_self)
     h2 = h * h
-    inv_h = 1.0 / h
     n_compact = np.uint64(0)
     for i in range(np.uint64(n)):
         compact_first[i] = n_compact
         xi = x[i]
         yi = y[i]
-        di = 0.0
         for k in range(np.uint64(first[i]), np.uint64(first[i + 1])):
             j = neighbours[k]
             dx, dy, s = separation(xi, yi, x[j], y[j], box_length, offset)
             r2 = dx * dx + dy * dy
-            r = math.sqrt(r2)
-            r_dot_v = dx * (vx[i] - vx[j] - s * image_vx) + dy * (vy[i] - vy[j])
-            w = pair_density(density, kernel, min(r * inv_h, 1.0), w0, h, dt * r_dot_v)
-            di += w
-            d[j] += w
             compact_j[n_compact] = j
             compact_geo[0, n_compact] = dx
             compact_geo[1, n_compact] = dy
-            compact_geo[2, n_compact] = r
+            compact_geo[2, n_compact] = math.sqrt(r2)
             compact_geo[3, n_compact] = s
             n_compact += np.uint64(r2 < h2)
-        d[i] += di
     compact_first[n] = n_compact
     return n_compact
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def density_pass(particles, lists, model, dt, kernel, density):
+    """Number densities into ``particles.d`` from the compact list.
+
+    ``kernel`` and ``density`` are names (:data:`sph.engine.kernel.KERNELS`,
+    :data:`DENSITIES`) as literal strings; the continuity density advances by
+    ``dt`` [time] with the velocities as they are (dt = 0 leaves it).
+    """
+    vx, vy, d = particles.vx, particles.vy, particles.d
+    compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
+    h, w0 = model.h, model.w0
+    image_vx = model.shear_rate * model.box_length
+    n = d.shape[0]
+    w_self = kernel_w(kernel, 0.0, w0)
+    for i in range(n):
+        d[i] = density_start(density, d[i], w_self)
+    inv_h = 1.0 / h
+    for i in range(np.uint64(n)):
+        di = 0.0
+        for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
+            j = compact_j[k]
+            dx = compact_geo[0, k]
+            dy = compact_geo[1, k]
+            r = compact_geo[2, k]
+            r_dot_v = dx * (vx[i] - vx[j] - compact_geo[3, k] * image_vx) + dy * (vy[i] - vy[j])
+            w = pair_density(density, kernel, min(r * inv_h, 1.0), w0, h, dt * r_dot_v)
+            di += w
+            d[j] += w
+        d[i] += di
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")

@@ -28,7 +28,7 @@ import numpy as np
 from numba import literally, njit, typeof, types
 
 from .box import image_offset, streaming_velocity, wrap
-from .forces import density_pass, force_pass, friction_scale, pair_friction
+from .forces import density_pass, force_pass, friction_scale, pair_friction, pair_geometry
 from .kernel import kernel_dw_over_r, kernel_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
 from .state import Model, PairLists, new_pair_lists, new_particles
@@ -36,40 +36,59 @@ from .stress import N_OBSERVABLES, accumulate_kinetic
 
 #: widest Verlet skin the adaptation may choose, as a fraction of h
 MAX_SKIN = 0.6
+#: windows (of 64 steps or more) that building the pairs at every step lasts before a
+#: Verlet list is tried again: in the kinetic regime a window with the list costs about
+#: 10% more a step (so trying costs under 1%), and a flow that has calmed down pays a
+#: third more a step until it is tried
+DIRECT_WINDOWS = 16
 
 
 @njit(cache=True)
-def _rebuild(particles, lists, box_length, n_cells, offset, rc):
-    """Sort by cell and build the Verlet list; the displacements start again from zero."""
+def _rebuild(particles, lists, box_length, n_cells, offset, rc, direct):
+    """Sort by cell and build the Verlet list of the pairs closer than rc, or, ``direct``,
+    the compact list of those closer than rc = h with their geometry (where a list
+    would last one step whatever its skin); the displacements start again from zero."""
     start = sort_by_cell(particles, box_length, n_cells)
-    neighbours = build_pairs(particles.x, particles.y, start, n_cells, box_length, offset, rc,
-                             lists.first, lists.neighbours)
-    compact_j, compact_geo = lists.compact_j, lists.compact_geo
-    if compact_j.shape[0] < neighbours.shape[0]:
-        compact_j = np.empty(neighbours.shape[0], dtype=compact_j.dtype)
-        compact_geo = np.empty((4, neighbours.shape[0]), dtype=compact_geo.dtype)
+    x, y = particles.x, particles.y
+    first, neighbours = lists.first, lists.neighbours
+    if direct:
+        compact_j, compact_geo = build_pairs(x, y, start, n_cells, box_length, offset, rc,
+                                             lists.compact_first, lists.compact_j, lists.compact_geo)
+        for k in range(np.uint64(lists.compact_first[-1])):  # r^2 -> r, as pair_geometry gives it
+            compact_geo[2, k] = math.sqrt(compact_geo[2, k])
+    else:
+        neighbours, _ = build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
+        compact_j, compact_geo = lists.compact_j, lists.compact_geo
+        if compact_j.shape[0] < neighbours.shape[0]:
+            compact_j = np.empty(neighbours.shape[0], dtype=compact_j.dtype)
+            compact_geo = np.empty((4, neighbours.shape[0]), dtype=compact_geo.dtype)
     particles.disp_x[:] = 0.0
     particles.disp_y[:] = 0.0
-    return PairLists(lists.first, neighbours, lists.compact_first, compact_j, compact_geo)
+    return PairLists(first, neighbours, lists.compact_first, compact_j, compact_geo)
 
 
 @njit(cache=True)
-def _forces(particles, lists, model, offset, obs, dt, kernel, viscous_force, density):
+def _forces(particles, lists, model, offset, obs, dt, geometry, kernel, viscous_force, density):
     """Densities (the continuity density advanced by ``dt``) and forces with the kernel,
-    viscous force and density so named (compiled for each)."""
+    viscous force and density so named (compiled for each); the compact list is taken
+    from the Verlet list first if ``geometry``, else it is the build's."""
     literally(kernel)
     literally(viscous_force)
     literally(density)
-    n_compact = density_pass(particles, lists, model, offset, dt, kernel, density)
+    if geometry:
+        pair_geometry(particles, lists, model, offset)
+    density_pass(particles, lists, model, dt, kernel, density)
     force_pass(particles, lists, model, obs, kernel, viscous_force)
-    return n_compact
+    return np.int64(lists.compact_first[-1])
 
 
 @njit(cache=True)
-def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs, kernel,
+def _advance(particles, lists, model, rc, n_cells, direct, clock, n_steps, dt, obs, kernel,
              viscous_force, density):
     """``n_steps`` steps of ``dt``; ``clock`` is (time, time since the build, largest
-    displacement since the build). Returns the lists, the clock and the rebuilds."""
+    displacement since the build). ``direct``: build the compact list at every step
+    (rc = h, ``n_cells`` for it) instead of keeping a Verlet list. Returns the lists,
+    the clock and the rebuilds."""
     literally(kernel)
     literally(viscous_force)
     literally(density)
@@ -100,12 +119,13 @@ def _advance(particles, lists, model, rc, n_cells, clock, n_steps, dt, obs, kern
         time_since_build += dt
         max_disp = max(max_disp, math.sqrt(step_max))
         wrap(x, y, vx, box_length, offset_now, image_vx)
-        if not list_still_valid(rc, model.h, shear_rate, max_disp, time_since_build):
-            lists = _rebuild(particles, lists, box_length, n_cells, offset_now, rc)
+        if direct or not list_still_valid(rc, model.h, shear_rate, max_disp, time_since_build):
+            lists = _rebuild(particles, lists, box_length, n_cells, offset_now, rc, direct)
             time_since_build = 0.0
             max_disp = 0.0
             rebuilds += 1
-        _forces(particles, lists, model, offset_now, obs, dt, kernel, viscous_force, density)
+        _forces(particles, lists, model, offset_now, obs, dt, not direct, kernel, viscous_force,
+                density)
         for i in range(n):
             vx[i] += 0.5 * dt * fx[i] * inv_m
             vy[i] += 0.5 * dt * fy[i] * inv_m
@@ -208,6 +228,11 @@ class Integrator:
         self.time_since_build = 0.0
         self.max_disp = 0.0
         self.window = (0, 0)  # steps and rebuilds since the skin was last reconsidered
+        # building the pairs inside h at every step instead of a Verlet list (the next
+        # step on), for how many windows, and how the current compact list was made
+        self.direct = False
+        self.direct_windows = 0
+        self.lists_direct = False
         self.n_interacting = None
 
     def _set_skin(self, skin: float) -> None:
@@ -215,12 +240,21 @@ class Integrator:
         self.rc = self.params.h * (1.0 + self.skin)
         self.n_cells = cells_per_side(self.params.box_length, self.rc)
 
+    @property
+    def _build(self) -> tuple[float, int]:
+        """(rc, cells a side) of the builds in the current mode."""
+        if self.direct:
+            return self.params.h, cells_per_side(self.params.box_length, self.params.h)
+        return self.rc, self.n_cells
+
     def _adapt_skin(self, n_steps: int, rebuilds: int) -> None:
         """Every 64 steps or more, reconsider the skin from the steps per rebuild:
         below 8 (a build costs about two steps) widen it by 1.5, above 64 narrow
         it back towards ``params.skin``; below 1.5 (particles move further in a
-        step than any affordable skin) go back to ``params.skin``, since a wider
-        list then only costs.
+        step than any affordable skin) build the pairs inside h at every step
+        instead (no skin, and the build writes the pair geometry, so a step costs
+        a build and the two passes), for :data:`DIRECT_WINDOWS` windows, and then
+        try a Verlet list of ``params.skin`` again.
 
         The kinetic regime moves particles fast: there a wider list that lasts
         beats rebuilding nearly every step. Deterministic (it depends only on
@@ -231,9 +265,17 @@ class Integrator:
         if steps < 64:
             return
         self.window = (0, 0)
+        if self.direct:
+            self.direct_windows += 1
+            if self.direct_windows >= DIRECT_WINDOWS:
+                self.direct, self.direct_windows = False, 0
+                self._set_skin(self.params.skin)
+                self.max_disp = math.inf  # the next step builds the list
+            return
         if steps < 1.5 * builds:
-            skin = self.params.skin
-        elif steps < 8 * builds:
+            self.direct = True
+            return
+        if steps < 8 * builds:
             skin = min(1.5 * self.skin, MAX_SKIN, 0.999 * 0.5 * self.params.box_length / self.params.h - 1)
         elif 64 * builds < steps:
             skin = max(self.skin / 1.5, self.params.skin)
@@ -247,8 +289,14 @@ class Integrator:
     def save(self) -> dict:
         """Everything needed to continue this run bit for bit (copies)."""
         saved = {name: np.copy(getattr(self.particles, name)) for name in self.SAVED}
+        n_compact = int(self.lists.compact_first[-1])
         saved.update(first=self.lists.first.copy(),
-                     neighbours=self.lists.neighbours[: self.n_pairs].copy(),
+                     neighbours=self.lists.neighbours[: int(self.lists.first[-1])].copy(),
+                     compact_first=self.lists.compact_first.copy(),
+                     compact_j=self.lists.compact_j[:n_compact].copy(),
+                     compact_geo=self.lists.compact_geo[:, :n_compact].copy(),
+                     direct=int(self.direct), direct_windows=self.direct_windows,
+                     lists_direct=int(self.lists_direct),
                      skin=self.skin, window=np.array(self.window), time=self.time,
                      time_since_build=self.time_since_build, max_disp=self.max_disp,
                      steps=self.steps, rebuilds=self.rebuilds)
@@ -262,12 +310,19 @@ class Integrator:
         for name in cls.SAVED:
             getattr(engine.particles, name)[...] = saved[name]
         neighbours = np.asarray(saved["neighbours"], dtype=np.uint32)
-        capacity = max(engine.lists.neighbours.shape[0], neighbours.shape[0])
+        compact_j = np.asarray(saved["compact_j"], dtype=np.uint32)
+        capacity = max(engine.lists.neighbours.shape[0], neighbours.shape[0], compact_j.shape[0])
         engine.lists = engine.lists._replace(
             first=np.asarray(saved["first"], dtype=np.uint32).copy(),
             neighbours=np.zeros(capacity, dtype=np.uint32),
+            compact_first=np.asarray(saved["compact_first"], dtype=np.uint32).copy(),
             compact_j=np.zeros(capacity, dtype=np.uint32), compact_geo=np.zeros((4, capacity)))
         engine.lists.neighbours[: neighbours.shape[0]] = neighbours
+        engine.lists.compact_j[: compact_j.shape[0]] = compact_j
+        engine.lists.compact_geo[:, : compact_j.shape[0]] = saved["compact_geo"]
+        engine.direct = bool(saved["direct"])
+        engine.direct_windows = int(saved["direct_windows"])
+        engine.lists_direct = bool(saved["lists_direct"])
         engine._set_skin(float(saved["skin"]))
         engine.window = tuple(int(v) for v in saved["window"])
         engine.time_since_build = float(saved["time_since_build"])
@@ -291,8 +346,10 @@ class Integrator:
     fy = property(lambda self: self.particles.fy, doc="forces F_y at the last evaluation")
 
     def _rebuild(self):
-        self.lists = _rebuild(self.particles, self.lists, self.model.box_length, self.n_cells,
-                              self.offset, self.rc)
+        rc, n_cells = self._build
+        self.lists = _rebuild(self.particles, self.lists, self.model.box_length, n_cells,
+                              self.offset, rc, self.direct)
+        self.lists_direct = self.direct
         self.time_since_build = 0.0
         self.max_disp = 0.0
 
@@ -300,16 +357,20 @@ class Integrator:
         """Densities and forces of the current configuration (a continuity density as it
         is, or ``density`` so named instead of the run's)."""
         return _call(_forces, self.particles, self.lists, self.model, self.offset, obs, 0.0,
-                     self.params.kernel, self.params.viscous_force,
+                     not self.lists_direct, self.params.kernel, self.params.viscous_force,
                      density or self.params.density)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
         obs = np.zeros(N_OBSERVABLES)
+        rc, n_cells = self._build
         self.lists, clock, rebuilds = _call(
-            _advance, self.particles, self.lists, self.model, self.rc, self.n_cells,
+            _advance, self.particles, self.lists, self.model, rc, n_cells, self.direct,
             (self.time, self.time_since_build, self.max_disp), n_steps, dt, obs,
             self.params.kernel, self.params.viscous_force, self.params.density)
+        if n_steps > 0:
+            self.lists_direct = self.direct
+            self.n_interacting = int(self.lists.compact_first[-1])
         self.time, self.time_since_build, self.max_disp = clock
         self.rebuilds += rebuilds
         self.steps += n_steps
@@ -323,14 +384,21 @@ class Integrator:
         accumulate_kinetic(self.particles, self.model, obs)
         return obs
 
+    def _pair_list(self):
+        """(first, j) of the list the forces were taken from: the Verlet list, or the
+        compact list where it was built directly."""
+        if self.lists_direct:
+            return self.lists.compact_first, self.lists.compact_j
+        return self.lists.first, self.lists.neighbours
+
     @property
     def n_pairs(self) -> int:
-        """Pairs in the Verlet list (closer than h + skin at the last build)."""
-        return int(self.lists.first[-1])
+        """Pairs in that list (closer than h + skin at the last build, or than h)."""
+        return int(self._pair_list()[0][-1])
 
     def listed_pairs(self) -> set:
-        """The Verlet list as a set of (i, j), storage order, for tests."""
-        first, neighbours = self.lists.first, self.lists.neighbours
+        """That list as a set of (i, j), storage order, for tests."""
+        first, neighbours = self._pair_list()
         return {(i, int(j)) for i in range(self.params.n_particles)
                 for j in neighbours[first[i]:first[i + 1]]}
 

@@ -9,6 +9,11 @@ within ``reach`` rows and columns are scanned (5 x 5 cells of at least rc/2, or
 3 x 3 of at least rc in small boxes); in a row reached across the top or bottom
 edge the x range is shifted by the image offset and spans one cell more.
 
+Where the list would last about one step whatever its skin (the kinetic regime),
+the integrator instead builds the pairs closer than h at every step and has the
+build write their geometry (dx, dy, r^2 and the image) as it tests them: the
+compact list of :mod:`sph.engine.forces`, with no skin and no second geometry pass.
+
 The list stays valid while no pair can have come from beyond rc to within h.
 With D = 2 max_i |peculiar displacement of i since the build| and the affine
 drift of the shear, a pair's distance r obeys
@@ -19,7 +24,8 @@ r(t) >= (r0 + D) exp(-shear_rate t) - 2 D (Gronwall on dr/dt = shear_rate y_ij e
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import overload
 
 from .box import separation
 
@@ -71,10 +77,52 @@ def _grown(neighbours, needed):
     return bigger
 
 
+def _grown_geometry(geometry, needed):
+    """``geometry`` with room for ``needed`` pairs (a larger copy), or None for None;
+    compiled code only."""
+    raise NotImplementedError("_grown_geometry is resolved at compile time in numba code")
+
+
+def _put_geometry(geometry, k, dx, dy, r2, s):
+    """Pair k's dx, dy, r^2 and image sign into ``geometry``; nothing for None;
+    compiled code only."""
+    raise NotImplementedError("_put_geometry is resolved at compile time in numba code")
+
+
+@overload(_grown_geometry, inline="always")
+def _grown_geometry_overload(geometry, needed):
+    if isinstance(geometry, types.NoneType):
+        return lambda geometry, needed: geometry
+
+    def grown(geometry, needed):
+        bigger = np.empty((geometry.shape[0], max(2 * geometry.shape[1], needed)),
+                          dtype=geometry.dtype)
+        bigger[:, : geometry.shape[1]] = geometry
+        return bigger
+    return grown
+
+
+@overload(_put_geometry, inline="always")
+def _put_geometry_overload(geometry, k, dx, dy, r2, s):
+    if isinstance(geometry, types.NoneType):
+        return lambda geometry, k, dx, dy, r2, s: None
+
+    def put(geometry, k, dx, dy, r2, s):
+        geometry[0, k] = dx
+        geometry[1, k] = dy
+        geometry[2, k] = r2
+        geometry[3, k] = s
+    return put
+
+
 @njit(cache=True)
-def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours):
+def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours, geometry=None):
     """Half Verlet list in compressed rows: the j > i of particle i closer than rc
     are ``neighbours[first[i]:first[i + 1]]``.
+
+    With a ``geometry`` array, the rows of each pair's dx, dy, r^2 [length^2] and
+    image sign s are written too (the compact list of :mod:`sph.engine.forces`,
+    when rc = h); ``geometry=None`` compiles without them.
 
     Particles must be sorted by cell (``start`` from :func:`sort_by_cell`). Cells
     are at least rc / reach wide, and the cells within ``reach`` rows and columns
@@ -82,8 +130,9 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
     cell is one image of the box, so the image shift of its particles (y by 0 or
     +-L with x by +-offset; x by a multiple of L) is known per cell and the inner
     loop needs no minimum-image arithmetic. Returns ``neighbours``, a larger copy
-    when it overflowed. With fewer than 2 reach + 2 cells a side every pair is
-    tested with :func:`sph.engine.box.separation` (small boxes).
+    when it overflowed, and ``geometry`` (likewise). With fewer than 2 reach + 2
+    cells a side every pair is tested with :func:`sph.engine.box.separation` (small
+    boxes).
     """
     n = x.shape[0]
     rc2 = rc * rc
@@ -95,13 +144,16 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
             first[i] = n_pairs
             if n_pairs + n > neighbours.shape[0]:
                 neighbours = _grown(neighbours, n_pairs + n)
+                geometry = _grown_geometry(geometry, n_pairs + n)
             for j in range(i + 1, n):
                 dx, dy, s = separation(x[i], y[i], x[j], y[j], box_length, offset)
-                if dx * dx + dy * dy < rc2:
+                r2 = dx * dx + dy * dy
+                if r2 < rc2:
                     neighbours[n_pairs] = j
+                    _put_geometry(geometry, n_pairs, dx, dy, r2, s)
                     n_pairs += 1
         first[n] = n_pairs
-        return neighbours
+        return neighbours, geometry
     shift = offset / cell_width
     most = 0
     for c in range(n_cells * n_cells):
@@ -112,7 +164,7 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
     run_first = np.empty(2 * (2 * reach + 1), dtype=np.int64)
     run_last = np.empty_like(run_first)
     x_shift = np.empty(run_first.shape[0])
-    y_shift = np.empty(run_first.shape[0])
+    y_image_of = np.empty(run_first.shape[0])  # -1, 0 or +1: the image of the run's rows
     for cy in range(n_cells):
         for cx in range(n_cells):
             n_runs = 0
@@ -131,7 +183,7 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
                             run_first[n_runs] = row * n_cells + cx - reach
                             run_last[n_runs] = row * n_cells + cx + reach
                             x_shift[n_runs] = 0.0
-                            y_shift[n_runs] = 0.0
+                            y_image_of[n_runs] = 0.0
                             n_runs += 1
                         continue
                 for k in range(width):
@@ -153,7 +205,7 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
                     run_first[n_runs] = cj
                     run_last[n_runs] = cj
                     x_shift[n_runs] = shift_x
-                    y_shift[n_runs] = image * box_length
+                    y_image_of[n_runs] = image
                     n_runs += 1
                 if run_last[n_runs - 1] < cy * n_cells + cx:
                     n_runs -= 1
@@ -162,22 +214,26 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
                 first[i] = n_pairs
                 if n_pairs + scanned_cells * most > neighbours.shape[0]:
                     neighbours = _grown(neighbours, n_pairs + scanned_cells * most)
+                    geometry = _grown_geometry(geometry, n_pairs + scanned_cells * most)
                 # unsigned indices: numba checks a signed one for negative values
                 listed = np.uint64(n_pairs)
                 for m in range(n_runs):
                     x_image = x[i] - x_shift[m]
-                    y_image = y[i] - y_shift[m]
+                    image = y_image_of[m]
+                    y_image = y[i] - image * box_length
                     for j in range(np.uint64(max(start[run_first[m]], i + 1)),
                                    np.uint64(start[run_last[m] + 1])):
                         # branch-free: about a third of the candidates pass, a branch
                         # the CPU cannot predict
                         dx = x_image - x[j]
                         dy = y_image - y[j]
+                        r2 = dx * dx + dy * dy
                         neighbours[listed] = j
-                        listed += np.uint64(dx * dx + dy * dy < rc2)
+                        _put_geometry(geometry, listed, dx, dy, r2, image)
+                        listed += np.uint64(r2 < rc2)
                 n_pairs = np.int64(listed)
     first[n] = n_pairs
-    return neighbours
+    return neighbours, geometry
 
 
 @njit(cache=True, inline="always")

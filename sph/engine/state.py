@@ -11,7 +11,9 @@ loops read ``model.eta0`` or ``particles.vx`` instead of long positional lists.
   and ``inv_rho`` are scratch of the force pass.
 - :class:`PairLists`: the half Verlet list (pairs closer than rc at the build) and
   the compact list of the pairs inside h with their geometry (dx, dy, r, image
-  sign), both in compressed rows (:func:`sph.engine.neighbours.build_pairs`).
+  sign), both in compressed rows (:func:`sph.engine.neighbours.build_pairs`); the
+  compact list is taken from the Verlet list at each step, or built directly where
+  a Verlet list would not outlast a step.
 """
 
 from collections import namedtuple
