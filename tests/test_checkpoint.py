@@ -269,11 +269,12 @@ def test_engine_saved_mid_run_continues_bit_for_bit(density):
 
 @pytest.mark.parametrize("blocks_before_save", [1, 2])
 def test_engine_saved_while_building_the_pairs_at_every_step_continues_bit_for_bit(
-        blocks_before_save):
+        blocks_before_save, tmp_path):
     """In the kinetic regime (Ma 3, eta0 = 1e-5, peculiar velocities of 3 c_s) the list
     lasts about a step and the engine builds the pairs inside h at every step instead.
-    Saved when it has just chosen that (1 block of 200 steps) or while in it (2), and
-    restored, it ends where the uninterrupted run does, to the bit."""
+    Saved (through a checkpoint file) when it has just chosen that (1 block of 200 steps)
+    or while in it (2), and restored, it ends where the uninterrupted run does, to the
+    bit."""
     params = sph.Params(n_side=16, mach=3.0, eta0=1e-5)
     rng = np.random.default_rng(5)
     x, y = sph.run.lattice.perturbed_lattice(params, 0.3, rng)
@@ -286,7 +287,9 @@ def test_engine_saved_while_building_the_pairs_at_every_step_continues_bit_for_b
         halves.advance(200, dt)
     assert halves.direct and halves.lists_direct == (blocks_before_save == 2)
     whole.advance(200, dt)
-    resumed = Integrator.restore(params, halves.save())
+    checkpoint = Checkpointer(tmp_path / "run.ckpt.nc")
+    checkpoint.save(halves.save(), halves.steps)
+    resumed = Integrator.restore(params, checkpoint.load())
     resumed.advance(200, dt)
     assert resumed.lists_direct
     for name in ("x", "vx", "d", "fx", "ids"):
