@@ -289,3 +289,34 @@ def test_the_pairs_are_built_at_every_step_only_while_a_list_would_not_last(rela
     before = calm.rebuilds
     calm.advance(640, dt)
     assert not calm.lists_direct and calm.rebuilds - before <= 640 / 8
+
+
+def test_a_run_continued_from_a_series_goes_on_where_it_ended(relaxed_small_ma3):
+    """Ma 3, eta0 = 1e-3: 200 steps, then 20 more continued from that series
+    (``continue_from``, as the time-step check's run does), against 220 steps in one run.
+    The positions agree to 1e-6 L (measured 2e-8: the continued run evaluates its first
+    forces at the full-step velocities, an O(dt) change of the friction); with the image
+    offset of another time they differ by about 4e-4 L, so the Lees-Edwards images carry
+    over. The continued series counts its times from its own start and says how it
+    started; a failed series has no end to continue from, and the run starts from the
+    state."""
+    state = relaxed_small_ma3
+    p = sph.state_params(state, eta0=1e-3)
+    kw = dict(sample_every=20, accel_every=20, progress=False)
+    whole = sph.shear(state, p, steps=220, **kw)
+    first = sph.shear(state, p, steps=200, **kw)
+    then = sph.shear(state, p, steps=20, continue_from=first, **kw)
+
+    def apart(a, b):
+        d = (a["final_x"].values - b["final_x"].values + 0.5) % 1.0 - 0.5  # periodic in x
+        return np.abs(d).max(), np.abs(a["final_y"].values - b["final_y"].values).max()
+
+    assert max(apart(then, whole)) < 1e-6
+    assert then.attrs["start"] == "continued" and first.attrs["start"] == "relaxed"
+    assert then["time"].values[0] == pytest.approx(20 * first.attrs["dt"])
+    assert then["sample_time"].values[0] == pytest.approx(20 * first.attrs["dt"])
+    shifted = sph.shear(state, p, steps=20, continue_from=first.assign_attrs(
+        final_time=first.attrs["final_time"] + 0.3), **kw)
+    assert apart(shifted, whole)[0] > 1e-4
+    failed = sph.shear(state, p, steps=20, continue_from=first.assign_attrs(status="failed"), **kw)
+    assert failed.attrs["start"] == "relaxed"

@@ -67,6 +67,12 @@ def test_info_prints_parameters_and_provenance(files, capsys):
      "no such file"),
     (["shear", "{series}", "--eta0", "1", "--steps", "10", "--out", "{tmp}/x.nc"],
      "expected a state file"),
+    (["shear", "{state}", "--eta0", "1", "--steps", "10", "--continue-from", "{state}", "--out",
+      "{tmp}/x.nc"], "expected a series file"),
+    (["shear", "{state}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",
+      "--continue-from", "{old}", "--out", "{tmp}/x.nc"], "has no final state"),
+    (["shear", "{other}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",
+      "--continue-from", "{series}", "--out", "{tmp}/x.nc"], "of the series to continue"),
     (["shear", "{state}", "--eta0", "1", "--steps", "15", "--sample-every", "10", "--out",
       "{tmp}/x.nc"], "multiple of sample_every"),
     (["relax", "--mach", "-1", "--out", "{tmp}/x.nc"], "mach = -1.0"),
@@ -125,13 +131,16 @@ def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
     assert main(["analyse", str(series), "--bins", "41", "--out", str(point2)]) == 0
     ds = sph.read_dataset(state)
     edited, few, nomach = tmp_path / "edited.nc", tmp_path / "few.nc", tmp_path / "nomach.nc"
+    old, other = tmp_path / "old.nc", tmp_path / "other.nc"  # a series without a final state
+    sph.read_dataset(series).drop_vars(["final_x", "final_y", "final_vx", "final_vy"]).to_netcdf(old)
+    ds.assign_attrs(gamma=3.0).to_netcdf(other)  # a state of another model
     ds.assign_attrs(n_side="abc").to_netcdf(edited)
     ds.isel(particle=slice(0, 100)).to_netcdf(few)
     ds.drop_attrs(deep=False).assign_attrs({k: v for k, v in ds.attrs.items()
                                             if k != "mach"}).to_netcdf(nomach)
     capsys.readouterr()
     argv = [a.format(state=state, series=series, tmp=tmp_path, point=point, point2=point2,
-                     edited=edited, few=few, nomach=nomach) for a in argv]
+                     edited=edited, few=few, nomach=nomach, old=old, other=other) for a in argv]
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err and err.count("\n") == 1, err
@@ -146,6 +155,8 @@ NEVER_LOST = [
     (["shear", "{copy}", "--eta0", "1e-2", "--steps", "20", "--sample-every", "10",
       "--out", "{copy}"], "is also the input state"),
     (["analyse", "{copy}", "--out", "{copy}"], "is also the input series"),
+    (["shear", "{state}", "--eta0", "1e-2", "--steps", "20", "--sample-every", "10",
+      "--continue-from", "{copy}", "--out", "{copy}"], "is also the input --continue-from"),
     (["relax", "--mach", "3", "--n-side", "8", "--out", "{copy}/x.nc"], "is a file, not a folder"),
     (["relax", "--mach", "3", "--n-side", "8", "--out", "{tmp}"], "is a folder"),
 ]

@@ -17,6 +17,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from sph.data.provenance import sha256_file
+
 pytest.importorskip("snakemake")
 
 REPO = Path(__file__).resolve().parents[1]
@@ -106,11 +108,12 @@ def check_runs_and_points(where: Path) -> None:
         assert ds.attrs["sph_kind"] == "series" and "input_0_sha256" in ds.attrs
         assert ds["vx_deviation"].dims == ("time", "y_slab")
         assert ds["pair_count"].dims == ("rdf_time", "r_bin")
-    # the run at dt/2 covers the same physical time as the one at dt
+    # the run at dt/2 continues from the end of the one at dt, as many steps
     run = results / "shear/lucy/espanol-revenga/summation/n16/kappa3/ma0.1/eta0.01"
     with xr.open_dataset(run / "dt1_seed1.nc") as full, xr.open_dataset(run / "dt0.5_seed1.nc") as half:
-        assert half.attrs["steps"] == 2 * full.attrs["steps"]
-        assert half["time"].values[-1] == pytest.approx(full["time"].values[-1], rel=1e-9)
+        assert half.attrs["start"] == "continued" and full.attrs["start"] == "relaxed"
+        assert half.attrs["steps"] == full.attrs["steps"]
+        assert half.attrs["input_1_sha256"] == sha256_file(run / "dt1_seed1.nc")
     assert len(sorted((results / "points").rglob("*.nc"))) == 13
     lines = (results / "timestep_check.csv").read_text().splitlines()
     assert lines[0].startswith("mach,eta0,seed,component")
@@ -182,8 +185,8 @@ BAD_CONFIGS = {
     "not in grid": ("figures: {pdf_eta0: [5.0e-5]}\n", "figures.pdf_eta0[0]"),
     "key moved to analysis": ("figures: {pdf_bins: 81}\n", "figures.pdf_bins"),
     "title of two lines": ('title: "x\\n.. raw:: html"\n', "title"),
-    "dt factor with no whole number of records": ("timestep_check: {dt_factor: 0.3}\n",
-                                                  "timestep_check.dt_factor"),
+    "dt/2 run of no whole number of records": ("timestep_check: {steps: 2010}\n",
+                                               "timestep_check.steps = 2010"),
     "infinite eta0": ("eta0: [.inf]\n", "eta0[0] = inf"),
     "nan eta0": ("eta0: [1.0e-2, .nan]\n", "eta0[1] = nan"),
     "nan in a section": ("analysis: {pdf_span: .nan}\n", "analysis.pdf_span = nan"),
@@ -346,15 +349,18 @@ def test_a_scheme_without_a_density_has_the_summation(tmp_path):
 
 
 def test_the_costliest_runs_are_scheduled_first(tmp_path):
-    """Longest processing time first: a shear run's priority grows with its cost (the dt/2
-    run above the dt run, kappa = 4 above kappa = 3, n_side 16 above 12), and a relaxation
-    comes before every run it gates, so that no long run is left to start last."""
+    """Longest processing time first: a shear run's priority grows with the cost of the
+    runs that wait for it (the dt run above the dt/2 run that continues from it, kappa = 4
+    above a kappa = 3 run with no run after it, n_side 16 above 12), and a relaxation comes before every run it gates,
+    so that no long chain of runs is left to start last."""
     jobs = dry_run_priorities(workflow_copy(tmp_path), "config/smoke.yaml")
+    paper = {"kernel": "lucy", "viscous_force": "espanol-revenga", "density": "summation"}
     shears = {tuple(w[k] for k in ("n_side", "kappa", "factor", "mach", "eta0", "seed")): p
-              for rule, w, p in jobs if rule == "shear"}
+              for rule, w, p in jobs
+              if rule == "shear" and all(w[k] == v for k, v in paper.items())}
     point = ("0.1", "0.01", "1")
-    assert shears[("16", "3", "0.5", *point)] > shears[("16", "3", "1", *point)] > 0
-    assert shears[("16", "4", "1", *point)] > shears[("16", "3", "1", *point)]
+    assert shears[("16", "3", "1", *point)] > shears[("16", "3", "0.5", *point)] > 0
+    assert shears[("16", "4", "1", *point)] > shears[("16", "3", "0.5", *point)]
     assert shears[("16", "3", "1", *point)] > shears[("12", "3", "1", *point)]
     relaxations = [(w, p) for rule, w, p in jobs if rule == "relax"]
     assert relaxations

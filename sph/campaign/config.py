@@ -74,7 +74,9 @@ def normalise_numbers(config: dict, schema: dict) -> None:
         if isinstance(value, float) and not math.isfinite(value):
             raise ConfigError(f"config error: {_key_path(path)} = {value!r} is not allowed: "
                               "it must be a finite number")
-        if schema.get("type") == "integer" and isinstance(value, float) and value.is_integer():
+        kind = schema.get("type")
+        wants_integer = kind == "integer" or isinstance(kind, list) and "integer" in kind
+        if wants_integer and isinstance(value, float) and value.is_integer():
             return int(value)
         if isinstance(value, dict):
             properties = schema.get("properties", {})
@@ -123,33 +125,36 @@ def _in_grid(value, grid) -> bool:
 
 
 def steps_at(config: dict, factor: float) -> int:
-    """Steps of a shear run at dt times ``factor``: the same physical time as
-    ``shear.steps`` at the reference dt (the time-step check compares like with like)."""
-    return round(config["shear"]["steps"] / float(factor))
+    """Steps of a shear run at dt times ``factor``: ``shear.steps`` at the reference dt;
+    ``timestep_check.steps`` (or ``shear.steps``) for the time-step check's run, which
+    continues from the end of the one at dt."""
+    if float(factor) == 1.0:
+        return config["shear"]["steps"]
+    return config["timestep_check"].get("steps") or config["shear"]["steps"]
 
 
 def check_config(config: dict) -> None:
     """Rules a schema cannot state; raises :class:`ConfigError` naming the key."""
     _check_grids(config)
     shear = config["shear"]
-    for key in ("steps", "accel_every"):
-        if shear[key] % shear["sample_every"]:
-            raise ConfigError(f"config error: shear.{key} = {shear[key]} is not allowed: it must be "
-                              f"a multiple of shear.sample_every = {shear['sample_every']}")
-    factor = config["timestep_check"]["dt_factor"]
-    steps = shear["steps"] / factor
-    if not math.isclose(steps, round(steps), abs_tol=1e-6) or round(steps) % shear["sample_every"]:
-        raise ConfigError(f"config error: timestep_check.dt_factor = {factor!r} is not allowed: "
-                          f"the run at dt times it makes shear.steps / dt_factor = {steps:g} "
-                          "steps (the same physical time), which must be a whole multiple of "
-                          f"shear.sample_every = {shear['sample_every']}")
-    if shear["steps"] // shear["sample_every"] < 20:
-        raise ConfigError(f"config error: shear.steps = {shear['steps']} is not allowed: it must "
-                          f"give at least 20 records of shear.sample_every = {shear['sample_every']}"
-                          " steps (transient cut and error bars need them)")
-    if shear["steps"] // shear["accel_every"] < 2:
+    if shear["accel_every"] % shear["sample_every"]:
         raise ConfigError(f"config error: shear.accel_every = {shear['accel_every']} is not "
-                          f"allowed: it must be at most half of shear.steps = {shear['steps']}")
+                          "allowed: it must be a multiple of shear.sample_every = "
+                          f"{shear['sample_every']}")
+    for key, steps in (("shear.steps", shear["steps"]),
+                       ("timestep_check.steps", config["timestep_check"].get("steps"))):
+        if steps is None:
+            continue
+        if steps % shear["sample_every"]:
+            raise ConfigError(f"config error: {key} = {steps} is not allowed: it must be a "
+                              f"multiple of shear.sample_every = {shear['sample_every']}")
+        if steps // shear["sample_every"] < 20:
+            raise ConfigError(f"config error: {key} = {steps} is not allowed: it must give at "
+                              f"least 20 records of shear.sample_every = {shear['sample_every']}"
+                              " steps (transient cut and error bars need them)")
+        if steps // shear["accel_every"] < 2:
+            raise ConfigError(f"config error: shear.accel_every = {shear['accel_every']} is not "
+                              f"allowed: it must be at most half of {key} = {steps}")
     for section in ("snapshots", "replicas"):
         for i, point in enumerate(config[section]["points"]):
             for key, grid in (("mach", config["mach"]), ("eta0", config["eta0"])):

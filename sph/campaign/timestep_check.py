@@ -1,8 +1,17 @@
 """The time-step check: every point at the reference dt against dt times ``dt_factor``.
 
-The run at the smaller step covers the same physical time (the workflow gives it
-``steps / dt_factor`` steps), so both average the same stretch of the flow. The
-verdict is an equivalence test with a practical tolerance: for every component
+The run at the smaller step continues from the end of the run at dt (``sph shear
+--continue-from``; the workflow gives it ``timestep_check.steps`` steps, by default
+as many as the run at dt, half its physical time at dt_factor 0.5), and cuts its own
+transient. The two kept windows follow each other in time, so the check compares the
+same state of the flow at two time steps, at about half the cost of a second run over
+the same physical time from the relaxed state; a flow that still drifts at the end of
+the run at dt fails the stationarity test, which makes its findings undecided anyway.
+Their means are independent to a good approximation: with a correlation time tau of
+the stress much shorter than the windows T1, T2, the correlation of the two means is
+about tau / (2 sqrt(T1 T2)), which the transient cut of the second lowers further, so
+the combined error is sqrt(se(dt)^2 + se(f dt)^2). The verdict is an equivalence test
+with a practical tolerance: for every component
 eta_kin, eta_pot, eta_diss, eta_total and eta_energy and every seed,
 
     |eta(dt) - eta(f dt)| <= max(n_sigma sqrt(se(dt)^2 + se(f dt)^2), rel_tol |eta_total(dt)|),

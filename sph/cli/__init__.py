@@ -22,7 +22,7 @@ from ..errors import InputError, RunFailed, RunInterrupted
 
 #: command-line arguments that name files a command reads, and files it writes
 INPUTS = ("state", "series", "points", "summary", "timestep", "resolution", "sizes", "replicas", "waves",
-          "file")
+          "file", "continue_from")
 OUTPUTS = ("out", "csv")
 
 #: the module of each command
@@ -45,7 +45,8 @@ def _files(args, names) -> dict:
     files = {}
     for name in names:
         value = getattr(args, name, None)
-        flag = name if name in ("state", "series", "points", "file", "waves") else f"--{name}"
+        flag = (name if name in ("state", "series", "points", "file", "waves")
+                else f"--{name.replace('_', '-')}")
         for k, path in enumerate(value if isinstance(value, list) else [value]):
             if path is not None:
                 files[f"{flag}[{k}]" if isinstance(value, list) and len(value) > 1 else flag] = path

@@ -66,6 +66,9 @@ def register(sub) -> None:
         ("--snapshot-every", int, "steps between field snapshots (0: none)")))
     s.add_argument("--skin", type=float, default=None, help="Verlet skin [fraction of h]; "
                    "default: the state's")
+    s.add_argument("--continue-from", metavar="SERIES", default=None,
+                   help="start where this series of the same model ended (as the time-step "
+                   "check's run at a smaller dt does); from the state if that run failed")
     s.add_argument("--on-failure", choices=["stop", "record"], default="stop",
                    help="a run that blows up: 'stop' exits 1 and keeps the partial series in "
                    "OUT.failed.nc; 'record' writes it to OUT, marked status = failed, and exits "
@@ -162,11 +165,13 @@ def _shear(args) -> None:
     if args.skin is not None:
         changes["skin"] = args.skin
     params = state_params(state, **changes)
+    earlier = None if args.continue_from is None else read_dataset(args.continue_from, kind="series")
     checkpoint = _checkpointer(args)
     try:
         series = shear(state, params, steps=args.steps, sample_every=args.sample_every,
                        accel_every=args.accel_every, snapshot_every=args.snapshot_every,
-                       dt_factor=args.dt_factor, progress=not args.quiet, inputs=[args.state],
+                       dt_factor=args.dt_factor, continue_from=earlier, progress=not args.quiet,
+                       inputs=[args.state, *([args.continue_from] if earlier is not None else [])],
                        checkpoint=checkpoint)
     except SimulationError as err:
         if args.on_failure != "record" or err.partial is None:

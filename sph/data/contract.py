@@ -49,6 +49,10 @@ SERIES_VARIABLES = {
     "kinetic_energy": ("peculiar kinetic energy sum m c^2 / 2", "mass length2 time-2"),
     "dissipation": ("dissipation rate D = -sum v_ij . F_ij^diss", "mass length2 time-3"),
 }
+#: the particle state at the end of a complete series (``final_<name>``, dim particle, by
+#: label; lab-frame velocities), with its time in the attribute ``final_time``: where a
+#: run continues (``sph shear --continue-from``)
+FINAL_STATE = ("x", "y", "vx", "vy")
 #: fields of a snapshot (``snapshot_<field>``, dims snapshot, particle)
 SNAPSHOT_FIELDS = ("x", "y", "cx", "cy", "ax", "ay", "rho")
 #: bins of g(r) over [0, h]: pair distances inside the kernel support, every accel_every

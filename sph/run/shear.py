@@ -12,7 +12,8 @@ import time
 import numpy as np
 import xarray as xr
 
-from ..data.contract import PROFILE_BINS, RDF_BINS, SERIES_VARIABLES, SNAPSHOT_FIELDS, STATE_MODEL
+from ..data.contract import (FINAL_STATE, PROFILE_BINS, RDF_BINS, SERIES_VARIABLES,
+                             SNAPSHOT_FIELDS, STATE_MODEL)
 from ..data.provenance import now, provenance_attrs
 from ..engine.box import streaming_velocity
 from ..engine.integrate import Integrator
@@ -123,10 +124,35 @@ class _Recorder:
         return ds
 
 
+def _start(state: xr.Dataset, continue_from: xr.Dataset | None, params: Params):
+    """(x, y, vx, vy, time, how) a run starts from: the end of ``continue_from``, a
+    complete series of this model, lab-frame velocities and the time of its
+    Lees-Edwards images included ("continued"); else the relaxed ``state`` ("relaxed",
+    at time 0, velocities made lab-frame by the caller)."""
+    if continue_from is None or continue_from.attrs.get("status") != "complete":
+        return (state["x"].values, state["y"].values, state["vx"].values, state["vy"].values,
+                0.0, "relaxed")
+    own = state_params(continue_from)
+    for name in STATE_MODEL:
+        asked, ran = getattr(params, name), getattr(own, name)
+        if asked != ran if isinstance(asked, str) else not math.isclose(asked, ran):
+            raise ParameterError(f"{name} = {asked!r} does not match {ran!r} of the series to "
+                                 "continue: a run continues one of its own model")
+    missing = [f"final_{v}" for v in FINAL_STATE if f"final_{v}" not in continue_from]
+    if missing or "final_time" not in continue_from.attrs:
+        raise FileContractError(f"the series to continue has no final state ({', '.join(missing) or 'final_time'}): "
+                                "it was written by an older version; run it again")
+    final = [continue_from[f"final_{v}"].values for v in FINAL_STATE]
+    if not all(v.size == params.n_particles for v in final):
+        raise FileContractError(f"the series to continue has {final[0].size} particles, but "
+                                f"n_side = {params.n_side} needs {params.n_particles}")
+    return (*final, float(continue_from.attrs["final_time"]), "continued")
+
+
 def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
           sample_every: int = 100, accel_every: int = 1000, snapshot_every: int = 0,
-          dt_factor: float = 1.0, progress: bool = True, inputs=(),
-          checkpoint: Checkpointer | None = None,
+          dt_factor: float = 1.0, continue_from: xr.Dataset | None = None,
+          progress: bool = True, inputs=(), checkpoint: Checkpointer | None = None,
           limits: HealthLimits = HealthLimits()) -> xr.Dataset:
     """Shear a relaxed ``state`` under Lees-Edwards boundaries and record the stress.
 
@@ -140,6 +166,12 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     at the end of each window); every ``accel_every`` steps (0: never)
     a_x and c_x of all particles and the histogram of pair distances (g(r)); every ``snapshot_every`` steps (0: never) the fields.
     ``inputs`` are paths whose sha256 goes into the provenance (the state file).
+    With ``continue_from``, a complete series of this model, the run starts where that
+    one ended instead (its final positions, velocities and image offset; a continuity
+    density starts again from the summation), as the time-step check's run at a
+    smaller dt does; a series that failed has no end to continue from, and the run
+    starts from ``state`` (the series says which: attribute ``start``). Times are
+    counted from the run's start.
     With a ``checkpoint``, the run saves itself periodically and on SIGTERM or
     SIGINT (then raises :class:`~sph.errors.RunInterrupted`), and resumes
     from it bit for bit. A run that leaves ``limits`` (or produces NaN) raises
@@ -171,16 +203,17 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     run = {"steps": steps, "sample_every": sample_every, "accel_every": accel_every,
            "snapshot_every": snapshot_every, "dt_factor": dt_factor}
     config = {**params.as_attrs(), **step.as_attrs(), **run}
-    x, y = state["x"].values, state["y"].values
+    x, y, vx, vy, start_time, start = _start(state, continue_from, params)
+    config["start"] = start
     checkpoint = checkpoint or Checkpointer()
-    checkpoint.identity = run_identity(config, x, y, state["vx"].values, state["vy"].values)
+    checkpoint.identity = run_identity(config, x, y, vx, vy)
     saved = checkpoint.load()
     n_records = steps // sample_every
     if saved is None:
-        vx = state["vx"].values - state["vx"].values.mean()
-        vy = state["vy"].values - state["vy"].values.mean()
-        vx = vx + streaming_velocity(y, params.shear_rate, params.box_length)
-        engine = Integrator(params, x, y, vx, vy)
+        if start == "relaxed":
+            vx, vy = vx - vx.mean(), vy - vy.mean()
+            vx = vx + streaming_velocity(y, params.shear_rate, params.box_length)
+        engine = Integrator(params, x, y, vx, vy, time=start_time)
         earlier_wall = 0.0
     else:
         with checkpoint.reading():
@@ -200,6 +233,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
                     "neighbour_rebuilds": engine.rebuilds, "resumed": int(saved is not None),
                     "state_config_sha256": state.attrs.get("config_sha256", "unknown"),
                     "state_git_commit": state.attrs.get("git_commit", "unknown"), **extra,
+                    **({"final_time": engine.time} if status == "complete" else {}),
                     **provenance_attrs(config, inputs=inputs, started=started,
                                        wall_seconds=earlier_wall + time.perf_counter() - wall,
                                        what="SPH shear stress time series (Lees-Edwards)")}
@@ -228,12 +262,12 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
             if accel_every and engine.steps % accel_every == 0:
                 rec.accel.append(engine.by_id(ax).astype(np.float32))
                 rec.velocity.append(engine.by_id(cx).astype(np.float32))
-                rec.accel_time.append(engine.time)
+                rec.accel_time.append(engine.time - start_time)
                 rec.record_pairs(engine.pair_distances(), params.h)
             if snapshot_every and engine.steps % snapshot_every == 0:
                 rec.snapshots.append(np.array([engine.by_id(v) for v in (
                     engine.x, engine.y, cx, cy, ax, ay, params.mass * engine.d)]))
-                rec.snapshot_time.append(engine.time)
+                rec.snapshot_time.append(engine.time - start_time)
             eta_total = -sum(values[f"P_xy_{p}"] for p in ("kin", "pot", "diss"))
             report.update(engine.steps, f"eta_total/eta0 = "
                           f"{eta_total / (params.shear_rate * params.eta0):.3g}")
@@ -243,4 +277,8 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
                                 engine.steps)
                 if stop.requested:
                     raise RunInterrupted(stop.requested, checkpoint.path)
-    return finished("complete")
+    series = finished("complete")
+    for name in FINAL_STATE:  # where a run at a smaller dt continues from (continue_from)
+        series[f"final_{name}"] = ("particle", engine.by_id(getattr(engine, name)), {
+            "long_name": f"{name} of every particle at the end of the run, by label"})
+    return series

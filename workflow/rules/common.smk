@@ -80,6 +80,9 @@ RUN = "{kernel}/{viscous_force}/{density}/n{n_side}/kappa{kappa}/ma{mach}/eta{et
 SERIES = f"{RESULTS}/shear/{RUN}.nc"
 POINT = f"{RESULTS}/points/{RUN}.nc"
 ALL_POINTS = expand(POINT, **SCHEME, n_side=N_SIDE, kappa=KAPPA, mach=MACHS, eta0=ETA0S, factor=FACTORS, seed=SEEDS)
+# the runs at dt that a time-step check's run continues from
+CONTINUED = set(expand(SERIES, **SCHEME, n_side=N_SIDE, kappa=KAPPA, mach=MACHS, eta0=ETA0S,
+                       factor=format_value(1.0), seed=SEEDS))
 TIMESTEP = f"{RESULTS}/timestep_check.nc"
 TIMESTEP_TABLE = f"{RESULTS}/timestep_check.csv"
 SUMMARY = f"{RESULTS}/summary.nc"
@@ -153,10 +156,28 @@ def shear_cost(wildcards):
     return run_cost(steps_at(config, wildcards.factor), wildcards.n_side, wildcards.kappa)
 
 
+def reference_series(wildcards):
+    """The series a time-step check's run (dt factor other than 1) continues from: the run
+    at dt of the same point; none for a run at dt."""
+    if float(wildcards.factor) == 1.0:
+        return []
+    return SERIES.format(**{**dict(wildcards.items()), "factor": format_value(1.0)})
+
+
+def shear_priority(wildcards):
+    """A run at dt goes before the time-step check's run that continues from it: its cost
+    plus that run's, its critical path (longest processing time first)."""
+    cost = shear_cost(wildcards)
+    if float(wildcards.factor) == 1.0 and SERIES.format(**dict(wildcards.items())) in CONTINUED:
+        cost += run_cost(steps_at(config, DT_FACTORS[1]), wildcards.n_side, wildcards.kappa)
+    return priority_of(cost)
+
+
 def relax_priority(wildcards):
     """A relaxation goes before the runs it gates: its own cost plus that of the longest
-    shear run it can start (the one at the smallest dt factor), its critical path."""
-    longest = max(steps_at(config, factor) for factor in FACTORS)
+    chain of shear runs it starts (a run at dt and the one continuing from it), its
+    critical path."""
+    longest = sum(steps_at(config, factor) for factor in FACTORS)
     return priority_of(run_cost(config["relax"]["max_steps"], wildcards.n_side, wildcards.kappa)
                        + run_cost(longest, wildcards.n_side, wildcards.kappa))
 

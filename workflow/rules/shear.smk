@@ -4,11 +4,13 @@ eta0, dt factor, seed)."""
 
 rule shear:
     """Lees-Edwards production run from a relaxed state; dt is the engine's default
-    (the paper's where it applies) times the dt factor, and the run covers the same
-    physical time at every dt factor (shear.steps / dt factor steps)."""
+    (the paper's where it applies) times the dt factor. The run at a dt factor other than
+    1 (the time-step check's) continues from the end of the run at dt, over
+    timestep_check.steps steps (from the relaxed state if that run failed)."""
     input:
         warm=WARMUP,
         state=STATE,
+        reference=reference_series,
     output:
         series=SERIES,
     params:
@@ -16,11 +18,12 @@ rule shear:
         shear=config["shear"],
         snapshot_every=snapshot_every,
         steps=lambda wildcards: steps_at(config, wildcards.factor),
+        start=lambda wildcards, input: f"--continue-from {input.reference} " if input.reference else "",
     log:
         f"{LOGS}/shear/{RUN}.log",
     benchmark:
         f"{BENCH}/shear/{RUN}.tsv"
-    priority: lambda wildcards: priority_of(shear_cost(wildcards))
+    priority: shear_priority
     resources:
         **job_resources(
             mem_mb=shear_mem_mb,
@@ -32,5 +35,5 @@ rule shear:
         "sph shear {input.state} --eta0 {wildcards.eta0} --dt-factor {wildcards.factor} "
         "--steps {params.steps} --sample-every {params.shear[sample_every]} "
         "--accel-every {params.shear[accel_every]} --snapshot-every {params.snapshot_every} "
-        "--on-failure record "
+        "{params.start}--on-failure record "
         "--out {output.series} > {log} 2>&1"

@@ -1,5 +1,6 @@
-"""Stage 3b: every point at dt against dt * dt_factor over the same physical time, an
-equivalence test (sph.campaign.timestep_check); failing points are flagged, never dropped."""
+"""Stage 3b: every point at dt against dt * dt_factor, continued from the end of the run at
+dt, an equivalence test (sph.campaign.timestep_check); failing points are flagged, never
+dropped."""
 
 
 rule timestep_check:

@@ -116,7 +116,7 @@ properties:
         minimum: 1
         default: 1000
   timestep_check:
-    description: every point is run again at dt times dt_factor over the same physical time (shear.steps / dt_factor steps); the viscosities must be equivalent, within the larger of n_sigma combined standard errors and rel_tol of |eta_total|
+    description: every point is run again at dt times dt_factor, continuing from the end of its run at dt (the two windows follow each other in time; from the relaxed state if that run failed); the viscosities must be equivalent, within the larger of n_sigma combined standard errors and rel_tol of |eta_total|
     type: object
     additionalProperties: false
     default: {}
@@ -126,6 +126,11 @@ properties:
         exclusiveMinimum: 0
         exclusiveMaximum: 1
         default: 0.5
+      steps:
+        description: steps of the run at dt times dt_factor (a multiple of shear.sample_every); null gives shear.steps, half the physical time of the run at dt at dt_factor 0.5
+        type: [integer, "null"]
+        minimum: 1
+        default: null
       n_sigma:
         description: pass if |eta(dt) - eta(dt factor)| <= n_sigma sqrt(se1^2 + se2^2) for every component
         type: number
