@@ -124,6 +124,15 @@ class _Recorder:
         return ds
 
 
+def _same_model(params: Params, own: Params, whose: str) -> None:
+    """Refuse ``params`` unless its model (:data:`STATE_MODEL`) is ``own``; ``whose`` ends
+    the message."""
+    for name in STATE_MODEL:
+        asked, given = getattr(params, name), getattr(own, name)
+        if asked != given if isinstance(asked, str) else not math.isclose(asked, given):
+            raise ParameterError(f"{name} = {asked!r} does not match {given!r} {whose}")
+
+
 def _start(state: xr.Dataset, continue_from: xr.Dataset | None, params: Params):
     """(x, y, vx, vy, time, how) a run starts from: the end of ``continue_from``, a
     complete series of this model, lab-frame velocities and the time of its
@@ -132,16 +141,13 @@ def _start(state: xr.Dataset, continue_from: xr.Dataset | None, params: Params):
     if continue_from is None or continue_from.attrs.get("status") != "complete":
         return (state["x"].values, state["y"].values, state["vx"].values, state["vy"].values,
                 0.0, "relaxed")
-    own = state_params(continue_from)
-    for name in STATE_MODEL:
-        asked, ran = getattr(params, name), getattr(own, name)
-        if asked != ran if isinstance(asked, str) else not math.isclose(asked, ran):
-            raise ParameterError(f"{name} = {asked!r} does not match {ran!r} of the series to "
-                                 "continue: a run continues one of its own model")
+    _same_model(params, state_params(continue_from), "of the series to continue: a run "
+                "continues one of its own model")
     missing = [f"final_{v}" for v in FINAL_STATE if f"final_{v}" not in continue_from]
     if missing or "final_time" not in continue_from.attrs:
-        raise FileContractError(f"the series to continue has no final state ({', '.join(missing) or 'final_time'}): "
-                                "it was written by an older version; run it again")
+        raise FileContractError(f"the series to continue has no final state "
+                                f"({', '.join(missing) or 'final_time'}): it was written by an "
+                                "older version; run it again")
     final = [continue_from[f"final_{v}"].values for v in FINAL_STATE]
     if not all(v.size == params.n_particles for v in final):
         raise FileContractError(f"the series to continue has {final[0].size} particles, but "
@@ -188,11 +194,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
                                  f"sample_every = {sample_every}")
     own = state_params(state)
     params = own if params is None else params
-    for name in STATE_MODEL:
-        asked, relaxed = getattr(params, name), getattr(own, name)
-        if asked != relaxed if isinstance(asked, str) else not math.isclose(asked, relaxed):
-            raise ParameterError(f"{name} = {getattr(params, name)!r} does not match the state's "
-                                 f"{getattr(own, name)!r}: relax a state with these parameters")
+    _same_model(params, own, "of the state: relax a state with these parameters")
     started, wall = now(), time.perf_counter()
     if not (math.isfinite(dt_factor) and 0 < dt_factor <= 1):
         raise ParameterError(f"dt_factor = {dt_factor!r} is not allowed: 0 < dt_factor <= 1")
