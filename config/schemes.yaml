@@ -9,8 +9,8 @@
 # limit makes the run at Ma 3, eta0 = 0.1 cover an eighth of the others' strain).
 #   snakemake --cores 2 --configfile config/schemes.yaml
 # Each scheme relaxes its own prerun per Mach number. Cost: 8 schemes x 2 Mach x 2 eta0
-# runs of 200k steps, and the paper model's 4 again at dt/2 (400k steps): 36 runs of
-# about 3 min (6 at dt/2) on one core, about 1 hour on 2 cores.
+# runs of 200k steps, and the paper model's 4 again at dt/2 (200k steps on from the end of
+# the run at dt): 36 runs of about 3 min on one core, about 1 hour on 2 cores.
 campaign: schemes
 title: "SPH schemes: N = 32^2, kappa = 3, 200k steps per run"
 quick_look: true
