@@ -37,7 +37,8 @@ def assert_virial_matches(obs, ref, force):
 def assert_all_match_the_reference(p, engine, raw):
     """Densities (1e-12), forces, virials and dissipation (1e-9) of ``engine``, with the
     raw observables ``raw``, equal the all-images reference's, and so do its pairs
-    inside h in number; compared in the engine's order (it wraps and reorders)."""
+    inside h in number; compared in the engine's order (it wraps and reorders). Returns
+    the reference."""
     obs = dict(zip(OBSERVABLES, raw))
     ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
                            engine.offset)
@@ -47,6 +48,7 @@ def assert_all_match_the_reference(p, engine, raw):
     assert_virial_matches(obs, ref, "cons")
     assert_virial_matches(obs, ref, "diss")
     assert obs["D"] == pytest.approx(ref["dissipation"], rel=1e-9)
+    return ref
 
 
 @pytest.mark.parametrize("kernel", KERNELS)
@@ -70,14 +72,15 @@ def test_pairs_built_at_every_step_match_the_reference(n_side, time):
     the pairs inside h directly, their geometry from the cell images of the build
     instead of the minimum image: on the same random sheared configurations the
     densities, forces, virials and dissipation equal the all-images reference (1e-9,
-    as above), after a step of zero length in that mode."""
+    as above), after a step of zero length in that mode, and its pairs are exactly the
+    reference's pairs inside h."""
     p = sph.Params(n_side=n_side, mach=3.0, eta0=0.3)
     engine = Integrator(p, *random_configuration(p, seed=n_side), time=time)
     engine.direct = True
     obs = engine.advance(1, 0.0)
     assert engine.lists_direct
-    assert_all_match_the_reference(p, engine, obs)
-    assert engine.n_pairs == engine.n_interacting
+    ref = assert_all_match_the_reference(p, engine, obs)
+    assert engine.listed_pairs() == set(zip(ref["pairs"][0].tolist(), ref["pairs"][1].tolist()))
 
 
 @pytest.mark.parametrize("viscous_force", list(VISCOUS_FORCES)[1:])
