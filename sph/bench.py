@@ -12,7 +12,8 @@ order shuffled as a flow would) is sheared with the paper's dt, in two regimes:
 
 After a warm-up it runs ``--repeats`` blocks of steps and prints the median wall
 time per step, particle-steps per second, pairs per step (inside h, and in the
-Verlet list), steps per list rebuild, and peak resident memory.
+Verlet list), steps per list rebuild, and peak resident memory, after a line
+naming the CPU, what numba compiled for, and the commit.
 """
 
 import argparse
@@ -80,7 +81,13 @@ def main(argv=None) -> int:
         print(json.dumps(measure(int(args.one[0]), args.one[1], args.repeats, args.particle_steps)))
         return 0
     import os
+
+    from .data.provenance import git_state, machine
     env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    cpu = machine()
+    commit, dirty = git_state()
+    print(f"machine: {cpu['cpu_model']} (compiled for {cpu['llvm_cpu']}: "
+          f"{cpu['cpu_vector_extensions']}); commit {commit}{' dirty' if dirty == 1 else ''}")
     print(f"{'regime':>8} {'N':>7} {'us/step':>10} {'Mp-steps/s':>11} {'ns/particle-step':>17} "
           f"{'pairs<h':>9} {'listed':>9} {'steps/rebuild':>13} {'peak MB':>8} {'spread':>7}")
     rows = []

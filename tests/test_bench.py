@@ -11,3 +11,19 @@ def test_kinetic_regime_rebuilds_the_list_far_more_often_than_the_calm_one():
     kinetic = bench.measure(16, "kinetic", repeats=1, particle_steps=1e5)
     assert kinetic["steps_per_rebuild"] <= 2 and calm["steps_per_rebuild"] >= 8
     assert calm["seconds_per_step"] > 0 and kinetic["seconds_per_step"] > 0
+
+
+def test_the_figures_name_the_machine_and_the_commit(capsys):
+    """Timings mean nothing without the CPU they ran on: the first line names the CPU
+    model, the CPU numba compiled for (AVX2 and AVX-512 machines run other code) and the
+    commit, and the table follows."""
+    from sph.data.provenance import git_state, machine
+
+    assert bench.main(["--sizes", "8", "--regimes", "calm", "--repeats", "1",
+                       "--particle-steps", "1e4"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    cpu = machine()
+    assert lines[0].startswith(f"machine: {cpu['cpu_model']} (compiled for {cpu['llvm_cpu']}")
+    assert git_state()[0] in lines[0]
+    assert lines[1].split()[:3] == ["regime", "N", "us/step"]
+    assert lines[2].split()[:2] == ["calm", "64"]

@@ -17,7 +17,8 @@ PARAM_ATTRS = {"eta0", "mach", "c_s", "n_particles", "kappa", "kernel", "viscous
                "dt", "gamma", "shear_rate", "rho0", "box_length", "seed", "steps"}
 PROVENANCE = {"sph_version", "git_commit", "git_dirty", "config_json", "config_sha256",
               "python_version", "numpy_version", "numba_version", "xarray_version",
-              "netcdf4_version", "platform", "time_start", "time_end", "wall_seconds",
+              "netcdf4_version", "platform", "cpu_model", "llvm_cpu",
+              "cpu_vector_extensions", "time_start", "time_end", "wall_seconds",
               "command_line", "history", "source", "references", "Conventions",
               "input_0_sha256"}
 

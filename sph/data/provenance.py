@@ -50,6 +50,31 @@ def git_state() -> tuple[str, int]:
     return commit, int(bool(status))
 
 
+def machine() -> dict:
+    """The CPU a run's compiled code was made for: its model (``/proc/cpuinfo``, else
+    :func:`platform.processor`), the CPU that numba's LLVM compiles for and the vector
+    extensions it may use (the host's, unless ``NUMBA_CPU_NAME`` says otherwise). Results are the same bit for bit only on one kind of CPU:
+    LLVM vectorises for the host (AVX2 on some machines, AVX-512 on others)."""
+    import numba
+    from llvmlite import binding
+
+    model = platform.processor() or "unknown"
+    try:
+        with open("/proc/cpuinfo") as cpuinfo:
+            model = next((line.split(":", 1)[1].strip() for line in cpuinfo
+                          if line.startswith("model name")), model)
+    except OSError:
+        pass
+    if numba.config.CPU_FEATURES:  # NUMBA_CPU_NAME / NUMBA_CPU_FEATURES override the host
+        vectors = numba.config.CPU_FEATURES
+    else:
+        features = binding.get_host_cpu_features()
+        vectors = " ".join(name for name in ("sse4.2", "avx", "avx2", "fma", "avx512f")
+                           if features.get(name, False))
+    return {"cpu_model": model, "llvm_cpu": numba.config.CPU_NAME or binding.get_host_cpu_name(),
+            "cpu_vector_extensions": vectors}
+
+
 def sha256_file(path) -> str:
     digest = hashlib.sha256()
     with open(path, "rb") as f:
@@ -95,6 +120,7 @@ def provenance_attrs(config: dict, inputs=(), started: str | None = None,
         "xarray_version": xarray.__version__,
         "netcdf4_version": netCDF4.__version__,
         "platform": platform.platform(),
+        **machine(),
         "command_line": command,
         "time_start": started or end,
         "time_end": end,
