@@ -69,10 +69,11 @@ def wrap(x, y, vx, box_length, offset, image_vx):
             y[i] += box_length
             x[i] += offset
             vx[i] += image_vx
-        x[i] -= box_length * math.floor(x[i] / box_length)
-        # round-off can leave exactly L after the subtraction
-        if x[i] >= box_length:
-            x[i] -= box_length
+        if x[i] < 0.0 or x[i] >= box_length:  # a few a step: no division for the rest
+            x[i] -= box_length * math.floor(x[i] / box_length)
+            # round-off can leave exactly L after the subtraction
+            if x[i] >= box_length:
+                x[i] -= box_length
         if y[i] >= box_length:
             y[i] -= box_length
 
