@@ -10,7 +10,11 @@ demand the same bits.
 
 Made before the refactors of the layout; made again when the list build moved to cells
 of rc/2, which sorts the particles in another order: the relaxations took the same
-steps and every series agreed with the previous file to 4.8e-12 relative.
+steps and every series agreed with the previous file to 4.8e-12 relative. Made again on
+an AMD EPYC (znver3, AVX2) when an integral EOS exponent was raised by products instead of
+pow: against a file made there just before, the same relaxation steps, the first records
+of the stresses within 1e-13 and every series within 1e-11 of its largest value (a_x,
+stored in single precision, 4e-8).
 """
 
 from pathlib import Path
