@@ -26,6 +26,7 @@ import math
 
 import numpy as np
 from numba import literally, njit, typeof, types
+from numba._dispatcher import compute_fingerprint
 
 from .box import image_offset, streaming_velocity, wrap
 from .forces import density_pass, force_pass, friction_scale, pair_friction, pair_geometry
@@ -163,17 +164,19 @@ def _call(dispatcher, *args):
     numba types a plain string from Python as a string, so every call of a function that
     asks for them as literals (``literally``) would type it again before it finds the
     compiled version: about 0.1 s a call. The compiled version for these literals and
-    argument types is looked up once and then called directly.
+    argument types is looked up once and then called directly. The types are keyed by
+    numba's own fingerprint of each argument (what its dispatcher keys its compiled
+    versions by): 3 us for the particles against 0.4 ms for their ``typeof``.
     """
     n_values = len(args)
     while n_values and isinstance(args[n_values - 1], str):
         n_values -= 1
     values, names = args[:n_values], args[n_values:]
-    key = (dispatcher, tuple(typeof(a) for a in values), names)
+    key = (dispatcher, tuple(compute_fingerprint(a) for a in values), names)
     if key in _SPECIALISED:
         return _SPECIALISED[key](*args)
     result = dispatcher(*args)
-    wanted = (*key[1], *(types.literal(a) for a in names))
+    wanted = (*(typeof(a) for a in values), *(types.literal(a) for a in names))
     _SPECIALISED[key] = next((dispatcher.overloads[s].entry_point for s in dispatcher.signatures
                               if tuple(s) == wanted), dispatcher)
     return result
