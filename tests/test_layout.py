@@ -33,12 +33,16 @@ def test_arrows_point_down(layer):
 
 def test_stage_closures_follow_the_imports():
     """The run stage holds the engine and the drivers but no analysis, campaign or
-    figure code; the analysis stage holds no engine kernel and no figure code; the
+    figure code (a run to a target precision, whose stage holds the analysis that stops
+    it, is a command of its own); the analysis stage holds no engine kernel and no figure code; the
     figure stage holds no run code; the CLI modules of other stages are in none."""
     names = {stage: {str(p.relative_to(PACKAGE_DIR)) for p in fingerprint.stage_sources(stage)}
              for stage in fingerprint.STAGES}
     assert {"engine/forces.py", "run/shear.py", "cli/runs.py", "data/contract.py"} <= names["run"]
     assert not any(n.startswith(("analysis/", "campaign/")) for n in names["run"])
+    assert {"analysis/precision.py", "analysis/point.py", "run/shear.py",
+            "cli/runs.py"} <= names["precision"]
+    assert "cli/precision.py" not in names["run"]
     assert {"analysis/point.py", "campaign/summary.py", "cli/analysis.py"} <= names["analysis"]
     assert not names["analysis"] & {"engine/forces.py", "campaign/figures.py", "cli/runs.py"}
     assert "campaign/figures.py" in names["figures"]
@@ -81,6 +85,7 @@ def test_the_schema_defaults_are_the_functions_defaults():
     pairs = [("relax", "eta0", relax, "eta0"), ("relax", "max_steps", relax, "max_steps"),
              ("shear", "sample_every", shear, "sample_every"),
              ("shear", "accel_every", shear, "accel_every"),
+             ("shear", "check_every", shear, "check_every"),
              ("wave", "decay_times", shear_wave, "decay_times"),
              ("wave", "max_steps", shear_wave, "max_steps"),
              ("timestep_check", "n_sigma", timestep_check, "n_sigma"),

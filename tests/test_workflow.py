@@ -198,6 +198,9 @@ BAD_CONFIGS = {
     "n_side too large": ("model: {n_side: 100000}\n", "n_side = 100000"),
     "quoted number": ('eta0: ["0.1"]\n', "remove the quotes"),
     "not a whole number of steps": ("shear: {steps: 2000.5}\n", "shear.steps"),
+    "precision checks not at records": ("shear: {target_stderr: 0.05, check_every: 150}\n",
+                                        "shear.check_every = 150"),
+    "target precision not a fraction": ("shear: {target_stderr: 1.0}\n", "target_stderr"),
     "replica point not in the grid": ("replicas: {seeds: [2], points: [{mach: 0.5, eta0: 1.0e-2}]}\n",
                                       "replicas.points[0].mach"),
     "size study n_side too small": ("size: {n_side: [2]}\n", "size.n_side[0]"),
@@ -239,6 +242,25 @@ def test_integral_floats_are_taken_as_the_integers_they_are(tmp_path):
     assert run.returncode == 0, run.stderr[-3000:]
     assert "--steps 2000 " in run.stdout and "--bins 81 " in run.stdout, run.stdout[-3000:]
     assert "2000.0" not in run.stdout and "seed1.0" not in run.stdout
+
+
+def test_a_target_precision_runs_every_shear_to_it(tmp_path):
+    """shear.target_stderr turns every shear job into a run to that precision (its steps
+    the cap), the time-step check's runs included; without it, runs of fixed length."""
+    where = workflow_copy(tmp_path)
+    (where / "precise.yaml").write_text("shear: {target_stderr: 0.05, check_every: 1000}\n")
+    commands = {}
+    for configs in (("config/smoke.yaml",), ("config/smoke.yaml", "precise.yaml")):
+        run = snakemake(where, "--dry-run", "--printshellcmds", "--configfile", *configs,
+                        timeout=300)
+        assert run.returncode == 0, run.stderr[-3000:]
+        commands[configs] = [line for line in run.stdout.splitlines() if " --eta0 " in line
+                             and "--dt-factor" in line]
+    fixed, precise = commands.values()
+    assert fixed and all("sph shear " in c and "precision" not in c for c in fixed)
+    assert len(precise) == len(fixed)
+    assert all("sph shear-to-precision --target-stderr 0.05 --check-every 1000 " in c
+               for c in precise)
 
 
 @pytest.mark.workflow

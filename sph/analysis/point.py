@@ -18,6 +18,7 @@ widths reads as a kurtosis of 6-21 at Ma 0.1 where every single time is Gaussian
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 import xarray as xr
@@ -85,6 +86,36 @@ def _rdf(series: xr.Dataset, cut_time: float) -> tuple[np.ndarray, np.ndarray]:
 MIN_PDF_BINS = 5
 
 
+class KeptWindow(NamedTuple):
+    """The viscosities of a series after its transient: the total P_xy, the records cut,
+    eta_kin, eta_pot, eta_diss and eta_total (blocking averages), each part's and the
+    total's drift (half_difference: second half less first, and its error), |eta_total|
+    and whether the window is stationary."""
+
+    total: np.ndarray
+    cut: int
+    eta: dict
+    drifts: dict
+    scale: float
+    stationary: bool
+
+
+def viscosities(series: xr.Dataset) -> KeptWindow:
+    """The transient cut, viscosities and stationarity of a series, as
+    :func:`analyse_run` reports them (and :mod:`sph.analysis.precision` tests them)."""
+    shear_rate = float(series.attrs["shear_rate"])
+    total = sum(series[f"P_xy_{c}"].values for c in COMPONENTS)
+    cut = analysis.equilibration_cut(total)
+    parts = {c: series[f"P_xy_{c}"].values[cut:] for c in COMPONENTS}
+    parts["total"] = total[cut:]
+    eta = {f"eta_{c}": analysis.viscosity(values, shear_rate) for c, values in parts.items()}
+    drifts = {c: analysis.half_difference(-values / shear_rate) for c, values in parts.items()}
+    scale = abs(eta["eta_total"].mean)
+    stationary = all(abs(d) <= max(STATIONARY_SIGMA * e, STATIONARY_REL * scale)
+                     for d, e in drifts.values())
+    return KeptWindow(total, cut, eta, drifts, scale, stationary)
+
+
 def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Dataset:
     """Viscosities, density and acceleration statistics of one sheared run.
 
@@ -106,30 +137,21 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     attrs = series.attrs
     shear_rate = float(attrs["shear_rate"])
     box_length = float(attrs["box_length"])
-    total = sum(series[f"P_xy_{c}"].values for c in COMPONENTS)
-    cut = analysis.equilibration_cut(total)
+    window = viscosities(series)
+    total, cut, drifts, scale = window.total, window.cut, window.drifts, window.scale
     time = series["time"].values
     cut_time = float(time[cut - 1]) if cut > 0 else 0.0
     kept = slice(cut, None)
-    values = {}
-    for c in COMPONENTS:
-        values[f"eta_{c}"] = analysis.viscosity(series[f"P_xy_{c}"].values[kept], shear_rate)
-    values["eta_total"] = analysis.viscosity(total[kept], shear_rate)
+    values = dict(window.eta)
     values["eta_energy"] = analysis.block_average(
         series["dissipation"].values[kept] / (shear_rate**2 * box_length**2))
     values["rho_mean"] = analysis.block_average(series["rho_mean"].values[kept])
     profile = analysis.velocity_profile(series["vx_deviation"].values[kept],
                                         series["y_slab"].values, shear_rate, box_length)
     values["profile_shear_ratio"] = profile.shear_ratio
-    drifts = {}
-    for c in (*COMPONENTS, "total"):
-        parts = total if c == "total" else series[f"P_xy_{c}"].values
-        drifts[c] = analysis.half_difference(-parts[kept] / shear_rate)
-    scale = abs(values["eta_total"].mean)
     drift_z = max(abs(d) / e if e > 0 else (0.0 if d == 0 else np.inf) for d, e in drifts.values())
     drift_rel = max(abs(d) for d, _ in drifts.values()) / scale if scale > 0 else np.inf
-    stationary = all(abs(d) <= max(STATIONARY_SIGMA * e, STATIONARY_REL * scale)
-                     for d, e in drifts.values())
+    stationary = window.stationary
     balance = abs(values["eta_energy"].mean - values["eta_total"].mean)
     balance_ok = balance <= max(BALANCE_SIGMA * np.hypot(values["eta_energy"].stderr,
                                                          values["eta_total"].stderr),

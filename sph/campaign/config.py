@@ -137,10 +137,10 @@ def check_config(config: dict) -> None:
     """Rules a schema cannot state; raises :class:`ConfigError` naming the key."""
     _check_grids(config)
     shear = config["shear"]
-    if shear["accel_every"] % shear["sample_every"]:
-        raise ConfigError(f"config error: shear.accel_every = {shear['accel_every']} is not "
-                          "allowed: it must be a multiple of shear.sample_every = "
-                          f"{shear['sample_every']}")
+    for key in ("accel_every", "check_every"):
+        if shear[key] % shear["sample_every"]:
+            raise ConfigError(f"config error: shear.{key} = {shear[key]} is not allowed: it "
+                              f"must be a multiple of shear.sample_every = {shear['sample_every']}")
     for key, steps in (("shear.steps", shear["steps"]),
                        ("timestep_check.steps", config["timestep_check"].get("steps"))):
         if steps is None:

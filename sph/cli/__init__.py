@@ -1,6 +1,7 @@
 """Command line (also ``python -m sph``): ``sph <command> ...``.
 
-Runs (:mod:`sph.cli.runs`): ``sph relax``, ``sph shear``, ``sph wave``. Analysis
+Runs (:mod:`sph.cli.runs`): ``sph relax``, ``sph shear``, ``sph wave``; a run to a
+target precision (:mod:`sph.cli.precision`): ``sph shear-to-precision``. Analysis
 (:mod:`sph.cli.analysis`): ``sph analyse`` (one series -> one point file), ``sph
 timestep-check``, ``sph summarize`` (points -> summary), ``sph study-summary``,
 ``sph wave-summary``, ``sph findings``. Figures (:mod:`sph.cli.figures`): ``sph
@@ -27,7 +28,7 @@ OUTPUTS = ("out", "csv")
 
 #: the module of each command
 COMMANDS = {
-    "relax": "runs", "shear": "runs", "wave": "runs",
+    "relax": "runs", "shear": "runs", "wave": "runs", "shear-to-precision": "precision",
     "analyse": "analysis", "timestep-check": "analysis", "summarize": "analysis",
     "study-summary": "analysis", "wave-summary": "analysis", "findings": "analysis",
     "figures": "figures", "info": "info",

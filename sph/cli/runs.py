@@ -54,8 +54,25 @@ def register(sub) -> None:
     _checkpoint_options(r)
     r.set_defaults(handler=_relax)
 
-    s = _from_state(sub, "shear", "sheared production run from a state file", "series")
-    s.add_argument("--steps", type=int, required=True, help="number of time steps")
+    s = shear_parser(sub, "shear", "sheared production run from a state file",
+                     "number of time steps")
+    s.set_defaults(handler=run_shear)
+
+    w = _from_state(sub, "wave", "shear-wave decay in a periodic box from a state file", "wave")
+    _keyword_options(w, shear_wave, (
+        ("--amplitude", float, "initial amplitude [c_s]"),
+        ("--decay-times", float, "run length in decay times rho0 / (eta0 k^2)"),
+        ("--max-steps", int, "step cap"),
+        ("--sample-every", int, "steps per amplitude record")))
+    w.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    w.set_defaults(handler=_wave)
+
+
+def shear_parser(sub, name: str, about: str, steps_help: str):
+    """The parser of a sheared run from a state file (``sph shear`` and the commands that
+    run one their own way), with ``--steps`` meaning ``steps_help``."""
+    s = _from_state(sub, name, about, "series")
+    s.add_argument("--steps", type=int, required=True, help=steps_help)
     s.add_argument("--dt", type=float, default=None,
                    help="time step [time]; default: the paper's, checked against the sound "
                    "and viscous limits")
@@ -75,16 +92,7 @@ def register(sub) -> None:
                    "0, so that a campaign goes on and marks the point failed")
     s.add_argument("--quiet", action="store_true", help="no progress on stderr")
     _checkpoint_options(s)
-    s.set_defaults(handler=_shear)
-
-    w = _from_state(sub, "wave", "shear-wave decay in a periodic box from a state file", "wave")
-    _keyword_options(w, shear_wave, (
-        ("--amplitude", float, "initial amplitude [c_s]"),
-        ("--decay-times", float, "run length in decay times rho0 / (eta0 k^2)"),
-        ("--max-steps", int, "step cap"),
-        ("--sample-every", int, "steps per amplitude record")))
-    w.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    w.set_defaults(handler=_wave)
+    return s
 
 
 def _keyword_options(parser, function, options) -> None:
@@ -159,7 +167,9 @@ def _relax(args) -> None:
     checkpoint.remove()
 
 
-def _shear(args) -> None:
+def run_shear(args, stop_when=None, check_every: int = 0) -> None:
+    """``sph shear``: the run, written to ``args.out`` (``stop_when`` and ``check_every``:
+    see :func:`sph.run.shear.shear`)."""
     state = read_dataset(args.state, kind="state")
     changes = {"eta0": args.eta0, "dt": args.dt}
     if args.skin is not None:
@@ -170,7 +180,8 @@ def _shear(args) -> None:
     try:
         series = shear(state, params, steps=args.steps, sample_every=args.sample_every,
                        accel_every=args.accel_every, snapshot_every=args.snapshot_every,
-                       dt_factor=args.dt_factor, continue_from=earlier, progress=not args.quiet,
+                       dt_factor=args.dt_factor, continue_from=earlier, stop_when=stop_when,
+                       check_every=check_every, progress=not args.quiet,
                        inputs=[args.state, *([args.continue_from] if earlier is not None else [])],
                        checkpoint=checkpoint)
     except SimulationError as err:
@@ -178,14 +189,14 @@ def _shear(args) -> None:
             raise
         write_dataset(err.partial, args.out)
         checkpoint.remove()
-        print(f"sph shear: failed: {err}\nsph shear: the partial series, marked "
-              f"status = failed, is in {args.out}", file=sys.stderr)
+        print(f"sph {args.command}: failed: {err}\nsph {args.command}: the partial series, "
+              f"marked status = failed, is in {args.out}", file=sys.stderr)
         return
     write_dataset(series, args.out)
     checkpoint.remove()
     if not series.attrs["dt_within_run_limits"]:
-        print(f"sph shear: warning: dt = {series.attrs['dt']:.4g} exceeded the stability limits "
-              f"the run met (flow {series.attrs['dt_limit_flow_min']:.3g}, force "
+        print(f"sph {args.command}: warning: dt = {series.attrs['dt']:.4g} exceeded the "
+              f"stability limits the run met (flow {series.attrs['dt_limit_flow_min']:.3g}, force "
               f"{series.attrs['dt_limit_force_min']:.3g}, friction "
               f"{series.attrs['dt_limit_friction_min']:.3g}): {args.out} is marked "
               "dt_within_run_limits = 0 and its points are not to be trusted", file=sys.stderr)

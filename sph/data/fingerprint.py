@@ -26,6 +26,7 @@ PACKAGE_DIR = Path(__file__).resolve().parents[1]
 #: the numba cache and its warm-up) is the engine package, which imports nothing else
 STAGES = {
     "run": ("sph.cli", "sph.cli.runs"),
+    "precision": ("sph.cli", "sph.cli.precision"),
     "analysis": ("sph.cli", "sph.cli.analysis"),
     "figures": ("sph.cli", "sph.cli.figures"),
 }

@@ -8,6 +8,7 @@ progress; all stepping happens in :class:`sph.engine.integrate.Integrator`.
 
 import math
 import time
+from collections.abc import Callable
 
 import numpy as np
 import xarray as xr
@@ -158,7 +159,9 @@ def _start(state: xr.Dataset, continue_from: xr.Dataset | None, params: Params):
 def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
           sample_every: int = 100, accel_every: int = 1000, snapshot_every: int = 0,
           dt_factor: float = 1.0, continue_from: xr.Dataset | None = None,
-          progress: bool = True, inputs=(), checkpoint: Checkpointer | None = None,
+          stop_when: Callable[[xr.Dataset], str | None] | None = None, check_every: int = 0,
+          progress: bool = True,
+          inputs=(), checkpoint: Checkpointer | None = None,
           limits: HealthLimits = HealthLimits()) -> xr.Dataset:
     """Shear a relaxed ``state`` under Lees-Edwards boundaries and record the stress.
 
@@ -178,6 +181,12 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     smaller dt does; a series that failed has no end to continue from, and the run
     starts from ``state`` (the series says which: attribute ``start``). Times are
     counted from the run's start.
+    With ``stop_when``, every ``check_every`` steps (0: every tenth of ``steps``) the run
+    hands it the series so far, and stops early if it returns a reason (a run to a target
+    precision: :class:`sph.analysis.precision.PreciseEnough`); ``steps`` is then the cap.
+    Its ``description`` (else its name) goes into the run's configuration. The series says
+    why it stopped (attribute ``stop_reason``: that reason, or ``steps``) and after how
+    many steps (``steps_run``).
     With a ``checkpoint``, the run saves itself periodically and on SIGTERM or
     SIGINT (then raises :class:`~sph.errors.RunInterrupted`), and resumes
     from it bit for bit. A run that leaves ``limits`` (or produces NaN) raises
@@ -187,8 +196,11 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     sample_every = positive_int("sample_every", sample_every)
     accel_every = positive_int("accel_every", accel_every, minimum=0)
     snapshot_every = positive_int("snapshot_every", snapshot_every, minimum=0)
+    check_every = positive_int("check_every", check_every, minimum=0)
+    if stop_when is not None and not check_every:
+        check_every = max(sample_every, steps // 10 // sample_every * sample_every)
     for name, every in (("steps", steps), ("accel_every", accel_every),
-                        ("snapshot_every", snapshot_every)):
+                        ("snapshot_every", snapshot_every), ("check_every", check_every)):
         if every % sample_every:
             raise ParameterError(f"{name} = {every} is not allowed: it must be a multiple of "
                                  f"sample_every = {sample_every}")
@@ -203,7 +215,10 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
                                 f"{params.n_side} needs {params.n_particles}")
     step = choose_time_step(params, factor=dt_factor)
     run = {"steps": steps, "sample_every": sample_every, "accel_every": accel_every,
-           "snapshot_every": snapshot_every, "dt_factor": dt_factor}
+           "snapshot_every": snapshot_every, "dt_factor": dt_factor,
+           **({"stop_when": getattr(stop_when, "description", None)
+               or getattr(stop_when, "__qualname__", type(stop_when).__name__),
+               "check_every": check_every} if stop_when is not None else {})}
     config = {**params.as_attrs(), **step.as_attrs(), **run}
     x, y, vx, vy, start_time, start = _start(state, continue_from, params)
     config["start"] = start
@@ -241,6 +256,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
                                        what="SPH shear stress time series (Lees-Edwards)")}
         return ds
 
+    stop_reason = "steps"
     with deferred_signals() as stop:
         while rec.done < n_records:
             values = observables(engine.advance(sample_every, step.dt), params.mass,
@@ -273,13 +289,21 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
             eta_total = -sum(values[f"P_xy_{p}"] for p in ("kin", "pot", "diss"))
             report.update(engine.steps, f"eta_total/eta0 = "
                           f"{eta_total / (params.shear_rate * params.eta0):.3g}")
+            # before a checkpoint, so that a resumed run tests where this one would have
+            if stop_when is not None and rec.done < n_records and engine.steps % check_every == 0:
+                so_far = rec.dataset(sample_every, step.dt, params.box_length, params.h)
+                so_far.attrs = dict(config)
+                reason = stop_when(so_far)
+                if reason:
+                    stop_reason = str(reason)
+                    break
             if stop.requested or checkpoint.due(engine.steps):
                 checkpoint.save({**engine.save(), **rec.save(), "time_start": started,
                                  "wall_seconds": earlier_wall + time.perf_counter() - wall},
                                 engine.steps)
                 if stop.requested:
                     raise RunInterrupted(stop.requested, checkpoint.path)
-    series = finished("complete")
+    series = finished("complete", stop_reason=stop_reason, steps_run=engine.steps)
     for name in FINAL_STATE:  # where a run at a smaller dt continues from (continue_from)
         series[f"final_{name}"] = ("particle", engine.by_id(getattr(engine, name)), {
             "long_name": f"{name} of every particle at the end of the run, by label"})

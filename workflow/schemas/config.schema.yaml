@@ -115,6 +115,17 @@ properties:
         type: integer
         minimum: 1
         default: 1000
+      target_stderr:
+        description: run each shear run to this precision (sph shear-to-precision) - it stops once the standard error of every eta (kin, pot, diss, total; blocking with a plateau) is at most this fraction of |eta_total| and its kept window is stationary, steps (and timestep_check.steps) being the cap; 0 runs every step, the paper's fixed length
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0
+      check_every:
+        description: steps between the tests of target_stderr (a multiple of sample_every); 0 tests every tenth of the run's steps
+        type: integer
+        minimum: 0
+        default: 0
   timestep_check:
     description: every point is run again at dt times dt_factor, continuing from the end of its run at dt (the two windows follow each other in time; from the relaxed state if that run failed); the viscosities must be equivalent, within the larger of n_sigma combined standard errors and rel_tol of |eta_total|
     type: object
