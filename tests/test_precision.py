@@ -9,6 +9,7 @@ from sph.analysis.point import analyse_run
 from sph.analysis.precision import PreciseEnough, precision
 from sph.cli import main
 from sph.errors import ParameterError
+from sph.run.checkpoint import Checkpointer
 
 CAP, SAMPLE_EVERY, CHECK_EVERY = 60000, 20, 2000
 
@@ -40,6 +41,38 @@ def test_a_run_stops_at_the_first_check_where_it_is_precise(precise_run):
     earlier = precise_run.isel(time=slice(0, (attrs["steps_run"] - CHECK_EVERY) // SAMPLE_EVERY))
     largest, trusted = precision(earlier)
     assert not (trusted and largest <= 0.05)
+
+
+def test_a_run_killed_and_resumed_stops_where_it_would_have(relaxed_small_ma3, precise_run,
+                                                            tmp_path):
+    """Killed at the check where it stops (its last checkpoint is from the check before:
+    a check comes before the checkpoint of its step), the run resumed makes that check
+    again and stops at the same step with the same records, bit for bit."""
+    class Killed(Exception):
+        pass
+
+    target, calls = PreciseEnough(0.05), []
+    stopping_check = precise_run.attrs["steps_run"] // CHECK_EVERY
+
+    def dies_at_the_stopping_check(series):
+        calls.append(series.time.size)
+        if len(calls) == stopping_check:
+            raise Killed
+        return target(series)
+    dies_at_the_stopping_check.description = target.description  # the same run's checkpoint
+
+    params = sph.state_params(relaxed_small_ma3, eta0=0.01)
+    run = dict(steps=CAP, sample_every=SAMPLE_EVERY, check_every=CHECK_EVERY, progress=False)
+    path = tmp_path / "run.checkpoint"
+    with pytest.raises(Killed):
+        sph.shear(relaxed_small_ma3, params, stop_when=dies_at_the_stopping_check,
+                  checkpoint=Checkpointer(path, every_steps=CHECK_EVERY), **run)
+    resumed = sph.shear(relaxed_small_ma3, params, stop_when=target,
+                        checkpoint=Checkpointer(path, every_steps=CHECK_EVERY), **run)
+    assert resumed.attrs["resumed"] == 1
+    assert resumed.attrs["steps_run"] == precise_run.attrs["steps_run"]
+    for name in ("P_xy_kin", "P_xy_pot", "P_xy_diss"):
+        np.testing.assert_array_equal(resumed[name].values, precise_run[name].values)
 
 
 def test_a_run_that_cannot_reach_its_target_runs_to_the_cap(relaxed_small_ma3):

@@ -53,8 +53,9 @@ def git_state() -> tuple[str, int]:
 def machine() -> dict:
     """The CPU a run's compiled code was made for: its model (``/proc/cpuinfo``, else
     :func:`platform.processor`), the CPU that numba's LLVM compiles for and the vector
-    extensions it may use (the host's, unless ``NUMBA_CPU_NAME`` says otherwise). Results are the same bit for bit only on one kind of CPU:
-    LLVM vectorises for the host (AVX2 on some machines, AVX-512 on others)."""
+    extensions it may use (the host's, unless ``NUMBA_CPU_NAME`` says otherwise). Results
+    are the same bit for bit only on one kind of CPU: LLVM vectorises for the host (AVX2
+    on some machines, AVX-512 on others)."""
     import numba
     from llvmlite import binding
 

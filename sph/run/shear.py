@@ -160,8 +160,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
           sample_every: int = 100, accel_every: int = 1000, snapshot_every: int = 0,
           dt_factor: float = 1.0, continue_from: xr.Dataset | None = None,
           stop_when: Callable[[xr.Dataset], str | None] | None = None, check_every: int = 0,
-          progress: bool = True,
-          inputs=(), checkpoint: Checkpointer | None = None,
+          progress: bool = True, inputs=(), checkpoint: Checkpointer | None = None,
           limits: HealthLimits = HealthLimits()) -> xr.Dataset:
     """Shear a relaxed ``state`` under Lees-Edwards boundaries and record the stress.
 
