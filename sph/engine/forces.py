@@ -21,9 +21,12 @@ list, or the list build writes it directly where a list would last one step
    (:class:`ViscousForce`) and Monaghan's artificial viscosity
    (:class:`ArtificialViscosity`).
 
-The same loop accumulates, split by force, the virial W^ab = sum_{i<j} r_ij^a F_ij^b
+The pair loop also sums, split by force, the virial W^ab = sum_{i<j} r_ij^a F_ij^b
 and the dissipation rate D = -sum_{i<j} v_ij . F_ij^diss >= 0, so the stress
-split of Eq. (7) falls out of the force loop instead of being recomputed.
+split of Eq. (7) falls out of the force loop instead of being recomputed. It runs
+in vector registers: the particles' values are gathered for each pair first, the
+sums are kept in lanes of a fixed order (:data:`SUM_LANES`), and the pair forces
+are scattered to the particles after.
 Layout of ``obs`` (summed into, so a caller can accumulate over steps): see
 :data:`sph.engine.stress.OBSERVABLES`. Both passes take the particles, the pair
 lists and the model as named tuples (:mod:`sph.engine.state`).
@@ -335,20 +338,18 @@ def density_pass(particles, lists, model, dt, kernel, density):
         d[i] += di
 
 
-@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def force_pass(particles, lists, model, obs, kernel, viscous_force):
-    """Pair forces into ``particles.fx``, ``fy`` [mass length/time^2]; virials into ``obs``.
-
-    ``kernel`` and ``viscous_force`` are names (:data:`sph.engine.kernel.KERNELS`,
-    :data:`VISCOUS_FORCES`) as literal strings: each pair compiles to its own loop.
-    ``particles.pressure_term`` and ``inv_rho`` are scratch (p/rho^2 and 1/rho).
-    ``error_model="numpy"``: a division by r^2 = 0 (coincident particles) gives
-    inf, which the health check reports, instead of a test and branch every pair.
-    """
-    vx, vy, d, fx, fy = particles.vx, particles.vy, particles.d, particles.fx, particles.fy
+@njit(cache=True, fastmath=FASTMATH)
+def _pair_inputs(particles, lists, model):
+    """The pressures (Eq. 6), then what each pair of the compact list needs of its two
+    particles, gathered into ``lists.pair_work`` (:data:`sph.engine.state.PAIR_WORK`):
+    v_ij with the image velocity [length/time], p_i/rho_i^2 + p_j/rho_j^2
+    [length^4/(mass time^2)], 1/rho_i and 1/rho_j [length^2/mass]."""
+    vx, vy, d = particles.vx, particles.vy, particles.d
     pressure_term, inv_rho = particles.pressure_term, particles.inv_rho
     compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
-    mass, h, w0 = model.mass, model.h, model.w0
+    work = lists.pair_work
+    dvx, dvy, pressures, inv_rho_i, inv_rho_j = work[0], work[1], work[2], work[3], work[4]
+    mass = model.mass
     image_vx = model.shear_rate * model.box_length
     n = d.shape[0]
     for i in range(n):
@@ -356,58 +357,114 @@ def force_pass(particles, lists, model, obs, kernel, viscous_force):
         p = eos_pressure(rho, model.p0, model.rho0, model.gamma)
         inv_rho[i] = 1.0 / rho
         pressure_term[i] = p * inv_rho[i] * inv_rho[i]
-        fx[i] = 0.0
-        fy[i] = 0.0
-    m2 = mass * mass
-    viscous = viscous_constants(viscous_force, model.eta0, m2, model.rho0, h)
-    inv_h = 1.0 / h
-    wc_xx = 0.0
-    wc_xy = 0.0
-    wc_yy = 0.0
-    wd_xx = 0.0
-    wd_xy = 0.0
-    wd_yx = 0.0
-    wd_yy = 0.0
-    dissipation = 0.0
     for i in range(np.uint64(n)):
         vxi = vx[i]
         vyi = vy[i]
         pi_ = pressure_term[i]
         ri = inv_rho[i]
+        for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
+            j = compact_j[k]
+            dvx[k] = vxi - vx[j] - compact_geo[3, k] * image_vx
+            dvy[k] = vyi - vy[j]
+            pressures[k] = pi_ + pressure_term[j]
+            inv_rho_i[k] = ri
+            inv_rho_j[k] = inv_rho[j]
+
+
+#: the sums of the pair loop: the virials (conservative xx, xy, yy; dissipative xx, xy,
+#: yx, yy) and D
+N_SUMS = 8
+#: the sums are kept in this many lanes (16 KiB, in the L1 cache), lane l summing the pairs
+#: k with k mod SUM_LANES = l in order, and the lanes are added in order at the end: a
+#: fixed order, which LLVM computes in vector registers of any width without changing a
+#: bit, so that the results do not depend on how (or inside what) the loop was compiled
+SUM_LANES = 256
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _pair_forces(geometry, work, n_pairs, model, obs, kernel, viscous_force):
+    """F_ij (Eqs. 4 and 5) of the first ``n_pairs`` pairs into rows 0 and 1 of ``work``
+    (over their v_ij), and the virials and the dissipation rate into ``obs``.
+
+    Every access is to the pair's own column or lane, so LLVM runs the loop in vector
+    registers (see :data:`SUM_LANES`). ``error_model="numpy"``: a division by r^2 = 0
+    (coincident particles) gives inf, which the health check reports, instead of a test
+    and branch every pair.
+    """
+    mass, h, w0 = model.mass, model.h, model.w0
+    m2 = mass * mass
+    viscous = viscous_constants(viscous_force, model.eta0, m2, model.rho0, h)
+    inv_h = 1.0 / h
+    lanes = np.zeros((N_SUMS, SUM_LANES))
+    # unsigned indices: numba tests a signed index for a negative value (from the end)
+    for start in range(np.uint64(0), np.uint64(n_pairs), np.uint64(SUM_LANES)):
+        for lane in range(min(np.uint64(SUM_LANES), np.uint64(n_pairs) - start)):
+            k = start + lane
+            dx = geometry[0, k]
+            dy = geometry[1, k]
+            r = geometry[2, k]
+            dvx = work[0, k]
+            dvy = work[1, k]
+            wr = kernel_dw_over_r(kernel, r * inv_h, w0, h)
+            fc = -m2 * work[2, k] * wr
+            fdx, fdy = viscous_pair(viscous_force, viscous, wr, work[3, k], work[4, k],
+                                    dx, dy, r, dvx, dvy)
+            work[0, k] = fc * dx + fdx
+            work[1, k] = fc * dy + fdy
+            lanes[0, lane] += fc * dx * dx
+            lanes[1, lane] += fc * dx * dy
+            lanes[2, lane] += fc * dy * dy
+            lanes[3, lane] += dx * fdx
+            lanes[4, lane] += dx * fdy
+            lanes[5, lane] += dy * fdx
+            lanes[6, lane] += dy * fdy
+            lanes[7, lane] -= dvx * fdx + dvy * fdy
+    for slot, row in ((WC_XX, 0), (WC_XY, 1), (WC_YY, 2), (WD_XX, 3), (WD_XY, 4), (WD_YX, 5),
+                      (WD_YY, 6), (D, 7)):
+        total = 0.0
+        for lane in range(SUM_LANES):
+            total += lanes[row, lane]
+        obs[slot] += total
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def _add_pair_forces(particles, lists):
+    """Each pair's F_ij (rows 0 and 1 of ``lists.pair_work``) added to i and subtracted
+    from j: the forces [mass length/time^2] of the particles."""
+    fx, fy = particles.fx, particles.fy
+    compact_first, compact_j = lists.compact_first, lists.compact_j
+    pair_fx, pair_fy = lists.pair_work[0], lists.pair_work[1]
+    n = fx.shape[0]
+    fx[:] = 0.0
+    fy[:] = 0.0
+    for i in range(np.uint64(n)):
         fxi = 0.0
         fyi = 0.0
         for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
             j = compact_j[k]
-            dx = compact_geo[0, k]
-            dy = compact_geo[1, k]
-            r = compact_geo[2, k]
-            s = compact_geo[3, k]
-            wr = kernel_dw_over_r(kernel, r * inv_h, w0, h)
-            dvx = vxi - vx[j] - s * image_vx
-            dvy = vyi - vy[j]
-            fc = -m2 * (pi_ + pressure_term[j]) * wr
-            fdx, fdy = viscous_pair(viscous_force, viscous, wr, ri, inv_rho[j], dx, dy, r, dvx, dvy)
-            fpx = fc * dx + fdx
-            fpy = fc * dy + fdy
-            fxi += fpx
-            fyi += fpy
-            fx[j] -= fpx
-            fy[j] -= fpy
-            wc_xx += fc * dx * dx
-            wc_xy += fc * dx * dy
-            wc_yy += fc * dy * dy
-            wd_xx += dx * fdx
-            wd_xy += dx * fdy
-            wd_yx += dy * fdx
-            wd_yy += dy * fdy
-            dissipation -= dvx * fdx + dvy * fdy
+            fxi += pair_fx[k]
+            fyi += pair_fy[k]
+            fx[j] -= pair_fx[k]
+            fy[j] -= pair_fy[k]
         fx[i] += fxi
         fy[i] += fyi
-    obs[WC_XX] += wc_xx
-    obs[WC_XY] += wc_xy
-    obs[WC_YY] += wc_yy
-    obs[WD_XX] += wd_xx
-    obs[WD_XY] += wd_xy
-    obs[WD_YX] += wd_yx
-    obs[WD_YY] += wd_yy
-    obs[D] += dissipation
+
+
+@njit(cache=True)
+def force_pass(particles, lists, model, obs, kernel, viscous_force):
+    """Pair forces into ``particles.fx``, ``fy`` [mass length/time^2]; virials into ``obs``.
+
+    ``kernel`` and ``viscous_force`` are names (:data:`sph.engine.kernel.KERNELS`,
+    :data:`VISCOUS_FORCES`) as literal strings: each pair compiles to its own loop.
+    ``particles.pressure_term`` and ``inv_rho`` are scratch (p/rho^2 and 1/rho).
+
+    Three loops, so that the arithmetic runs in vector registers: the particles' values
+    gathered for each pair (:func:`_pair_inputs`), the pair forces and sums over
+    contiguous columns (:func:`_pair_forces`), the forces scattered to the particles
+    (:func:`_add_pair_forces`). In one loop, with the gathers and scatters inside, the
+    arithmetic stays scalar and the pass takes about 1.5 times as long (N = 1024).
+    """
+    _pair_inputs(particles, lists, model)
+    n_pairs = np.int64(lists.compact_first[particles.d.shape[0]])
+    _pair_forces(lists.compact_geo, lists.pair_work, n_pairs, model, obs, kernel, viscous_force)
+    _add_pair_forces(particles, lists)

@@ -32,7 +32,7 @@ from .box import image_offset, streaming_velocity, wrap
 from .forces import density_pass, force_pass, friction_scale, pair_friction, pair_geometry
 from .kernel import kernel_dw_over_r, kernel_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
-from .state import Model, PairLists, new_pair_lists, new_particles
+from .state import PAIR_WORK, Model, PairLists, new_pair_lists, new_particles
 from .stress import N_OBSERVABLES, accumulate_kinetic
 
 #: widest Verlet skin the adaptation may choose, as a fraction of h
@@ -63,9 +63,12 @@ def _rebuild(particles, lists, box_length, n_cells, offset, rc, direct):
         if compact_j.shape[0] < neighbours.shape[0]:
             compact_j = np.empty(neighbours.shape[0], dtype=compact_j.dtype)
             compact_geo = np.empty((4, neighbours.shape[0]), dtype=compact_geo.dtype)
+    pair_work = lists.pair_work
+    if pair_work.shape[1] < compact_geo.shape[1]:
+        pair_work = np.empty((pair_work.shape[0], compact_geo.shape[1]))
     particles.disp_x[:] = 0.0
     particles.disp_y[:] = 0.0
-    return PairLists(first, neighbours, lists.compact_first, compact_j, compact_geo)
+    return PairLists(first, neighbours, lists.compact_first, compact_j, compact_geo, pair_work)
 
 
 @njit(cache=True)
@@ -319,7 +322,8 @@ class Integrator:
             first=np.asarray(saved["first"], dtype=np.uint32).copy(),
             neighbours=np.zeros(capacity, dtype=np.uint32),
             compact_first=np.asarray(saved["compact_first"], dtype=np.uint32).copy(),
-            compact_j=np.zeros(capacity, dtype=np.uint32), compact_geo=np.zeros((4, capacity)))
+            compact_j=np.zeros(capacity, dtype=np.uint32), compact_geo=np.zeros((4, capacity)),
+            pair_work=np.zeros((PAIR_WORK, capacity)))
         engine.lists.neighbours[: neighbours.shape[0]] = neighbours
         engine.lists.compact_j[: compact_j.shape[0]] = compact_j
         engine.lists.compact_geo[:, : compact_j.shape[0]] = saved["compact_geo"]

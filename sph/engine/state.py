@@ -13,7 +13,8 @@ loops read ``model.eta0`` or ``particles.vx`` instead of long positional lists.
   the compact list of the pairs inside h with their geometry (dx, dy, r, image
   sign), both in compressed rows (:func:`sph.engine.neighbours.build_pairs`); the
   compact list is taken from the Verlet list at each step, or built directly where
-  a Verlet list would not outlast a step.
+  a Verlet list would not outlast a step; ``pair_work`` is the force pass's scratch,
+  :data:`PAIR_WORK` rows a pair.
 """
 
 from collections import namedtuple
@@ -22,7 +23,10 @@ import numpy as np
 
 Model = namedtuple("Model", "box_length shear_rate h w0 mass p0 rho0 gamma eta0")
 Particles = namedtuple("Particles", "x y vx vy disp_x disp_y ids d fx fy pressure_term inv_rho")
-PairLists = namedtuple("PairLists", "first neighbours compact_first compact_j compact_geo")
+PairLists = namedtuple("PairLists",
+                       "first neighbours compact_first compact_j compact_geo pair_work")
+#: rows of ``PairLists.pair_work`` (:func:`sph.engine.forces.force_pass`)
+PAIR_WORK = 5
 
 
 def new_particles(n: int) -> Particles:
@@ -37,4 +41,4 @@ def new_pair_lists(n: int, capacity: int) -> PairLists:
     """Empty pair lists for n particles with room for ``capacity`` pairs."""
     return PairLists(np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
                      np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
-                     np.zeros((4, capacity)))
+                     np.zeros((4, capacity)), np.zeros((PAIR_WORK, capacity)))

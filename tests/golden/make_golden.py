@@ -14,7 +14,10 @@ steps and every series agreed with the previous file to 4.8e-12 relative. Made a
 an AMD EPYC (znver3, AVX2) when an integral EOS exponent was raised by products instead of
 pow: against a file made there just before, the same relaxation steps, the first records
 of the stresses within 1e-13 and every series within 1e-11 of its largest value (a_x,
-stored in single precision, 4e-8).
+stored in single precision, 4e-8). Made again there when the pair loop's sums moved into
+vector lanes of a fixed order: every trajectory, density and acceleration the same bit for
+bit, and only the summed stresses, pressure and dissipation apart, by at most 1.3e-15 of
+their largest values.
 """
 
 from pathlib import Path
