@@ -308,49 +308,67 @@ def pair_geometry(particles, lists, model, offset):
 
 
 @njit(cache=True, fastmath=FASTMATH)
+def pair_velocities(particles, lists, model):
+    """v_ij [length/time] of each pair of the compact list, with the image velocity, into
+    rows 0 and 1 of ``lists.pair_work`` (:data:`sph.engine.state.PAIR_WORK`), for the
+    density and force passes."""
+    vx, vy = particles.vx, particles.vy
+    compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
+    work = lists.pair_work
+    image_vx = model.shear_rate * model.box_length
+    for i in range(np.uint64(vx.shape[0])):
+        vxi = vx[i]
+        vyi = vy[i]
+        for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
+            j = compact_j[k]
+            work[0, k] = vxi - vx[j] - compact_geo[3, k] * image_vx
+            work[1, k] = vyi - vy[j]
+
+
+@njit(cache=True, fastmath=FASTMATH)
 def density_pass(particles, lists, model, dt, kernel, density):
-    """Number densities into ``particles.d`` from the compact list.
+    """Number densities into ``particles.d`` from the compact list and the pair
+    velocities (:func:`pair_velocities`).
 
     ``kernel`` and ``density`` are names (:data:`sph.engine.kernel.KERNELS`,
     :data:`DENSITIES`) as literal strings; the continuity density advances by
-    ``dt`` [time] with the velocities as they are (dt = 0 leaves it).
+    ``dt`` [time] with the velocities as they are (dt = 0 leaves it). Each pair's term
+    is computed over contiguous columns (in vector registers) into row 2 of
+    ``lists.pair_work``, and then added to its two particles.
     """
-    vx, vy, d = particles.vx, particles.vy, particles.d
-    compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
+    d = particles.d
+    compact_first, compact_j, geometry = lists.compact_first, lists.compact_j, lists.compact_geo
+    work = lists.pair_work
     h, w0 = model.h, model.w0
-    image_vx = model.shear_rate * model.box_length
     n = d.shape[0]
+    inv_h = 1.0 / h
+    # unsigned indices: numba tests a signed index for a negative value (from the end)
+    for k in range(np.uint64(compact_first[n])):
+        r_dot_v = geometry[0, k] * work[0, k] + geometry[1, k] * work[1, k]
+        work[2, k] = pair_density(density, kernel, min(geometry[2, k] * inv_h, 1.0), w0, h,
+                                  dt * r_dot_v)
     w_self = kernel_w(kernel, 0.0, w0)
     for i in range(n):
         d[i] = density_start(density, d[i], w_self)
-    inv_h = 1.0 / h
     for i in range(np.uint64(n)):
         di = 0.0
         for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
-            j = compact_j[k]
-            dx = compact_geo[0, k]
-            dy = compact_geo[1, k]
-            r = compact_geo[2, k]
-            r_dot_v = dx * (vx[i] - vx[j] - compact_geo[3, k] * image_vx) + dy * (vy[i] - vy[j])
-            w = pair_density(density, kernel, min(r * inv_h, 1.0), w0, h, dt * r_dot_v)
-            di += w
-            d[j] += w
+            di += work[2, k]
+            d[compact_j[k]] += work[2, k]
         d[i] += di
 
 
 @njit(cache=True, fastmath=FASTMATH)
 def _pair_inputs(particles, lists, model):
     """The pressures (Eq. 6), then what each pair of the compact list needs of its two
-    particles, gathered into ``lists.pair_work`` (:data:`sph.engine.state.PAIR_WORK`):
-    v_ij with the image velocity [length/time], p_i/rho_i^2 + p_j/rho_j^2
-    [length^4/(mass time^2)], 1/rho_i and 1/rho_j [length^2/mass]."""
-    vx, vy, d = particles.vx, particles.vy, particles.d
+    particles besides v_ij, gathered into rows 2-4 of ``lists.pair_work``:
+    p_i/rho_i^2 + p_j/rho_j^2 [length^4/(mass time^2)], 1/rho_i and 1/rho_j
+    [length^2/mass]."""
+    d = particles.d
     pressure_term, inv_rho = particles.pressure_term, particles.inv_rho
-    compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
+    compact_first, compact_j = lists.compact_first, lists.compact_j
     work = lists.pair_work
-    dvx, dvy, pressures, inv_rho_i, inv_rho_j = work[0], work[1], work[2], work[3], work[4]
     mass = model.mass
-    image_vx = model.shear_rate * model.box_length
     n = d.shape[0]
     for i in range(n):
         rho = mass * d[i]
@@ -358,17 +376,13 @@ def _pair_inputs(particles, lists, model):
         inv_rho[i] = 1.0 / rho
         pressure_term[i] = p * inv_rho[i] * inv_rho[i]
     for i in range(np.uint64(n)):
-        vxi = vx[i]
-        vyi = vy[i]
         pi_ = pressure_term[i]
         ri = inv_rho[i]
         for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
             j = compact_j[k]
-            dvx[k] = vxi - vx[j] - compact_geo[3, k] * image_vx
-            dvy[k] = vyi - vy[j]
-            pressures[k] = pi_ + pressure_term[j]
-            inv_rho_i[k] = ri
-            inv_rho_j[k] = inv_rho[j]
+            work[2, k] = pi_ + pressure_term[j]
+            work[3, k] = ri
+            work[4, k] = inv_rho[j]
 
 
 #: the sums of the pair loop: the virials (conservative xx, xy, yy; dissipative xx, xy,

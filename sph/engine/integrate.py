@@ -29,7 +29,8 @@ from numba import literally, njit, typeof, types
 from numba._dispatcher import compute_fingerprint
 
 from .box import image_offset, streaming_velocity, wrap
-from .forces import density_pass, force_pass, friction_scale, pair_friction, pair_geometry
+from .forces import (density_pass, force_pass, friction_scale, pair_friction, pair_geometry,
+                     pair_velocities)
 from .kernel import kernel_dw_over_r, kernel_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
 from .state import PAIR_WORK, Model, PairLists, new_pair_lists, new_particles
@@ -81,6 +82,7 @@ def _forces(particles, lists, model, offset, obs, dt, geometry, kernel, viscous_
     literally(density)
     if geometry:
         pair_geometry(particles, lists, model, offset)
+    pair_velocities(particles, lists, model)
     density_pass(particles, lists, model, dt, kernel, density)
     force_pass(particles, lists, model, obs, kernel, viscous_force)
     return np.int64(lists.compact_first[-1])
