@@ -1,9 +1,11 @@
 """SPH density, equation of state and pair forces, Eqs. (1) and (4)-(6).
 
-A force evaluation takes the compact list of the pairs inside the support h with
-their geometry (dx, dy, r, image): :func:`pair_geometry` finds them in the Verlet
-list, or the list build writes it directly where a list would last one step
-(:mod:`sph.engine.neighbours`). Then two passes over it, which do no geometry:
+A force evaluation takes the compact list: pairs in compressed rows with their
+geometry (dx, dy, r, image). It is the Verlet list's pairs, whose geometry
+:func:`pair_geometry` computes at each step (those beyond the support h add exactly
+nothing), or, where a list would last one step, the pairs inside h, which the list
+build writes with their geometry (:mod:`sph.engine.neighbours`). Then two passes
+over it, which do no geometry:
 
 1. :func:`density_pass`: number density d_i = sum_k w(r_ik), self term
    included (Eq. 1), or its continuity-equation update (:data:`DENSITIES`).
@@ -275,43 +277,56 @@ def eos_pressure(rho, p0, rho0, gamma):
 
 @njit(cache=True, fastmath=FASTMATH)
 def pair_geometry(particles, lists, model, offset):
-    """The pairs of the Verlet list inside h into the compact list, with dx, dy, r
-    [length] and the image sign s (:func:`sph.engine.box.separation`).
+    """The geometry of every pair of the pair list, a Verlet list here (its rows copied
+    at each build): dx, dy, r [length] and the image sign s of
+    :func:`sph.engine.box.separation`, and v_ij [length/time] with the image velocity
+    into rows 0 and 1 of ``lists.pair_work`` (as :func:`pair_velocities`).
 
-    Compressed rows (see :func:`sph.engine.neighbours.build_pairs`), in list order.
-    Branch-free: every listed pair is written, and the write position advances only
-    when r < h. Returns the number of pairs inside h.
+    The pairs beyond h stay in the list: every kernel vanishes at q = 1, so they add
+    exactly nothing, which costs less than taking them out. Two loops: the differences
+    of the gathered positions and velocities, then the minimum image over contiguous
+    columns (in vector registers, selects for the branches of ``separation``, with the
+    same arithmetic: the same bits).
     """
-    x, y = particles.x, particles.y
-    first, neighbours = lists.first, lists.neighbours
-    compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
-    box_length, h = model.box_length, model.h
+    x, y, vx, vy = particles.x, particles.y, particles.vx, particles.vy
+    compact_first, compact_j, geometry = lists.compact_first, lists.compact_j, lists.compact_geo
+    work = lists.pair_work
+    box_length = model.box_length
+    image_vx = model.shear_rate * box_length
     n = x.shape[0]
-    h2 = h * h
-    n_compact = np.uint64(0)
     for i in range(np.uint64(n)):
-        compact_first[i] = n_compact
         xi = x[i]
         yi = y[i]
-        for k in range(np.uint64(first[i]), np.uint64(first[i + 1])):
-            j = neighbours[k]
-            dx, dy, s = separation(xi, yi, x[j], y[j], box_length, offset)
-            r2 = dx * dx + dy * dy
-            compact_j[n_compact] = j
-            compact_geo[0, n_compact] = dx
-            compact_geo[1, n_compact] = dy
-            compact_geo[2, n_compact] = math.sqrt(r2)
-            compact_geo[3, n_compact] = s
-            n_compact += np.uint64(r2 < h2)
-    compact_first[n] = n_compact
-    return n_compact
+        vxi = vx[i]
+        vyi = vy[i]
+        for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
+            j = compact_j[k]
+            geometry[0, k] = xi - x[j]
+            geometry[1, k] = yi - y[j]
+            work[0, k] = vxi - vx[j]
+            work[1, k] = vyi - vy[j]
+    half = 0.5 * box_length
+    # unsigned indices: numba tests a signed index for a negative value (from the end)
+    for k in range(np.uint64(compact_first[n])):
+        dx = geometry[0, k]
+        dy = geometry[1, k]
+        s = (1.0 if dy > half else 0.0) - (1.0 if dy < -half else 0.0)
+        dy -= s * box_length
+        dx -= s * offset
+        for _ in range(2):  # |dx| < 2L (offset in [0, L))
+            dx -= (box_length if dx > half else 0.0) - (box_length if dx < -half else 0.0)
+        geometry[0, k] = dx
+        geometry[1, k] = dy
+        geometry[2, k] = math.sqrt(dx * dx + dy * dy)
+        geometry[3, k] = s
+        work[0, k] -= s * image_vx
 
 
 @njit(cache=True, fastmath=FASTMATH)
 def pair_velocities(particles, lists, model):
-    """v_ij [length/time] of each pair of the compact list, with the image velocity, into
-    rows 0 and 1 of ``lists.pair_work`` (:data:`sph.engine.state.PAIR_WORK`), for the
-    density and force passes."""
+    """v_ij [length/time] of each pair of a pair list built with its geometry (in the
+    kinetic regime), with the image velocity, into rows 0 and 1 of ``lists.pair_work``
+    (:data:`sph.engine.state.PAIR_WORK`), for the density and force passes."""
     vx, vy = particles.vx, particles.vy
     compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
     work = lists.pair_work
@@ -419,7 +434,9 @@ def _pair_forces(geometry, work, n_pairs, model, obs, kernel, viscous_force):
             r = geometry[2, k]
             dvx = work[0, k]
             dvy = work[1, k]
-            wr = kernel_dw_over_r(kernel, r * inv_h, w0, h)
+            # 0 beyond h (a pair of the Verlet list): a select, not min(q, 1), which
+            # would round r / h before 1 - r / h
+            wr = kernel_dw_over_r(kernel, r * inv_h, w0, h) if r < h else 0.0
             fc = -m2 * work[2, k] * wr
             fdx, fdy = viscous_pair(viscous_force, viscous, wr, work[3, k], work[4, k],
                                     dx, dy, r, dvx, dvy)

@@ -64,6 +64,9 @@ def _rebuild(particles, lists, box_length, n_cells, offset, rc, direct):
         if compact_j.shape[0] < neighbours.shape[0]:
             compact_j = np.empty(neighbours.shape[0], dtype=compact_j.dtype)
             compact_geo = np.empty((4, neighbours.shape[0]), dtype=compact_geo.dtype)
+        # the passes take the Verlet list's pairs as they are (pair_geometry)
+        lists.compact_first[:] = first
+        compact_j[: first[-1]] = neighbours[: first[-1]]
     pair_work = lists.pair_work
     if pair_work.shape[1] < compact_geo.shape[1]:
         pair_work = np.empty((pair_work.shape[0], compact_geo.shape[1]))
@@ -75,17 +78,17 @@ def _rebuild(particles, lists, box_length, n_cells, offset, rc, direct):
 @njit(cache=True)
 def _forces(particles, lists, model, offset, obs, dt, geometry, kernel, viscous_force, density):
     """Densities (the continuity density advanced by ``dt``) and forces with the kernel,
-    viscous force and density so named (compiled for each); the compact list is taken
-    from the Verlet list first if ``geometry``, else it is the build's."""
+    viscous force and density so named (compiled for each); the geometry of the pair
+    list is computed first if ``geometry`` (a Verlet list), else the build wrote it."""
     literally(kernel)
     literally(viscous_force)
     literally(density)
     if geometry:
         pair_geometry(particles, lists, model, offset)
-    pair_velocities(particles, lists, model)
+    else:
+        pair_velocities(particles, lists, model)
     density_pass(particles, lists, model, dt, kernel, density)
     force_pass(particles, lists, model, obs, kernel, viscous_force)
-    return np.int64(lists.compact_first[-1])
 
 
 @njit(cache=True)
@@ -152,6 +155,8 @@ def _friction_rate(particles, lists, model, kernel, viscous_force):
     for i in range(n):
         for k in range(first[i], first[i + 1]):
             j = neighbours[k]
+            if geo[2, k] >= model.h:  # a pair of the Verlet list beyond h
+                continue
             k_ij = scale * abs(kernel_dw_over_r(kernel, geo[2, k] / model.h, model.w0, model.h))
             k_ij = pair_friction(viscous_force, k_ij, d[i], d[j], geo[2, k], model.h)
             rate[i] += k_ij
@@ -241,7 +246,6 @@ class Integrator:
         self.direct = False
         self.direct_windows = 0
         self.lists_direct = False
-        self.n_interacting = None
 
     def _set_skin(self, skin: float) -> None:
         self.skin = float(skin)
@@ -362,10 +366,10 @@ class Integrator:
         self.time_since_build = 0.0
         self.max_disp = 0.0
 
-    def _forces(self, obs, density=None) -> int:
+    def _forces(self, obs, density=None) -> None:
         """Densities and forces of the current configuration (a continuity density as it
         is, or ``density`` so named instead of the run's)."""
-        return _call(_forces, self.particles, self.lists, self.model, self.offset, obs, 0.0,
+        _call(_forces, self.particles, self.lists, self.model, self.offset, obs, 0.0,
                      not self.lists_direct, self.params.kernel, self.params.viscous_force,
                      density or self.params.density)
 
@@ -379,7 +383,6 @@ class Integrator:
             self.params.kernel, self.params.viscous_force, self.params.density)
         if n_steps > 0:
             self.lists_direct = self.direct
-            self.n_interacting = int(self.lists.compact_first[-1])
         self.time, self.time_since_build, self.max_disp = clock
         self.rebuilds += rebuilds
         self.steps += n_steps
@@ -389,16 +392,14 @@ class Integrator:
     def measure(self) -> np.ndarray:
         """Raw observables of the current configuration (one force evaluation, no step)."""
         obs = np.zeros(N_OBSERVABLES)
-        self.n_interacting = self._forces(obs)
+        self._forces(obs)
         accumulate_kinetic(self.particles, self.model, obs)
         return obs
 
     def _pair_list(self):
-        """(first, j) of the list the forces were taken from: the Verlet list, or the
-        compact list where it was built directly."""
-        if self.lists_direct:
-            return self.lists.compact_first, self.lists.compact_j
-        return self.lists.first, self.lists.neighbours
+        """(first, j) of the list the forces were taken from: the Verlet list's pairs, or
+        the pairs inside h where it was built directly."""
+        return self.lists.compact_first, self.lists.compact_j
 
     @property
     def n_pairs(self) -> int:
@@ -413,8 +414,14 @@ class Integrator:
 
     def pair_distances(self) -> np.ndarray:
         """Distances r_ij [length] of the pairs inside h at the last force evaluation, each
-        pair once (the compact list; for g(r))."""
-        return self.lists.compact_geo[2, :int(self.lists.compact_first[-1])].copy()
+        pair once (for g(r))."""
+        r = self.lists.compact_geo[2, :int(self.lists.compact_first[-1])]
+        return r[r < self.params.h]
+
+    @property
+    def n_interacting(self) -> int:
+        """Pairs inside h at the last force evaluation."""
+        return len(self.pair_distances())
 
     def closest_pair(self) -> tuple[float, int, int] | None:
         """(r, i, j) of the closest pair at the last force evaluation; None if none is inside h."""
@@ -424,6 +431,8 @@ class Integrator:
         if n_compact == 0:
             return None
         k = int(np.argmin(compact_geo[2, :n_compact]))
+        if compact_geo[2, k] >= self.params.h:
+            return None
         i = int(np.searchsorted(compact_first, k, side="right")) - 1
         return float(compact_geo[2, k]), i, int(compact_j[k])
 

@@ -17,7 +17,9 @@ of the stresses within 1e-13 and every series within 1e-11 of its largest value 
 stored in single precision, 4e-8). Made again there when the pair loop's sums moved into
 vector lanes of a fixed order: every trajectory, density and acceleration the same bit for
 bit, and only the summed stresses, pressure and dissipation apart, by at most 1.3e-15 of
-their largest values.
+their largest values. Made again when the passes took the Verlet list's pairs as they are
+(those beyond h adding nothing) instead of the pairs inside h: again the same trajectories
+bit for bit, and the sums within 7e-16.
 """
 
 from pathlib import Path
