@@ -44,7 +44,8 @@ class Params:
     box_length  L [length]
     dt          time step [time]; None chooses it (see :mod:`sph.engine.timestep`)
     seed        seed of the initial perturbation
-    skin        Verlet skin as a fraction of h
+    skin        Verlet skin as a fraction of h (the engine widens it where the list lasts
+                under 8 steps; 0.05: a calm step at N = 1024 costs 0.9 of one with 0.1)
     boundary    "lees-edwards" (sheared at shear_rate) or "periodic" (no shear: the
                 relaxation and the shear wave); c_s is set by shear_rate either way
     """
@@ -62,7 +63,7 @@ class Params:
     box_length: float = 1.0
     dt: float | None = None
     seed: int = 1
-    skin: float = 0.1
+    skin: float = 0.05
     boundary: str = "lees-edwards"
 
     def __post_init__(self):

@@ -19,7 +19,9 @@ vector lanes of a fixed order: every trajectory, density and acceleration the sa
 bit, and only the summed stresses, pressure and dissipation apart, by at most 1.3e-15 of
 their largest values. Made again when the passes took the Verlet list's pairs as they are
 (those beyond h adding nothing) instead of the pairs inside h: again the same trajectories
-bit for bit, and the sums within 7e-16.
+bit for bit, and the sums within 7e-16. Made again when the default skin went from 0.1 to
+0.05 (the lists are rebuilt, and the particles sorted, at other steps): the same relaxation
+steps, every series within 2.1e-11 of its largest value (a_x, single precision, 4e-8).
 """
 
 from pathlib import Path
