@@ -36,8 +36,11 @@ from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_c
 from .state import PAIR_WORK, Model, PairLists, new_pair_lists, new_particles
 from .stress import N_OBSERVABLES, accumulate_kinetic
 
-#: widest Verlet skin the adaptation may choose, as a fraction of h
-MAX_SKIN = 0.6
+#: widest Verlet skin the adaptation may choose, as a fraction of h: the passes take every
+#: listed pair, and at N = 1024 those beyond h make them cost 0.96 of picking out the
+#: pairs inside h at a skin of 0.3 and 1.14 at 0.6; a list that needs more is rebuilt
+#: more often, or the pairs are built at every step
+MAX_SKIN = 0.3
 #: windows (of 64 steps or more) that building the pairs at every step lasts before a
 #: Verlet list is tried again: in the kinetic regime a window with the list costs about
 #: 10% more a step (so trying costs under 1%), and a flow that has calmed down pays a
