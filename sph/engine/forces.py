@@ -487,7 +487,9 @@ def force_pass(particles, lists, model, obs, kernel, viscous_force):
 
     ``kernel`` and ``viscous_force`` are names (:data:`sph.engine.kernel.KERNELS`,
     :data:`VISCOUS_FORCES`) as literal strings: each pair compiles to its own loop.
-    ``particles.pressure_term`` and ``inv_rho`` are scratch (p/rho^2 and 1/rho).
+    ``particles.pressure_term`` and ``inv_rho`` are scratch (p/rho^2 and 1/rho). The pair
+    velocities must be in rows 0 and 1 of ``lists.pair_work`` (:func:`pair_geometry` or
+    :func:`pair_velocities`); the pass leaves F_ij there.
 
     Three loops, so that the arithmetic runs in vector registers: the particles' values
     gathered for each pair (:func:`_pair_inputs`), the pair forces and sums over
