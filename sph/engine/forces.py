@@ -41,7 +41,6 @@ import numpy as np
 from numba import njit
 from numba.extending import overload
 
-from .box import separation
 from .kernel import FASTMATH, kernel_dw_over_r, kernel_w, literal_choice
 from .stress import WC_XX, WC_XY, WC_YY, WD_XX, WD_XY, WD_YX, WD_YY, D
 
