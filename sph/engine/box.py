@@ -19,37 +19,30 @@ def image_offset(shear_rate, box_length, time):
 
 
 @njit(cache=True, inline="always")
-def separation(xi, yi, xj, yj, box_length, offset):
-    """Minimum-image r_ij = r_i - r_j under Lees-Edwards, and the image used.
+def minimum_image(dx, dy, box_length, offset):
+    """The Lees-Edwards minimum image of a difference r_i - r_j = (dx, dy) of two
+    positions in the box, and the image used.
 
-    The y image is chosen first (shifting x by the offset), then the minimum
-    image in x. Returns (dx, dy, s): s = +1 when the nearest copy of j is its
-    image above, -1 its image below, 0 the original. The velocity of that copy
-    is v_j + s * shear_rate * L in x, so v_ij^x = v_i^x - v_j^x - s shear_rate L.
+    The y image is chosen first (shifting x by the offset), then the minimum image in
+    x. Returns (dx, dy, s): s = +1 when the nearest copy of j is its image above, -1 its
+    image below, 0 the original. The velocity of that copy is v_j + s * shear_rate * L
+    in x, so v_ij^x = v_i^x - v_j^x - s shear_rate L. Written with selects, not branches,
+    so that a loop over pairs runs in vector registers; compare and subtract is exact.
     """
-    dx = xi - xj
-    dy = yi - yj
-    s = 0.0
     half = 0.5 * box_length
-    if dy > half:
-        dy -= box_length
-        dx -= offset
-        s = 1.0
-    elif dy < -half:
-        dy += box_length
-        dx += offset
-        s = -1.0
-    # |dx| < 2L here (offset in [0, L)); compare-and-subtract is exact and, with
-    # predictable branches, faster than floor
-    if dx > half:
-        dx -= box_length
-        if dx > half:
-            dx -= box_length
-    elif dx < -half:
-        dx += box_length
-        if dx < -half:
-            dx += box_length
+    s = (1.0 if dy > half else 0.0) - (1.0 if dy < -half else 0.0)
+    dy -= s * box_length
+    dx -= s * offset
+    for _ in range(2):  # |dx| < 2L here (offset in [0, L))
+        dx -= (box_length if dx > half else 0.0) - (box_length if dx < -half else 0.0)
     return dx, dy, s
+
+
+@njit(cache=True, inline="always")
+def separation(xi, yi, xj, yj, box_length, offset):
+    """Minimum-image r_ij = r_i - r_j under Lees-Edwards, and the image used
+    (:func:`minimum_image`)."""
+    return minimum_image(xi - xj, yi - yj, box_length, offset)
 
 
 @njit(cache=True)

@@ -41,6 +41,7 @@ import numpy as np
 from numba import njit
 from numba.extending import overload
 
+from .box import minimum_image
 from .kernel import FASTMATH, kernel_dw_over_r, kernel_w, literal_choice
 from .stress import WC_XX, WC_XY, WC_YY, WD_XX, WD_XY, WD_YX, WD_YY, D
 
@@ -283,9 +284,8 @@ def pair_geometry(particles, lists, model, offset):
 
     The pairs beyond h stay in the list: every kernel vanishes at q = 1, so they add
     exactly nothing, which costs less than taking them out. Two loops: the differences
-    of the gathered positions and velocities, then the minimum image over contiguous
-    columns (in vector registers, selects for the branches of ``separation``, with the
-    same arithmetic: the same bits).
+    of the gathered positions and velocities, then the minimum image
+    (:func:`sph.engine.box.minimum_image`) over contiguous columns, in vector registers.
     """
     x, y, vx, vy = particles.x, particles.y, particles.vx, particles.vy
     compact_first, compact_j, geometry = lists.compact_first, lists.compact_j, lists.compact_geo
@@ -304,16 +304,9 @@ def pair_geometry(particles, lists, model, offset):
             geometry[1, k] = yi - y[j]
             work[0, k] = vxi - vx[j]
             work[1, k] = vyi - vy[j]
-    half = 0.5 * box_length
     # unsigned indices: numba tests a signed index for a negative value (from the end)
     for k in range(np.uint64(compact_first[n])):
-        dx = geometry[0, k]
-        dy = geometry[1, k]
-        s = (1.0 if dy > half else 0.0) - (1.0 if dy < -half else 0.0)
-        dy -= s * box_length
-        dx -= s * offset
-        for _ in range(2):  # |dx| < 2L (offset in [0, L))
-            dx -= (box_length if dx > half else 0.0) - (box_length if dx < -half else 0.0)
+        dx, dy, s = minimum_image(geometry[0, k], geometry[1, k], box_length, offset)
         geometry[0, k] = dx
         geometry[1, k] = dy
         geometry[2, k] = math.sqrt(dx * dx + dy * dy)

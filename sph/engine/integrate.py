@@ -373,8 +373,8 @@ class Integrator:
         """Densities and forces of the current configuration (a continuity density as it
         is, or ``density`` so named instead of the run's)."""
         _call(_forces, self.particles, self.lists, self.model, self.offset, obs, 0.0,
-                     not self.lists_direct, self.params.kernel, self.params.viscous_force,
-                     density or self.params.density)
+              not self.lists_direct, self.params.kernel, self.params.viscous_force,
+              density or self.params.density)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
