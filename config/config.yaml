@@ -2,10 +2,10 @@
 # default. Every key is described in workflow/schemas/config.schema.yaml.
 # Numbers in exponent form need a dot in YAML: 1.0e-5, not 1e-5.
 # Cost: 2 Mach x 12 eta0 = 24 runs of 1.1e6 steps at N = 1024 and the same 24 again at
-# dt/2, each continuing from the end of its run at dt for 1.1e6 steps: 3.5-4 min a
-# million steps on one core, but 5-6.5 min for the runs in the kinetic regime (Ma 3,
-# eta0 <= 3e-4), and 6 more runs of the resolution study (kappa 2.5, 4, 5; their cost
-# grows as kappa^2) and 6 replicas (4 of them in the kinetic regime): 2 h 29 min on 2 cores
+# dt/2, each continuing from the end of its run at dt for 1.1e6 steps: about 3.3 min a
+# million steps on one core, but about 6 min for the runs in the kinetic regime (Ma 3,
+# eta0 <= 1e-4), and 6 more runs of the resolution study (kappa 2.5, 4, 5; their cost
+# grows as kappa^2) and 6 replicas (2 of them in the kinetic regime): 2 h 29 min on 2 cores
 # (measured end to end on an AMD EPYC; README, "The campaign").
 campaign: paper
 title: "Ellero, Espanol & Adams (2010): N = 32^2, kappa = 3, 1.1e6 steps"
