@@ -29,8 +29,6 @@ shear:
 timestep_check:
   dt_factor: 0.5        # every point again at dt / 2 ("repeated with reduced time steps"),
   steps: null           # continuing from the end of its run at dt for shear.steps steps
-  n_sigma: 2.0
-  rel_tol: 0.01         # equivalent within max(n_sigma combined errors, 1% of |eta_total|)
 replicas:               # independent relaxations of some points: their spread checks the
   seeds: [2, 3]         # blocking errors (near the Ma 3 transition and at Ma 3, eta0 = 1)
   points:

@@ -9,7 +9,7 @@ import xarray as xr
 from sph.analysis.point import analyse_run
 from sph.campaign.config import config_error_message, normalise_numbers
 from sph.campaign.summary import summarize
-from sph.campaign.timestep_check import timestep_check, timestep_table
+from sph.campaign.timestep_check import CHECKED, timestep_check, timestep_table
 from sph.errors import ConfigError
 
 SHEAR_RATE = 1.0
@@ -33,6 +33,7 @@ def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3
         data["P_xy_kin"][1][:] += 0.2 * np.exp(-np.arange(n) / transient)
     data["dissipation"] = ("time", np.full(n, sum(eta_parts)))
     data["rho_mean"] = ("time", 1.0 + 1e-3 * rng.standard_normal(n))
+    data["kinetic_energy"] = ("time", 0.01 + 1e-4 * rng.standard_normal(n))
     data["step"] = ("time", np.arange(1, n + 1) * 10)
     data["vx_deviation"] = (("time", "y_slab"),
                             profile(SLABS) + 1e-3 * rng.standard_normal((n, SLABS.size)))
@@ -117,8 +118,9 @@ def test_transient_is_cut_and_recorded():
 
 
 def test_timestep_check_and_summary():
-    """Equal viscosities at both dt pass; a shift of 50 standard errors in eta_pot fails
-    and is named; the summary keeps both points and the verdicts."""
+    """Equal viscosities at both dt are equivalent; a shift of eta_pot by 5% of itself (50
+    standard errors, beyond its 3% margin) is different and named; the summary keeps both
+    points and every component's verdict."""
     runs = []
     for eta0, shift in ((1e-3, 0.0), (1e-2, 1e-3)):
         for factor in (1.0, 0.5):
@@ -126,15 +128,18 @@ def test_timestep_check_and_summary():
             runs.append(analyse_run(fake_series(parts, seed=int(factor * 10) + int(eta0 * 1e4),
                                                           dt_factor=factor, eta0=eta0)))
     points = xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
-    check = timestep_check(points, dt_factor=0.5, n_sigma=3.0)
+    check = timestep_check(points, dt_factor=0.5)
     assert check["timestep_ok"].sel(mach=3.0, eta0=1e-3) == 1
     assert check["timestep_ok"].sel(mach=3.0, eta0=1e-2) == 0
-    assert "eta_pot" in str(check["timestep_failed"].sel(mach=3.0, eta0=1e-2).values)
+    assert int(check["timestep_verdict"].sel(component="eta_pot", mach=3.0, eta0=1e-2)) == -1
+    assert int(check["timestep_verdict"].sel(component="eta_diss", mach=3.0, eta0=1e-2)) == 1
+    assert "eta_pot different" in str(check["timestep_failed"].sel(mach=3.0, eta0=1e-2).values)
     table = timestep_table(points, check)
-    assert table.count("\n") == 1 + 2 * 5 and "FAIL" in table
+    assert table.count("\n") == 1 + 2 * len(CHECKED) and ",different" in table
     summary = summarize(points, check, {"campaign": "test"})
     assert summary.attrs["sph_kind"] == "summary"
     assert summary["eta_total"].dims == ("mach", "eta0")
+    assert summary["timestep_verdict"].dims == ("component", "mach", "eta0")
     assert json.loads(summary.attrs["config_json"]) == {"campaign": "test"}
     assert summary["run_git_commit"].dims == ("mach", "eta0", "dt_factor", "seed")
 
@@ -180,7 +185,7 @@ def test_config_messages_name_key_value_and_allowed():
 def test_a_blown_up_run_is_marked_failed_and_the_rest_is_drawn(tmp_path):
     """A run that blew up (status failed, the partial series of ``sph shear --on-failure
     record``) gives a point marked run_failed; its time-step check fails, the summary
-    marks it failed, its findings are undecided while the others are decided, and the
+    marks it failed, the findings that need it are undecided naming the blow-up, and the
     figures are drawn."""
     from sph.campaign import figures
     from sph.analysis.findings import paper_findings
@@ -197,19 +202,18 @@ def test_a_blown_up_run_is_marked_failed_and_the_rest_is_drawn(tmp_path):
     assert int(runs[2]["run_failed"].squeeze()) == 1 and int(runs[0]["run_failed"].squeeze()) == 0
     assert "density" in str(runs[2]["failure"].squeeze().values)
     points = xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
-    check = timestep_check(points, dt_factor=0.5, n_sigma=3.0)
+    check = timestep_check(points, dt_factor=0.5)
     assert check["timestep_ok"].sel(mach=3.0, eta0=1e-2) == 0
     assert check["timestep_ok"].sel(mach=3.0, eta0=1e-3) == 1
     summary = summarize(points, check, {})
     assert summary["failed"].sel(mach=3.0, eta0=1e-2) == 1
     assert summary["failed"].sel(mach=3.0, eta0=1e-3) == 0
     verdicts = {f.claim: f.verdict for f in paper_findings(summary)}
-    assert verdicts["Ma 3: eta_diss = eta0 over the whole range"].startswith("undecided")
-    assert "eta0 = 0.01: blew up" in verdicts["Ma 3: eta_diss = eta0 over the whole range"]
-    assert verdicts["Ma 3: |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]"].startswith("undecided")
+    small = verdicts["Ma 3: |eta_kin| < 0.1% of eta0 for eta0 in [1e-2, 1]"]
+    assert small.startswith("undecided") and "eta0 = 0.01 (blew up)" in small, small
     healthy = summarize(points.where(points["eta0"] < 5e-3, drop=True),
-                                 check.sel(eta0=[1e-3]), {})
-    assert not any(f.verdict.startswith("undecided") for f in paper_findings(healthy))
+                        check.sel(eta0=[1e-3]), {})
+    assert not any("blew up" in f.verdict for f in paper_findings(healthy))
     for fig in (figures.fig1(summary), figures.fig3(summary), figures.fig_profile(summary),
                 figures.fig2(summary, 3.0, [1e-3, 1e-2])):
         figures.save(fig, [tmp_path / "f.png"])
@@ -231,48 +235,79 @@ def test_a_drifting_run_is_not_stationary():
 
 
 def test_energy_balance_and_dissipation_bursts_are_flagged():
-    """A dissipation rate equal to the stress power passes the energy balance; one 30%
-    higher breaks it; 1% of the records 100 times the median are bursts (ratio 100
-    against the threshold 10)."""
+    """A dissipation rate equal to the stress power holds the energy balance (1); one 30%
+    higher breaks it (-1); one 3% above a noisy eta_total (error 1.3% of it), on the 3%
+    margin, leaves it undecided (0); 1% of the records
+    100 times the median are bursts (ratio 100 against the threshold 10)."""
     point = analyse_run(fake_series((0.01, 0.02, 0.03)))
     assert int(point["energy_balance_ok"].squeeze()) == 1
     assert float(point["dissipation_burst_ratio"].squeeze()) == pytest.approx(1.0)
     hot = fake_series((0.01, 0.02, 0.03))
     hot["dissipation"] *= 1.3
-    assert int(analyse_run(hot)["energy_balance_ok"].squeeze()) == 0
+    assert int(analyse_run(hot)["energy_balance_ok"].squeeze()) == -1
+    noisy = fake_series((0.01, 0.02, 0.03))
+    noisy["P_xy_kin"] += 0.05 * np.random.default_rng(5).standard_normal(noisy.sizes["time"])
+    measured = float(analyse_run(noisy)["eta_total"].squeeze())
+    noisy["dissipation"][:] = 1.03 * measured  # exactly on the margin, +- 2 sigma about it
+    assert int(analyse_run(noisy)["energy_balance_ok"].squeeze()) == 0
     bursts = fake_series((0.01, 0.02, 0.03))
     bursts["dissipation"][::100] *= 100.0
     assert float(analyse_run(bursts)["dissipation_burst_ratio"].squeeze()) == pytest.approx(100.0)
 
 
-def _pair(shift, *, bursts=False):
-    """Points at dt and dt/2 of one (mach, eta0); eta_pot at dt/2 shifted by ``shift``."""
+def _pair(shift, *, parts=(0.01, 0.02, 0.03), shifted=1, bursts=False, noise=0.0):
+    """Points at dt and dt/2 of one (mach, eta0); part ``shifted`` (0 kin, 1 pot, 2 diss) at
+    dt/2 moved by ``shift``; ``noise`` more white noise on that part in both runs."""
     runs = []
     for factor in (1.0, 0.5):
-        series = fake_series((0.01, 0.02 + (shift if factor == 0.5 else 0.0), 0.03),
-                             seed=int(factor * 10), dt_factor=factor)
+        moved = [p + (shift if factor == 0.5 and k == shifted else 0.0) for k, p in enumerate(parts)]
+        series = fake_series(moved, seed=int(factor * 10), dt_factor=factor)
+        name = ("P_xy_kin", "P_xy_pot", "P_xy_diss")[shifted]
+        series[name] += noise * np.random.default_rng(int(factor * 7)).standard_normal(
+            series.sizes["time"])
         if bursts and factor == 0.5:
             series["dissipation"][::100] *= 100.0
         runs.append(analyse_run(series))
     return xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
 
 
-def test_timestep_check_is_an_equivalence_test():
-    """Errors here are about 2e-5 (eta_total 0.06): a shift of 3e-4 (15 sigma, but 0.5%
-    of eta_total) is equivalent within the 1% tolerance; a shift of 1.2e-3 (2%) fails;
-    so do bursts of dissipation in one run, whatever the viscosities say."""
-    small = timestep_check(_pair(3e-4), dt_factor=0.5, n_sigma=2.0, rel_tol=0.01)
-    assert int(small["timestep_ok"].squeeze()) == 1
-    assert float(small["timestep_max_z"].squeeze()) > 5
-    large = timestep_check(_pair(1.2e-3), dt_factor=0.5, n_sigma=2.0, rel_tol=0.01)
-    assert int(large["timestep_ok"].squeeze()) == 0
-    assert float(large["timestep_max_rel"].squeeze()) == pytest.approx(0.02, rel=0.1)
-    assert "eta_pot" in str(large["timestep_failed"].squeeze().values)
-    burst = timestep_check(_pair(0.0, bursts=True), dt_factor=0.5)
-    assert int(burst["timestep_ok"].squeeze()) == 0
-    assert "dissipation bursts at small dt" in str(burst["timestep_failed"].squeeze().values)
-    table = timestep_table(_pair(1.2e-3), large)
-    assert "rel_diff" in table.splitlines()[0] and ",0.02" in table
+def _verdict(points, component):
+    check = timestep_check(points, dt_factor=0.5)
+    return int(check["timestep_verdict"].sel(component=component).squeeze()), check
+
+
+@pytest.mark.parametrize("shift, noise, expected", [
+    (3e-4, 0.0, 1),     # 1.5% of eta_pot, 15 sigma: equivalent within its 3% margin
+    (1.2e-3, 0.0, -1),  # 6%: different
+    (6e-4, 0.0, 0),     # on the margin: undecided
+    (1.2e-3, 0.1, 0),   # the audit: a large error bar no longer lets 6% pass
+])
+def test_timestep_check_is_an_equivalence_test(shift, noise, expected):
+    """Errors here are about 2e-5 (eta_pot 0.02, margin 3% = 6e-4) unless noise is added."""
+    code, check = _verdict(_pair(shift, noise=noise), "eta_pot")
+    assert code == expected, check["timestep_failed"].values
+    assert int(check["timestep_ok"].squeeze()) == int(expected == 1)
+
+
+def test_a_component_is_judged_against_its_own_size():
+    """The audit: in the kinetic regime (eta_total 500 times eta_diss) a 20% change of
+    eta_diss passed, scaled by |eta_total|. Against its own size it is different, while
+    eta_kin (unchanged) stays equivalent."""
+    points = _pair(0.006, parts=(15.0, 0.02, 0.03), shifted=2)
+    assert _verdict(points, "eta_diss")[0] == -1
+    assert _verdict(points, "eta_kin")[0] == 1
+
+
+def test_bursts_or_a_drifting_small_dt_run_fail_the_check():
+    """Bursts of dissipation in the dt/2 run make every component different; a dt/2 run
+    whose eta_pot drifts leaves that component undecided at best."""
+    code, check = _verdict(_pair(0.0, bursts=True), "eta_diss")
+    assert code == -1 and "dissipation bursts at small dt" in str(check["timestep_failed"].values)
+    points = _pair(0.0)
+    points["eta_pot_stationary"].loc[{"dt_factor": 0.5}] = -1
+    assert _verdict(points, "eta_pot")[0] == 0
+    table = timestep_table(points, timestep_check(points, dt_factor=0.5))
+    assert "rel_diff" in table.splitlines()[0] and "margin" in table.splitlines()[0]
 
 
 def test_numbers_are_normalised_by_the_schema():

@@ -75,7 +75,6 @@ def test_the_schema_defaults_are_the_functions_defaults():
     import yaml
 
     from sph.analysis.point import analyse_run
-    from sph.campaign.timestep_check import timestep_check
     from sph.cli import default_of
     from sph.run.relax import relax
     from sph.run.shear import shear
@@ -88,8 +87,6 @@ def test_the_schema_defaults_are_the_functions_defaults():
              ("shear", "check_every", shear, "check_every"),
              ("wave", "decay_times", shear_wave, "decay_times"),
              ("wave", "max_steps", shear_wave, "max_steps"),
-             ("timestep_check", "n_sigma", timestep_check, "n_sigma"),
-             ("timestep_check", "rel_tol", timestep_check, "rel_tol"),
              ("analysis", "pdf_bins", analyse_run, "bins"),
              ("analysis", "pdf_span", analyse_run, "span")]
     for section, key, function, keyword in pairs:

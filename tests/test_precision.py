@@ -94,7 +94,7 @@ def synthetic(n: int, drift: float = 0.0, seed: int = 1) -> xr.Dataset:
     parts = {c: -mean + 1e-3 * mean * rng.standard_normal(n) - ramp / 3
              for c, mean in (("kin", 1.0), ("pot", 2.0), ("diss", 3.0))}
     return xr.Dataset({f"P_xy_{c}": ("time", v) for c, v in parts.items()},
-                      attrs={"shear_rate": 1.0})
+                      attrs={"shear_rate": 1.0, "eta0": 3.0, "rho0": 1.0})
 
 
 def test_the_test_trusts_a_standard_error_only_with_a_plateau_and_no_drift():

@@ -42,18 +42,27 @@ def test_shear_wave_gives_the_input_viscosity_at_large_eta0():
     assert 0.9 * params.eta0 < eta_eff < 1.35 * params.eta0
 
 
-def _study(pot, diss, kin=(1e-4,) * 4, over="kappa", values=(2.5, 3.0, 4.0, 5.0), **flags):
+def _study(pot, diss, kin=(1e-4,) * 4, over="kappa", values=(2.5, 3.0, 4.0, 5.0),
+           timestep=True, **flags):
     """A study over ``over`` (4 values) at Ma 0.1, eta0 = 0.1 with errors 0.005 eta0 (1e-5
-    eta0 for eta_kin); ``flags`` (name: values over it) replace the all-good run flags."""
+    eta0 for eta_kin), every run passing its gates (with a time-step check unless not
+    ``timestep``); ``flags`` (name: values over it) replace the good ones."""
+    from sph.campaign.timestep_check import CHECKED
+    from sph.data.contract import BLOCKED, DRIFTING
     ds = xr.Dataset(coords={over: np.array(values), "mach": [0.1], "eta0": [0.1]})
+    dims = (over, "mach", "eta0")
     for name, ratio, error in (("eta_pot", pot, 0.005), ("eta_diss", diss, 0.005),
                                ("eta_kin", kin, 1e-5)):
-        ds[name] = ((over, "mach", "eta0"), 0.1 * np.asarray(ratio).reshape(-1, 1, 1))
-        ds[f"{name}_stderr"] = ((over, "mach", "eta0"), np.full((4, 1, 1), 0.1 * error))
-    good = {"eta_total_plateau": 1, "stationary": 1, "energy_balance_ok": 1, "run_failed": 0}
+        ds[name] = (dims, 0.1 * np.asarray(ratio).reshape(-1, 1, 1))
+        ds[f"{name}_stderr"] = (dims, np.full((4, 1, 1), 0.1 * error))
+    good = {"energy_balance_ok": 1, "run_failed": 0, "stationary": 1,
+            **{f"{q}_stationary": 1 for q in DRIFTING}, **{f"{q}_plateau": 1 for q in BLOCKED}}
     for name, value in good.items():
         values = flags.get(name, [value] * 4)
-        ds[name] = ((over, "mach", "eta0"), np.array(values, np.int8).reshape(-1, 1, 1))
+        ds[name] = (dims, np.array(values, np.int8).reshape(-1, 1, 1))
+    if timestep:
+        ds["timestep_verdict"] = (("component", *dims), np.ones((len(CHECKED), 4, 1, 1), np.int8))
+        ds = ds.assign_coords(component=list(CHECKED))
     return ds
 
 
@@ -115,13 +124,32 @@ def test_a_study_figure_is_drawn_against_what_the_study_varies(over, label):
 
 
 @pytest.mark.parametrize("flag, values, words", [
-    ("eta_total_plateau", [0, 1, 1, 1], "kappa = 2.5: no blocking plateau"),
-    ("stationary", [1, 1, 0, 1], "kappa = 4: drifts"),
-    ("energy_balance_ok", [1, 0, 1, 1], "kappa = 3: energy balance broken"),
+    ("eta_diss_plateau", [0, 1, 1, 1], "kappa = 2.5: no blocking plateau for eta_diss"),
+    ("eta_diss_stationary", [1, 1, -1, 1], "kappa = 4: eta_diss drifts"),
+    ("energy_balance_ok", [1, 0, 1, 1], "kappa = 3: energy balance undecided"),
     ("run_failed", [1, 1, 1, 0], "kappa = 2.5: blew up; kappa = 3: blew up; kappa = 4: blew up"),
 ])
 def test_a_run_that_cannot_be_trusted_makes_the_resolution_findings_undecided(flag, values, words):
-    """The same study that agrees, with one run flagged: each of its findings is
+    """The same study that agrees, with one run flagged: the finding on eta_diss is
     undecided and names the kappa and the reason."""
-    for finding in study_findings(_study(FALLING, FLAT, **{flag: values}), "kappa"):
-        assert finding.verdict.startswith("undecided") and words in finding.verdict, finding
+    found = study_findings(_study(FALLING, FLAT, **{flag: values}), "kappa")
+    diss = next(f for f in found if "eta_diss independent" in f.claim)
+    assert diss.verdict.startswith("undecided") and words in diss.verdict, diss
+    assert diss.decide
+
+
+def test_a_study_without_a_timestep_check_is_undecided():
+    """Study runs with no run at dt/2 cannot carry a verdict: every row says so, and that
+    a repeat at dt/2 would decide it."""
+    for finding in study_findings(_study(FALLING, FLAT, timestep=False), "kappa"):
+        assert finding.verdict.startswith("undecided") and "no time-step check" in finding.verdict
+        assert "a repeat at dt/2" in finding.decide
+
+
+def test_a_large_error_bar_leaves_a_study_finding_undecided():
+    """eta_diss spread 0.04 eta0 with errors of 0.02 eta0 straddles the 5% band: undecided,
+    with how much longer the runs would need to be."""
+    study = _study(FALLING, [0.98, 1.0, 1.02, 0.99])
+    study["eta_diss_stderr"][:] = 0.1 * 0.02
+    diss = next(f for f in study_findings(study, "kappa") if "eta_diss independent" in f.claim)
+    assert diss.verdict == "undecided" and "longer" in diss.decide, diss

@@ -23,18 +23,12 @@ from typing import NamedTuple
 import numpy as np
 import xarray as xr
 
-from ..data.contract import (COMPONENTS, KURTOSIS_BLOCKS, MODEL_ATTRS, PROVENANCE_VARIABLES,
-                             RDF_BINS, RUN_DIMS, describe)
+from ..data.contract import (BLOCKED, COMPONENTS, DRIFTING, KURTOSIS_BLOCKS, MODEL_ATTRS,
+                             PROVENANCE_VARIABLES, RDF_BINS, RUN_DIMS, describe)
 from ..errors import ParameterError, positive_int
 from . import statistics as analysis
+from .verdict import CODE, DISAGREES, MARGINS, equivalent
 
-#: a kept window is stationary when, for every component, its second half differs
-#: from its first by at most the larger of STATIONARY_SIGMA standard errors and
-#: STATIONARY_REL of |eta_total| (a drift of no practical size passes)
-STATIONARY_SIGMA, STATIONARY_REL = 3.0, 0.02
-#: the energy balance holds when |eta_energy - eta_total| is at most the larger of
-#: BALANCE_SIGMA combined standard errors and BALANCE_REL of |eta_total|
-BALANCE_SIGMA, BALANCE_REL = 3.0, 0.02
 #: dissipation bursts: the largest record of D over its median above this (clean runs
 #: measured 1.02-1.42; unstable time steps at Ma 3 reached 72, 151 and 1500)
 BURST_RATIO = 10.0
@@ -57,6 +51,38 @@ def _kurtosis_with_error(samples: np.ndarray, times: np.ndarray) -> tuple[float,
     leave_out = np.array([analysis.kurtosis(samples[block != b]) for b in range(n_blocks)])
     error = math.sqrt((n_blocks - 1) / n_blocks * np.sum((leave_out - leave_out.mean()) ** 2))
     return value, error
+
+
+def _kurtosis_drift(samples: np.ndarray, times: np.ndarray) -> tuple[float, float]:
+    """Kurtosis of the later half of the sample times less that of the earlier half, and
+    its error (jackknife errors of the halves, independent)."""
+    unique = np.unique(times)
+    later = times > unique[unique.size // 2 - 1] if unique.size >= 4 else None
+    if later is None:
+        return float("nan"), float("nan")
+    (k1, e1), (k2, e2) = (_kurtosis_with_error(samples[m], times[m]) for m in (~later, later))
+    return k2 - k1, float(np.hypot(e1, e2))
+
+
+def _heating_rate(energy: np.ndarray, time: np.ndarray) -> tuple[float, float]:
+    """d<K>/dt over the kept window [mass length2 time-3], from the difference of its
+    halves over half its length (0 in a steady state), and its error."""
+    if time.size < 4:
+        return float("nan"), float("nan")
+    difference, error = analysis.half_difference(energy)
+    half = 0.5 * (time[-1] - time[0])
+    return difference / half, error / half
+
+
+def _largest_per_time(samples: np.ndarray, times: np.ndarray) -> analysis.BlockAverage:
+    """The mean over sample times of the largest |a_x| among the particles at each time
+    [length time-2] (Fig. 4's "maximal magnitudes"), with its blocking error."""
+    if samples.size == 0:
+        return analysis.BlockAverage(float("nan"), float("nan"), 1, 0, False)
+    unique, index = np.unique(times, return_inverse=True)
+    largest = np.zeros(unique.size)
+    np.maximum.at(largest, index, np.abs(samples))
+    return analysis.block_average(largest)
 
 
 def _sample_cut_time(accel: np.ndarray, times: np.ndarray, cut_time: float) -> float:
@@ -88,16 +114,23 @@ MIN_PDF_BINS = 5
 
 class KeptWindow(NamedTuple):
     """The viscosities of a series after its transient: the total P_xy, the records cut,
-    eta_kin, eta_pot, eta_diss and eta_total (blocking averages), each part's and the
-    total's drift (half_difference: second half less first, and its error), |eta_total|
-    and whether the window is stationary."""
+    eta_kin, eta_pot, eta_diss and eta_total (blocking averages), each one's drift
+    (half_difference: second half less first, and its error) and its verdict,
+    |eta_total|, and whether every one is decided stationary."""
 
     total: np.ndarray
     cut: int
     eta: dict
     drifts: dict
+    drift_verdicts: dict
     scale: float
     stationary: bool
+
+
+def _drift_verdict(name: str, drift: tuple[float, float], size: float, attrs) -> int:
+    """The stationarity code of ``name``: its drift against its margin."""
+    margin = MARGINS[name].of(size, float(attrs["eta0"]), float(attrs["rho0"]))
+    return equivalent(drift[0], drift[1], margin).code
 
 
 def viscosities(series: xr.Dataset) -> KeptWindow:
@@ -109,11 +142,12 @@ def viscosities(series: xr.Dataset) -> KeptWindow:
     parts = {c: series[f"P_xy_{c}"].values[cut:] for c in COMPONENTS}
     parts["total"] = total[cut:]
     eta = {f"eta_{c}": analysis.viscosity(values, shear_rate) for c, values in parts.items()}
-    drifts = {c: analysis.half_difference(-values / shear_rate) for c, values in parts.items()}
+    drifts = {f"eta_{c}": analysis.half_difference(-values / shear_rate)
+              for c, values in parts.items()}
+    verdicts = {n: _drift_verdict(n, d, eta[n].mean, series.attrs) for n, d in drifts.items()}
     scale = abs(eta["eta_total"].mean)
-    stationary = all(abs(d) <= max(STATIONARY_SIGMA * e, STATIONARY_REL * scale)
-                     for d, e in drifts.values())
-    return KeptWindow(total, cut, eta, drifts, scale, stationary)
+    return KeptWindow(total, cut, eta, drifts, verdicts, scale,
+                      all(v != CODE[DISAGREES] for v in verdicts.values()))
 
 
 def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Dataset:
@@ -151,11 +185,13 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     values["profile_shear_ratio"] = profile.shear_ratio
     drift_z = max(abs(d) / e if e > 0 else (0.0 if d == 0 else np.inf) for d, e in drifts.values())
     drift_rel = max(abs(d) for d, _ in drifts.values()) / scale if scale > 0 else np.inf
-    stationary = window.stationary
-    balance = abs(values["eta_energy"].mean - values["eta_total"].mean)
-    balance_ok = balance <= max(BALANCE_SIGMA * np.hypot(values["eta_energy"].stderr,
-                                                         values["eta_total"].stderr),
-                                BALANCE_REL * scale)
+    drifts = dict(drifts)
+    drifts["rho_mean"] = analysis.half_difference(series["rho_mean"].values[kept])
+    # the energy balance: eta_energy against eta_total, within eta_total's margin
+    balance = equivalent(values["eta_energy"].mean - values["eta_total"].mean,
+                         np.hypot(values["eta_energy"].stderr, values["eta_total"].stderr),
+                         MARGINS["eta_total"].of(scale, float(attrs["eta0"]), float(attrs["rho0"])))
+    heating = _heating_rate(series["kinetic_energy"].values[kept], time[kept])
     dissipation = series["dissipation"].values[kept]
     median = float(np.median(dissipation))
     burst_ratio = float(dissipation.max() / median) if median > 0 else np.inf
@@ -165,10 +201,13 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     sample_cut_time = _sample_cut_time(accel, accel_time, cut_time)
     after = accel_time > sample_cut_time * (1 + 1e-12)
     kurt_within = kurt_across = float("nan")
+    velocity = series["velocity_x"].values.astype(float)
+    largest = _largest_per_time(accel[after], accel_time[after])
     if after.sum() >= 2 * bins:
         kurt, kurt_err = _kurtosis_with_error(accel[after], accel_time[after])
-        v_kurt, v_kurt_err = _kurtosis_with_error(
-            series["velocity_x"].values.astype(float)[after], accel_time[after])
+        v_kurt, v_kurt_err = _kurtosis_with_error(velocity[after], accel_time[after])
+        drifts["accel_kurtosis"] = _kurtosis_drift(accel[after], accel_time[after])
+        drifts["velocity_kurtosis"] = _kurtosis_drift(velocity[after], accel_time[after])
         centers, pdf, pdf_err = analysis.scaled_pdf(accel[after], bins=bins, span=span)
         per_time = np.unique(accel_time[after], return_counts=True)[1]
         if np.all(per_time == per_time[0]):  # the samples of one time are one row
@@ -176,6 +215,7 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
                 accel[after].reshape(-1, per_time[0]))
     else:  # too few samples to say anything: NaN, never a made-up number
         kurt = kurt_err = v_kurt = v_kurt_err = float("nan")
+        drifts["accel_kurtosis"] = drifts["velocity_kurtosis"] = (float("nan"), float("nan"))
         centers = np.linspace(-span, span, bins + 1)
         centers = 0.5 * (centers[1:] + centers[:-1])
         pdf = pdf_err = np.full(bins, np.nan)
@@ -193,11 +233,23 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
         if time.size - cut > 1 else float("nan")))
     data["dt_within_run_limits"] = (RUN_DIMS, grid(int(attrs.get("dt_within_run_limits", -1)),
                                                    np.int8))
-    data["eta_total_plateau"] = (RUN_DIMS, grid(int(values["eta_total"].plateau), np.int8))
-    data["stationary"] = (RUN_DIMS, grid(int(stationary), np.int8))
+    sizes = {"accel_kurtosis": kurt, "velocity_kurtosis": v_kurt,
+             **{name: values[name].mean for name in BLOCKED}}
+    for name in BLOCKED:
+        data[f"{name}_plateau"] = (RUN_DIMS, grid(int(values[name].plateau), np.int8))
+    for name in DRIFTING:
+        data[f"{name}_drift"] = (RUN_DIMS, grid(drifts[name][0]))
+        data[f"{name}_drift_stderr"] = (RUN_DIMS, grid(drifts[name][1]))
+        data[f"{name}_stationary"] = (RUN_DIMS, grid(
+            _drift_verdict(name, drifts[name], sizes[name], attrs), np.int8))
+    data["stationary"] = (RUN_DIMS, grid(int(window.stationary), np.int8))
+    data["kinetic_energy_rate"] = (RUN_DIMS, grid(heating[0]))
+    data["kinetic_energy_rate_stderr"] = (RUN_DIMS, grid(heating[1]))
+    data["accel_largest"] = (RUN_DIMS, grid(largest.mean))
+    data["accel_largest_stderr"] = (RUN_DIMS, grid(largest.stderr))
     data["drift_max_z"] = (RUN_DIMS, grid(drift_z))
     data["drift_max_rel"] = (RUN_DIMS, grid(drift_rel))
-    data["energy_balance_ok"] = (RUN_DIMS, grid(int(balance_ok), np.int8))
+    data["energy_balance_ok"] = (RUN_DIMS, grid(balance.code, np.int8))
     data["dissipation_burst_ratio"] = (RUN_DIMS, grid(burst_ratio))
     data["eta_total_block_size"] = (RUN_DIMS, grid(values["eta_total"].block_size, np.int64))
     data["accel_kurtosis"] = (RUN_DIMS, grid(kurt))

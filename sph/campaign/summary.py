@@ -10,7 +10,7 @@ import numpy as np
 import xarray as xr
 
 from ..analysis import statistics as analysis
-from ..data.contract import MODEL_ATTRS, PROVENANCE_VARIABLES, STUDIES, VISCOSITIES, describe
+from ..data.contract import BLOCKED, DRIFTING, MODEL_ATTRS, PROVENANCE_VARIABLES, STUDIES, VISCOSITIES, describe
 from ..data.netcdf import read_dataset
 from ..data.provenance import provenance_attrs
 from ..errors import FileContractError, ParameterError
@@ -47,6 +47,26 @@ def replica_spread(runs: xr.Dataset) -> xr.Dataset:
     return out
 
 
+#: per-run flags that gate the findings (:mod:`sph.analysis.gates`), kept per point as the
+#: worst over seeds
+GATE_FLAGS = ("stationary", "energy_balance_ok", *(f"{q}_stationary" for q in DRIFTING),
+              *(f"{q}_plateau" for q in BLOCKED))
+
+
+def _trusted_runs(ref: xr.Dataset, replicas: xr.Dataset | None) -> xr.Dataset:
+    """The viscosities of the reference-dt runs, the grid's seeds and the replicas, with
+    every run that blew up, broke its energy balance or drifts set to NaN: a replica
+    that cannot be trusted does not enter the spread."""
+    numbers = [n for v in VISCOSITIES for n in (v, f"{v}_stderr")]
+    flags = ["run_failed", "energy_balance_ok", "stationary"]
+    runs = ref[numbers + flags]
+    if replicas is not None:
+        others = replicas.sel(dt_factor=1.0).drop_vars("dt_factor")[numbers + flags]
+        runs = xr.combine_by_coords([runs, others], join="outer", combine_attrs="drop")
+    good = (runs["run_failed"] == 0) & (runs["energy_balance_ok"] == 1) & (runs["stationary"] == 1)
+    return runs[numbers].where(good)
+
+
 def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
               replicas: xr.Dataset | None = None) -> xr.Dataset:
     """The campaign summary over (mach, eta0) at the reference time step.
@@ -62,7 +82,7 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
     n_seeds = ref.sizes["seed"]
     out = xr.Dataset(coords={"mach": points["mach"].values, "eta0": points["eta0"].values})
     for name in VISCOSITIES + ("rho_mean", "accel_kurtosis", "velocity_kurtosis",
-                               "profile_shear_ratio", "profile_deviation", "rdf"):
+                               "accel_largest", "profile_shear_ratio", "profile_deviation", "rdf"):
         out[name] = ref[name].mean("seed")
         out[f"{name}_stderr"] = np.sqrt((ref[f"{name}_stderr"] ** 2).sum("seed")) / n_seeds
     for name in ("profile_rms_deviation", "profile_rms_noise", "accel_kurtosis_within",
@@ -79,19 +99,18 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
     out["transient_cut_time"] = ref["transient_cut_time"].max("seed")
     out["transient_cut_step"] = ref["transient_cut_step"].max("seed")
     out["sample_cut_time"] = ref["sample_cut_time"].max("seed")
-    for name in ("timestep_ok", "timestep_max_z", "timestep_max_rel", "timestep_failed"):
+    for name in ("timestep_ok", "timestep_max_z", "timestep_max_rel", "timestep_failed",
+                 "timestep_verdict"):
         if name in check:
             out[name] = check[name].reindex_like(out[["mach", "eta0"]])
     out["failed"] = ref["run_failed"].max("seed")
-    for name in ("stationary", "energy_balance_ok", "eta_total_plateau"):  # 1 only if every seed
+    for name in GATE_FLAGS:  # the worst over seeds: good only if every seed is
         out[name] = ref[name].min("seed")
+    out["kinetic_energy_rate"] = ref["kinetic_energy_rate"].mean("seed")
+    out["kinetic_energy_rate_stderr"] = np.sqrt(
+        (ref["kinetic_energy_rate_stderr"] ** 2).sum("seed")) / n_seeds
     out["drift_max_rel"] = ref["drift_max_rel"].max("seed")
-    numbers = [n for v in VISCOSITIES for n in (v, f"{v}_stderr")]
-    runs = ref[numbers]
-    if replicas is not None:
-        others = replicas.sel(dt_factor=1.0).drop_vars("dt_factor")[numbers]
-        runs = xr.combine_by_coords([runs, others], join="outer", combine_attrs="drop")
-    out = out.merge(replica_spread(runs).reindex_like(out[["mach", "eta0"]]))
+    out = out.merge(replica_spread(_trusted_runs(ref, replicas)).reindex_like(out[["mach", "eta0"]]))
     out["dissipation_burst_ratio"] = ref["dissipation_burst_ratio"].max("seed")
     run_vars = [v for v in points.data_vars
                 if not {"a_bin", "y_slab", "r_bin"} & set(points[v].dims)]
@@ -105,7 +124,7 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
     keep = {k: v for k, v in points.attrs.items() if k in (*MODEL_ATTRS, "transient_criterion")}
     out.attrs = {"sph_kind": "summary", **keep,
                  "reference_dt_factor": 1.0, "timestep_dt_factor": check.attrs["dt_factor"],
-                 "timestep_n_sigma": check.attrs["n_sigma"], "seeds_combined": n_seeds,
+                 "seeds_combined": n_seeds,
                  **provenance_attrs(config, inputs=inputs,
                                     what="Summary of an SPH shear-viscosity campaign")}
     return out
@@ -120,8 +139,8 @@ def study_summary(points: list[xr.Dataset], over: str, config: dict, inputs=()) 
         raise ParameterError(f"over = {over!r}: a study varies one of {', '.join(STUDIES)}")
     study = STUDIES[over]
     names = [n for v in VISCOSITIES + ("rho_mean",) for n in (v, f"{v}_stderr")]
-    names += ["eta_total_plateau", "stationary", "energy_balance_ok", "tau_int_P_xy",
-              "run_failed", *PROVENANCE_VARIABLES]
+    names += [*GATE_FLAGS, "dt_within_run_limits", "tau_int_P_xy", "run_failed",
+              *PROVENANCE_VARIABLES]
     rows = []
     for p in points:
         row = p[names].isel(dt_factor=0, seed=0, drop=True)

@@ -4,36 +4,40 @@ The run at the smaller step continues from the end of the run at dt (``sph shear
 --continue-from``; the workflow gives it ``timestep_check.steps`` steps, by default
 as many as the run at dt, half its physical time at dt_factor 0.5), and cuts its own
 transient. The two kept windows follow each other in time, so the check compares the
-same state of the flow at two time steps, at about half the cost of a second run over
-the same physical time from the relaxed state; a flow that still drifts at the end of
-the run at dt fails the stationarity test, which makes its findings undecided anyway.
-Their means are independent to a good approximation: with a correlation time tau of
-the stress much shorter than the windows T1, T2, the correlation of the two means is
-about tau / (2 sqrt(T1 T2)), which the transient cut of the second lowers further, so
-the combined error is sqrt(se(dt)^2 + se(f dt)^2). The verdict is an equivalence test
-with a practical tolerance: for every component
-eta_kin, eta_pot, eta_diss, eta_total and eta_energy and every seed,
+same state of the flow at two time steps. Their means are independent to a good
+approximation: with a correlation time tau of the stress much shorter than the windows
+T1, T2, the correlation of the two means is about tau / (2 sqrt(T1 T2)), so the
+combined error is sqrt(se(dt)^2 + se(f dt)^2).
 
-    |eta(dt) - eta(f dt)| <= max(n_sigma sqrt(se(dt)^2 + se(f dt)^2), rel_tol |eta_total(dt)|),
+The verdict is an equivalence test per quantity (:func:`sph.analysis.verdict.equivalent`),
+each against its own size: for eta_kin, eta_pot, eta_diss, eta_total, eta_energy, <rho>
+and the kurtoses of a_x and c_x, and every seed,
 
-so that a difference of no practical size passes where the errors are tiny, and
-a large one fails even where they are large. A point fails too when either run
-blew up, broke its energy balance or had dissipation bursts (the signs of a step
-too large for the friction, :mod:`sph.analysis.point`).
+    equivalent  when |eta(f dt) - eta(dt)| + Z sigma <= margin,
+    different   when |eta(f dt) - eta(dt)| - Z sigma >  margin,
+    undecided   otherwise,
+
+with the margins of :data:`sph.analysis.verdict.MARGINS` (3% of a viscosity's own size,
+with a floor in eta0 where it is consistent with zero). Large error bars therefore
+leave a check undecided; they never pass it. A quantity that the run at f dt cannot
+measure (it drifts there, or its blocking found no plateau) is at best undecided. Every
+quantity is different when either run blew up, broke its energy balance or had
+dissipation bursts (the signs of a step too large for the friction,
+:mod:`sph.analysis.point`).
 """
-
-import math
 
 import numpy as np
 import xarray as xr
 
 from ..analysis.point import BURST_RATIO
-from ..data.contract import format_value
+from ..analysis.verdict import CODE, DISAGREES, MARGINS, Z, equivalent
+from ..data.contract import VERDICT_FLAGS, format_value
 from ..errors import ParameterError
 
-CHECKED = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy")
-#: per-run flags that fail the check when either run lacks them (value 1 is good)
-RUN_FLAGS = {"run_failed": 0, "energy_balance_ok": 1}
+CHECKED = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy", "rho_mean",
+           "accel_kurtosis", "velocity_kurtosis")
+#: the check's words for the verdict codes
+WORDS = {1: "equivalent", 0: "undecided", -1: "different"}
 
 
 def _reference_and_small(points: xr.Dataset, dt_factor: float):
@@ -48,109 +52,124 @@ def _reference_and_small(points: xr.Dataset, dt_factor: float):
     return pick[0], pick[1]
 
 
+def _values(run: xr.Dataset, name: str) -> np.ndarray:
+    return run[name].transpose("mach", "eta0", "seed").values
+
+
 def _run_problems(ref: xr.Dataset, small: xr.Dataset, burst_ratio: float) -> np.ndarray:
     """Per (mach, eta0, seed): what is wrong with either run, '' if nothing."""
-    words = {"run_failed": "blew up", "energy_balance_ok": "energy balance broken"}
-    shape = ref["eta_total"].transpose("mach", "eta0", "seed").shape
-    problems = np.full(shape, "", dtype=object)
+    problems = np.full(ref["eta_total"].transpose("mach", "eta0", "seed").shape, "", dtype=object)
     for label, run in (("dt", ref), ("small dt", small)):
-        found = []
-        for flag, good in RUN_FLAGS.items():
-            if flag in run:
-                found.append((run[flag].transpose("mach", "eta0", "seed").values != good,
-                              words[flag]))
+        found = [(_values(run, "run_failed") != 0, "blew up"),
+                 (_values(run, "energy_balance_ok") == CODE[DISAGREES], "energy balance broken")]
         if "dissipation_burst_ratio" in run:
-            ratio = run["dissipation_burst_ratio"].transpose("mach", "eta0", "seed").values
-            found.append((~(ratio <= burst_ratio), "dissipation bursts"))
+            found.append((~(_values(run, "dissipation_burst_ratio") <= burst_ratio),
+                          "dissipation bursts"))
         for bad, word in found:
             for index in zip(*np.nonzero(bad)):
                 problems[index] = "; ".join(p for p in (problems[index], f"{word} at {label}") if p)
     return problems
 
 
-def timestep_check(points: xr.Dataset, dt_factor: float, n_sigma: float = 2.0,
-                   rel_tol: float = 0.01, burst_ratio: float | None = None) -> xr.Dataset:
-    """Verdict per (mach, eta0): are the runs at dt and at dt * dt_factor equivalent?
+def _own_gates(small: xr.Dataset, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Whether the run at the small dt measures ``name``: (it does not drift beyond its
+    margin, its blocking has a plateau)."""
+    shape = _values(small, "eta_total").shape
+    stationary, plateau = np.ones(shape, bool), np.ones(shape, bool)
+    if f"{name}_stationary" in small:
+        stationary = _values(small, f"{name}_stationary") != CODE[DISAGREES]
+    if f"{name}_plateau" in small:
+        plateau = _values(small, f"{name}_plateau") == 1
+    return stationary, plateau
 
-    See the module docstring for the criterion. ``timestep_z`` keeps the
-    differences in combined standard errors and ``timestep_rel`` as fractions of
-    |eta_total(dt)|, per component and seed.
-    """
-    for name, value in (("n_sigma", n_sigma), ("rel_tol", rel_tol)):
-        if not (math.isfinite(value) and value >= 0):
-            raise ParameterError(f"{name} = {value!r} is not allowed: a finite number >= 0")
+
+def timestep_check(points: xr.Dataset, dt_factor: float,
+                   burst_ratio: float | None = None) -> xr.Dataset:
+    """Verdict per (component, mach, eta0): are the runs at dt and at dt * dt_factor
+    equivalent? See the module docstring. ``timestep_verdict`` is the worst over seeds
+    (1 equivalent, 0 undecided, -1 different); ``timestep_ok`` is 1 where every
+    component is equivalent; ``timestep_z`` keeps the differences in combined standard
+    errors, ``timestep_rel`` as fractions of the quantity's own size at dt."""
     ref, small = _reference_and_small(points, dt_factor)
-    scale = np.abs(ref["eta_total"])
-    z, rel, within = {}, {}, {}
-    for name in CHECKED:
-        diff = np.abs(ref[name] - small[name])
-        combined = np.sqrt(ref[f"{name}_stderr"] ** 2 + small[f"{name}_stderr"] ** 2)
-        z[name] = xr.where(combined > 0, diff / combined, xr.where(diff == 0, 0.0, np.inf))
-        rel[name] = xr.where(scale > 0, diff / scale, np.inf)
-        within[name] = (diff <= np.maximum(n_sigma * combined, rel_tol * scale)) & np.isfinite(diff)
+    rho0 = float(points.attrs.get("rho0", 1.0))
+    eta0 = ref["eta0"].values[None, :, None]
     problems = _run_problems(ref, small, BURST_RATIO if burst_ratio is None else burst_ratio)
+    broken = problems != ""
+    z, rel, margin, code = ({} for _ in range(4))
+    for name in CHECKED:
+        at_dt, at_small = _values(ref, name), _values(small, name)
+        diff = at_small - at_dt
+        sigma = np.hypot(_values(ref, f"{name}_stderr"), _values(small, f"{name}_stderr"))
+        margin[name] = np.vectorize(lambda v, e: MARGINS[name].of(v, e, rho0))(at_dt, eta0)
+        verdicts = np.vectorize(lambda d, s, m: equivalent(d, s, m).code)(diff, sigma, margin[name])
+        stationary, plateau = _own_gates(small, name)
+        verdicts = np.where(stationary & plateau, verdicts, np.minimum(verdicts, 0))
+        code[name] = np.where(broken, CODE[DISAGREES], verdicts).astype(np.int8)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z[name] = np.where(sigma > 0, diff / sigma, np.where(diff == 0, 0.0, np.inf))
+            rel[name] = np.where(at_dt != 0, diff / np.abs(at_dt), np.inf)
 
     def stack(table):
-        return (xr.concat([table[n] for n in CHECKED], dim="component")
-                .assign_coords(component=list(CHECKED)).transpose("component", "mach", "eta0", "seed"))
+        return np.stack([table[n] for n in CHECKED])
 
-    equivalent = stack(within)
-    runs_ok = xr.DataArray(problems == "", dims=("mach", "eta0", "seed"),
-                           coords={"mach": ref["mach"], "eta0": ref["eta0"], "seed": ref["seed"]})
-    ok = (equivalent.all("component") & runs_ok).all("seed")
-    failed = []
-    for i, m in enumerate(ok["mach"].values):
-        row = []
-        for j, e in enumerate(ok["eta0"].values):
-            names = [c for c in CHECKED if not bool(within[c].sel(mach=m, eta0=e).all())]
-            notes = sorted({p for p in problems[i, j] if p})
-            row.append(", ".join(names + notes))
-        failed.append(row)
+    worst = stack(code).min(axis=-1)
+    ok = (worst == 1).all(axis=0)
+    failed = np.empty(ok.shape, dtype=object)
+    for i, j in np.ndindex(ok.shape):
+        parts = [f"{n} {WORDS[int(worst[k, i, j])]} ({100 * np.nanmax(np.abs(rel[n][i, j])):.2g}%, "
+                 f"z {np.nanmax(np.abs(z[n][i, j])):.2g})"
+                 for k, n in enumerate(CHECKED) if worst[k, i, j] != 1]
+        failed[i, j] = "; ".join(parts + sorted({p for p in problems[i, j] if p}))
+    dims3, dims4 = ("mach", "eta0"), ("component", "mach", "eta0", "seed")
     check = xr.Dataset({
-        "timestep_ok": (("mach", "eta0"), ok.values.astype(np.int8), {
-            "long_name": "time-step check passed (1) or failed (0)",
-            "criterion": f"|eta(dt) - eta({dt_factor:g} dt)| <= max({n_sigma:g} sqrt(se1^2 + "
-                         f"se2^2), {rel_tol:g} |eta_total(dt)|) for {', '.join(CHECKED)} and "
-                         "every seed, and neither run blew up, broke its energy balance or "
-                         "had dissipation bursts"}),
-        "timestep_max_z": (("mach", "eta0"), stack(z).max(("component", "seed")).values, {
+        "timestep_ok": (dims3, ok.astype(np.int8), {
+            "long_name": "time-step check passed (1: every component equivalent) or not (0)"}),
+        "timestep_verdict": (("component", *dims3), worst, {
+            "long_name": f"equivalence of each component at dt and {dt_factor:g} dt, worst "
+                         "over seeds", **VERDICT_FLAGS,
+            "criterion": f"|diff| + {Z:g} sigma <= margin (1), |diff| - {Z:g} sigma > margin "
+                         "(-1), else 0; margins of sph.analysis.verdict.MARGINS; -1 also when "
+                         "either run blew up, broke its energy balance or had dissipation "
+                         "bursts, at best 0 when the small-dt run drifts or has no plateau"}),
+        "timestep_max_z": (dims3, np.nanmax(np.abs(stack(z)), axis=(0, 3)), {
             "long_name": "largest |difference| / combined standard error over components and seeds"}),
-        "timestep_max_rel": (("mach", "eta0"), stack(rel).max(("component", "seed")).values, {
-            "long_name": "largest |difference| / |eta_total(dt)| over components and seeds"}),
-        "timestep_failed": (("mach", "eta0"), np.array(failed, dtype=object), {
-            "long_name": "what failed the time-step check (empty: nothing)"}),
-        "timestep_z": (("component", "mach", "eta0", "seed"), stack(z).values),
-        "timestep_rel": (("component", "mach", "eta0", "seed"), stack(rel).values),
-        "timestep_equivalent": (("component", "mach", "eta0", "seed"),
-                                equivalent.values.astype(np.int8)),
+        "timestep_max_rel": (dims3, np.nanmax(np.abs(stack(rel)), axis=(0, 3)), {
+            "long_name": "largest |difference| / own size at dt over components and seeds"}),
+        "timestep_failed": (dims3, failed, {
+            "long_name": "what is not equivalent in the time-step check (empty: nothing)"}),
+        "timestep_z": (dims4, stack(z)),
+        "timestep_rel": (dims4, stack(rel)),
+        "timestep_margin": (dims4, stack(margin)),
+        "timestep_equivalent": (dims4, stack(code)),
         "timestep_run_problems": (("mach", "eta0", "seed"), problems),
-    }, coords={"mach": ok["mach"].values, "eta0": ok["eta0"].values,
+    }, coords={"mach": ref["mach"].values, "eta0": ref["eta0"].values,
                "seed": ref["seed"].values, "component": list(CHECKED)})
-    check.attrs = {"sph_kind": "timestep_check", "dt_factor": float(dt_factor),
-                   "n_sigma": float(n_sigma), "rel_tol": float(rel_tol)}
+    check.attrs = {"sph_kind": "timestep_check", "dt_factor": float(dt_factor), "z": Z}
     return check
 
 
 def timestep_table(points: xr.Dataset, check: xr.Dataset) -> str:
-    """The check as CSV: one row per (mach, eta0, seed, component)."""
+    """The check as CSV: one row per (mach, eta0, seed, component), with its verdict."""
     ref, small = _reference_and_small(points, check.attrs["dt_factor"])
-    rows = ["mach,eta0,seed,component,eta_dt,stderr_dt,eta_small_dt,stderr_small_dt,z,"
-            "rel_diff,n_sigma,rel_tol,runs,verdict"]
+    rows = ["mach,eta0,seed,component,value_dt,stderr_dt,value_small_dt,stderr_small_dt,z,"
+            "rel_diff,margin,runs,verdict"]
     for m in check["mach"].values:
         for e in check["eta0"].values:
             for s in check["seed"].values:
                 where = {"mach": m, "eta0": e, "seed": s}
                 runs = str(check["timestep_run_problems"].sel(**where).values)
                 for c in CHECKED:
-                    good = bool(check["timestep_equivalent"].sel(component=c, **where)) and not runs
+                    at = {"component": c, **where}
                     rows.append(",".join([
                         format_value(m), format_value(e), str(int(s)), c,
                         f"{float(ref[c].sel(**where)):.6g}",
                         f"{float(ref[c + '_stderr'].sel(**where)):.3g}",
                         f"{float(small[c].sel(**where)):.6g}",
                         f"{float(small[c + '_stderr'].sel(**where)):.3g}",
-                        f"{float(check['timestep_z'].sel(component=c, **where)):.3g}",
-                        f"{float(check['timestep_rel'].sel(component=c, **where)):.3g}",
-                        f"{check.attrs['n_sigma']:g}", f"{check.attrs['rel_tol']:g}",
-                        f'"{runs or "ok"}"', "pass" if good else "FAIL"]))
+                        f"{float(check['timestep_z'].sel(**at)):.3g}",
+                        f"{float(check['timestep_rel'].sel(**at)):.3g}",
+                        f"{float(check['timestep_margin'].sel(**at)):.3g}",
+                        f'"{runs or "ok"}"',
+                        WORDS[int(check["timestep_equivalent"].sel(**at))]]))
     return "\n".join(rows) + "\n"
+

@@ -27,15 +27,10 @@ def register(sub) -> None:
     a.add_argument("--span", type=float, default=default_of(analyse_run, "span"), help="histogram range, +-span sigma")
     a.set_defaults(handler=_analyse)
 
-    t = sub.add_parser("timestep-check", help="compare the points at dt and at dt * factor",
+    t = sub.add_parser("timestep-check", help="compare the points at dt and at dt * factor: an equivalence test per quantity, within its margin (sph.analysis.verdict.MARGINS)",
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     t.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
     t.add_argument("--dt-factor", type=float, required=True, help="factor of the smaller dt")
-    t.add_argument("--rel-tol", type=float, default=default_of(timestep_check, "rel_tol"),
-                   help="pass also if |difference| <= rel_tol * |eta_total(dt)| (a difference "
-                   "of no practical size)")
-    t.add_argument("--n-sigma", type=float, default=default_of(timestep_check, "n_sigma"),
-                   help="pass if |difference| <= n_sigma * combined standard error")
     t.add_argument("--out", required=True, help="verdicts (netCDF)")
     t.add_argument("--csv", required=True, help="table of every comparison (CSV)")
     t.set_defaults(handler=_timestep_check)
@@ -95,7 +90,7 @@ def _analyse(args) -> None:
 
 def _timestep_check(args) -> None:
     points = open_points(args.points)
-    check = timestep_check(points, args.dt_factor, args.n_sigma, args.rel_tol)
+    check = timestep_check(points, args.dt_factor)
     write_dataset(check, args.out)
     Path(args.csv).write_text(timestep_table(points, check))
 

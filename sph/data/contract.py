@@ -26,6 +26,14 @@ def format_value(value: float) -> str:
 #: parts of the shear stress, Eq. (7): P_xy_<part> in a series, eta_<part> in a point
 COMPONENTS = ("kin", "pot", "diss")
 VISCOSITIES = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy")
+#: quantities whose stationarity a point tests (``<name>_drift``, ``<name>_stationary``)
+#: and those whose blocking error needs a plateau (``<name>_plateau``)
+DRIFTING = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "rho_mean", "accel_kurtosis",
+            "velocity_kurtosis")
+BLOCKED = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy", "rho_mean")
+#: verdict codes in files (CF flag_values and flag_meanings)
+VERDICT_FLAGS = {"flag_values": np.array([-1, 0, 1], np.int8),
+                 "flag_meanings": "disagrees undecided agrees"}
 #: dimensions of a point file (one run) and of the per-run variables of a summary
 RUN_DIMS = ("mach", "eta0", "dt_factor", "seed")
 PROVENANCE_VARIABLES = ("git_commit", "code_sha256", "config_sha256")
@@ -133,16 +141,17 @@ DESCRIPTIONS = {
     "dt_within_run_limits": "1 if dt stayed below the force, flow and friction limits met in "
                             "the run",
     "transient_cut_step": "step of the transient cut",
-    "eta_total_plateau": "1 if blocking found a plateau for eta_total (else its error is a "
-                         "lower bound: the run is too short for its correlation time)",
     "transient_cut_index": "index of the first record kept",
-    "stationary": "1 if no component drifts over the kept window (second half against "
-                  "first: within 3 standard errors or 2% of |eta_total|)",
+    "stationary": "1 if no viscosity drifts beyond its margin (no <name>_stationary is -1)",
+    "kinetic_energy_rate": "d<K>/dt of the peculiar kinetic energy over the kept window, "
+                           "from its halves (0 in a steady state) [mass length2 time-3]",
+    "accel_largest": "mean over sample times of the largest |a_x| among the particles "
+                     "[length time-2]",
     "drift_max_z": "largest |second-half minus first-half mean| over its standard error, "
                    "over eta_kin, eta_pot, eta_diss, eta_total",
     "drift_max_rel": "largest |second-half minus first-half mean| over |eta_total|",
-    "energy_balance_ok": "1 if |eta_energy - eta_total| is within 3 combined standard errors "
-                         "or 2% of |eta_total|",
+    "energy_balance_ok": "equivalence of eta_energy and eta_total within eta_total's margin "
+                         "(1 holds, 0 undecided, -1 broken)",
     "dissipation_burst_ratio": "largest record of the dissipation rate over its median, after "
                                "the cut (bursts: above 10)",
     "run_failed": "1 if the run blew up (its values come from the records before the failure)",
@@ -151,10 +160,23 @@ DESCRIPTIONS = {
     "replica_count": "runs at the reference dt (seeds: independent relaxations) at the point",
 }
 
+for _name in DRIFTING:
+    DESCRIPTIONS[f"{_name}_drift"] = (f"{_name} of the second half of the kept window less "
+                                      "that of the first")
+    DESCRIPTIONS[f"{_name}_stationary"] = (f"{_name} stationary: its drift within its margin "
+                                           "(1 stationary, 0 undecided, -1 drifts)")
+for _name in BLOCKED:
+    DESCRIPTIONS[f"{_name}_plateau"] = (f"1 if blocking found a plateau for {_name} (else its "
+                                        "error is a lower bound: the run is too short)")
+
 KURTOSIS_BLOCKS = 10  # jackknife blocks of the kurtosis error
 
 
 def describe(ds: xr.Dataset) -> None:
+    for name in ("energy_balance_ok", "timestep_verdict",
+                 *(f"{q}_stationary" for q in DRIFTING)):
+        if name in ds:
+            ds[name].attrs.update(VERDICT_FLAGS)
     for name, text in DESCRIPTIONS.items():
         for var, suffix in ((name, ""), (f"{name}_stderr", " (standard error)")):
             if var in ds:

@@ -21,5 +21,4 @@ rule timestep_check:
         **job_resources(),
     shell:
         "sph timestep-check {input.points} --dt-factor {params.check[dt_factor]} "
-        "--n-sigma {params.check[n_sigma]} --rel-tol {params.check[rel_tol]} "
         "--out {output.check} --csv {output.table} > {log} 2>&1"

@@ -127,7 +127,7 @@ properties:
         minimum: 0
         default: 0
   timestep_check:
-    description: every point is run again at dt times dt_factor, continuing from the end of its run at dt (the two windows follow each other in time; from the relaxed state if that run failed); the viscosities must be equivalent, within the larger of n_sigma combined standard errors and rel_tol of |eta_total|
+    description: every point is run again at dt times dt_factor, continuing from the end of its run at dt (the two windows follow each other in time; from the relaxed state if that run failed); each quantity (the viscosities, <rho>, the kurtoses) is judged by an equivalence test within its own margin (3% of a viscosity's own size with a floor in eta0, sph.analysis.verdict.MARGINS)
     type: object
     additionalProperties: false
     default: {}
@@ -142,16 +142,6 @@ properties:
         type: [integer, "null"]
         minimum: 1
         default: null
-      n_sigma:
-        description: pass if |eta(dt) - eta(dt factor)| <= n_sigma sqrt(se1^2 + se2^2) for every component
-        type: number
-        exclusiveMinimum: 0
-        default: 2.0
-      rel_tol:
-        description: pass also if |eta(dt) - eta(dt factor)| <= rel_tol |eta_total(dt)| (a difference of no practical size)
-        type: number
-        minimum: 0
-        default: 0.01
   replicas:
     description: independent replicas (other seeds, each its own relaxation) of some points at the reference dt; the summary compares their spread with the blocking errors of the runs (the seeds of the main grid count too); an empty list runs none
     type: object
