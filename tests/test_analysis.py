@@ -511,3 +511,24 @@ def test_fit_rejects_bad_input():
         fit_stretched_exponential(centers, np.ones(4), np.ones(4))
     with pytest.raises(ValueError, match="^pdf needs at least 4"):
         fit_stretched_exponential(centers, np.array([0, 0, 1.0, 1.0, 0]), np.ones(5))
+
+
+def test_the_vorticity_of_a_sine_flow_on_a_lattice():
+    """c_x = A sin(2 pi y / L) on the 32^2 square lattice (no shear): the SPH curl is
+    -A (2 pi / L) cos(2 pi y / L), smoothed by the kernel: within 2% of that amplitude at
+    kappa = 3 (h = 0.094 L against the wavelength L) and correlated above 0.999 with it."""
+    from sph.analysis.fields import vorticity
+    n = 32
+    x, y = (g.ravel() for g in np.meshgrid((np.arange(n) + 0.5) / n, (np.arange(n) + 0.5) / n))
+    cx, cy = 0.1 * np.sin(2 * np.pi * y), np.zeros_like(y)
+    h = 3.0 / n
+    from sph.engine.kernel import KERNELS, kernel_w0
+    d = KERNELS["lucy"].w(0.0, kernel_w0("lucy", h))  # the lattice density, one particle
+    q = np.hypot(*np.meshgrid(np.arange(-3, 4), np.arange(-3, 4))).ravel() / 3.0
+    d += sum(KERNELS["lucy"].w(v, kernel_w0("lucy", h)) for v in q[(q > 0) & (q < 1)])
+    mass = 1.0 / n**2
+    omega = vorticity(x, y, cx, cy, np.full(x.size, mass * d), mass=mass, h=h, kernel="lucy",
+                      box_length=1.0, shear_rate=0.0, time=0.0)
+    exact = -0.1 * 2 * np.pi * np.cos(2 * np.pi * y)
+    assert np.corrcoef(omega, exact)[0, 1] > 0.999
+    assert np.max(np.abs(omega)) == pytest.approx(np.max(np.abs(exact)), rel=0.02)

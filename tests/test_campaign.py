@@ -322,3 +322,25 @@ def test_numbers_are_normalised_by_the_schema():
     assert type(config["shear"]["steps"]) is int and type(config["eta0"][0]) is float
     with pytest.raises(ConfigError, match=r"eta0\[1\] = inf is not allowed"):
         normalise_numbers({"eta0": [0.1, float("inf")]}, schema)
+
+
+def test_a_replica_that_blew_up_is_left_out_of_the_spread():
+    """The audit: a blown-up replica entered replica_sd and made the replica row disagree.
+    Of three runs at eta0 = 1e-2, the one marked failed (its mean 10 times off) is left
+    out: 2 trusted of 3 runs, and the spread is that of the other two."""
+    runs = [analyse_run(fake_series((0.01, 0.02, 0.03), seed=k, dt_factor=f, eta0=1e-2))
+            for k, f in enumerate((1.0, 0.5))]
+    points = xr.combine_by_coords(runs, combine_attrs="drop_conflicts")
+    extra = []
+    for k in (2, 3):
+        series = fake_series((0.01, 0.2 if k == 3 else 0.02, 0.03), seed=10 + k, eta0=1e-2)
+        if k == 3:
+            series.attrs.update(status="failed", failure="at step 30000: density above 5 rho0")
+        extra.append(analyse_run(series).assign_coords(seed=[k]))
+    replicas = xr.combine_by_coords(extra, combine_attrs="drop_conflicts")
+    summary = summarize(points, timestep_check(points, dt_factor=0.5), {}, replicas=replicas)
+    at = {"mach": 3.0, "eta0": 1e-2}
+    assert int(summary["replica_runs"].sel(**at)) == 3
+    assert int(summary["replica_count"].sel(**at)) == 2
+    two = [float(p["eta_pot"].squeeze()) for p in (runs[0], extra[0])]
+    assert float(summary["eta_pot_replica_sd"].sel(**at)) == pytest.approx(np.std(two, ddof=1))

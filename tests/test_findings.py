@@ -29,10 +29,13 @@ PAPER = {
     "accel_kurtosis": [[3.0] * 10, [40, 25, 15, 3.0, 3.0, 3.0, 3.0, 3.0, 3.0, 3.0]],
     "velocity_kurtosis": [[3.0] * 10, [3.05] * 10],
     "accel_largest": [[1.0] * 10, [80, 60, 40, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]],
+    "accel_rho_correlation": [[0.1] * 10, [0.6] * 10],
+    "accel_vorticity_correlation": [[0.0] * 10, [0.05] * 10],
 }
 #: errors: relative to eta0 for the viscosities, absolute otherwise
 ERRORS = {"eta_kin": 1e-5, "eta_pot": 1e-3, "eta_diss": 1e-3, "rho_mean": 1e-4,
-          "accel_kurtosis": 0.05, "velocity_kurtosis": 0.02, "accel_largest": 0.01}
+          "accel_kurtosis": 0.05, "velocity_kurtosis": 0.02, "accel_largest": 0.01,
+          "accel_rho_correlation": 0.02, "accel_vorticity_correlation": 0.02}
 BINS = np.linspace(-10, 10, 82)
 CENTERS = 0.5 * (BINS[1:] + BINS[:-1])
 
@@ -206,6 +209,12 @@ CASES = {
     "Ma 3: the largest |a_x|": (
         [("accel_largest", 3.0, 1e-4, 5.0, None)], [("accel_largest", 3.0, 1e-4, 14.0, 2.0)],
         (ETA0[ETA0 != 2e-4], MACHS)),
+    "Ma 3, eta0 = 1e-4: |a| goes with the density": (
+        [("accel_rho_correlation", 3.0, 1e-4, 0.1, None)],
+        [("accel_rho_correlation", 3.0, 1e-4, 0.35, 0.1)], (ETA0[ETA0 != 1e-4], MACHS)),
+    "Ma 3, eta0 = 1e-4: |a| does not go with the vorticity": (
+        [("accel_vorticity_correlation", 3.0, 1e-4, 0.5, None)],
+        [("accel_vorticity_correlation", 3.0, 1e-4, 0.25, 0.1)], (ETA0[ETA0 != 1e-4], MACHS)),
     "Ma 0.1: the velocity PDF is Gaussian": (
         [("velocity_kurtosis", 0.1, 1e-5, 5.0, None)],
         [("velocity_kurtosis", 0.1, 1e-5, 5.0, 1.0),  # the audit's 5 +- 1
@@ -390,3 +399,19 @@ def test_a_dip_below_1_at_the_smallest_eta0_is_not_the_crossing():
     crossing is where the ratio last falls through 1, between 1e-4 and 2e-4 here."""
     found = find(put(summary(), "eta_pot", 3.0, 1e-5, 0.5), "Ma 3: |eta_pot|/eta0 falls")
     assert found.verdict.startswith("agrees") and "[0.0001, 0.0002]" in found.verdict, found
+
+
+def test_the_docs_list_every_claim():
+    """docs/findings.md's table has a row for each entry of CLAIMS, in its words."""
+    from pathlib import Path
+    docs = (Path(__file__).parents[1] / "docs/findings.md").read_text()
+    missing = [c.claim for c in CLAIMS if c.claim.replace("|", "\\|") not in docs]
+    assert not missing, missing
+
+
+def test_a_run_without_snapshots_has_no_correlation_row():
+    """The correlations come from the snapshots, which only some points record."""
+    ds = summary()
+    ds["accel_rho_correlation"].loc[{"mach": 3.0, "eta0": 1e-4}] = np.nan
+    found = find(ds, "Ma 3, eta0 = 1e-4: |a| goes with the density")
+    assert found.verdict == "not in this grid" and "accel_rho_correlation" in found.ours

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from sph.campaign.timestep_check import CHECKED
 from sph.data.provenance import sha256_file
 
 pytest.importorskip("snakemake")
@@ -66,8 +67,12 @@ def check_summary(where: Path) -> None:
                      "profile_rms_noise", "failed", "stationary", "energy_balance_ok",
                      "eta_total_plateau", "drift_max_rel", "dissipation_burst_ratio"):
             assert s[name].dims == ("mach", "eta0"), name
-        for name in ("failed", "stationary", "energy_balance_ok", "eta_total_plateau"):
+        for name in ("failed", "stationary", "eta_total_plateau"):
             assert set(np.unique(s[name])) <= {0, 1}, name
+        for name in ("energy_balance_ok", "eta_kin_stationary", "rho_mean_stationary",
+                     "timestep_verdict"):  # verdict codes
+            assert set(np.unique(s[name])) <= {-1, 0, 1}, name
+        assert s["timestep_verdict"].dims == ("component", "mach", "eta0")
         assert s["profile_deviation"].dims == ("mach", "eta0", "y_slab")
         # the imposed shear is followed within 2% even in 2000 steps at N = 256
         assert np.all(np.abs(s["profile_shear_ratio"] - 1) < 0.02), s["profile_shear_ratio"].values
@@ -117,8 +122,8 @@ def check_runs_and_points(where: Path) -> None:
     assert len(sorted((results / "points").rglob("*.nc"))) == 13
     lines = (results / "timestep_check.csv").read_text().splitlines()
     assert lines[0].startswith("mach,eta0,seed,component")
-    assert len(lines) == 1 + 2 * 2 * 5
-    assert all(line.endswith((",pass", ",FAIL")) for line in lines[1:])
+    assert len(lines) == 1 + 2 * 2 * len(CHECKED)
+    assert all(line.endswith((",equivalent", ",undecided", ",different")) for line in lines[1:])
     assert len(list((results / "logs").rglob("*.log"))) >= 8 + 8 + 2 + 4
     assert len(list((results / "benchmarks").rglob("*.tsv"))) >= 8 + 8 + 2 + 4
 
@@ -143,7 +148,7 @@ def check_figures_and_report(where: Path) -> None:
     assert "Fig. 1" in html and "QUICK LOOK" in html
     findings = (reports / "findings.html").read_text()
     assert findings.count("<tr>") >= 10 and "eta_diss = eta0" in findings
-    assert "eta_pot tends to zero as kappa" in findings  # the resolution claims too
+    assert "eta_pot falls as kappa" in findings  # the resolution claims too
     assert "eta_diss independent of n_side" in findings  # and the size claims
     with xr.open_dataset(where / "results/smoke/wave_summary.nc") as waves:
         assert waves["eta_eff"].dims == ("mach", "eta0") and np.all(waves["eta_eff"] > 0)
@@ -166,8 +171,11 @@ def check_figures_and_report(where: Path) -> None:
     with xr.open_dataset(where / "results/smoke/summary.nc") as summary:
         assert summary["rdf"].dims == ("mach", "eta0", "r_bin")
         assert np.all(np.isfinite(summary["rdf"]))
-        assert int(summary["replica_count"].sel(mach=0.1, eta0=1e-2)) == 3
-        assert np.isfinite(float(summary["eta_total_replica_sd"].sel(mach=0.1, eta0=1e-2)))
+        at = {"mach": 0.1, "eta0": 1e-2}
+        assert int(summary["replica_runs"].sel(**at)) == 3  # 2000 steps: not all trusted
+        trusted = int(summary["replica_count"].sel(**at))
+        assert 0 <= trusted <= 3
+        assert np.isfinite(float(summary["eta_total_replica_sd"].sel(**at))) == (trusted >= 2)
 
 
 @pytest.mark.workflow

@@ -204,14 +204,16 @@ class Everywhere:
     machs_read: tuple[float, ...] = ()
     scope: Callable | None = None
     others: tuple[float, ...] = ()  # eta0 the statistic compares with (their gates apply)
+    requires: str = ""  # a variable only some runs record (the snapshots' correlations)
 
     def points_text(self) -> str:
         lo, hi = self.within
         where = (f"eta0 = {lo:g}" if lo == hi else "every eta0" if (lo, hi) == (0.0, math.inf)
-                 else f"eta0 in [{lo:g}, {hi:g}]")
+                 else f"eta0 <= {hi:g}" if lo == 0 else f"eta0 in [{lo:g}, {hi:g}]")
         defining = self.defining + self.others
         defined = f"; defined by eta0 = {_points(defining)}" if defining else ""
-        return f"Ma {self.mach:g}, {where}{defined}" + (
+        machs = " and ".join(f"{m:g}" for m in self.machs_read or (self.mach,))
+        return f"Ma {machs}, {where}{defined}" + (
             "" if self.scope is None else " where it applies")
 
     def units(self, ds: xr.Dataset) -> list[At]:
@@ -227,7 +229,12 @@ class Everywhere:
         if not self.units(ds):
             return f"needs {self.points_text()}"
         absent = _grid_has(ds["eta0"].values, self.defining + self.others)
-        return f"needs eta0 = {_points(absent)}" if absent else ""
+        if absent:
+            return f"needs eta0 = {_points(absent)}"
+        if self.requires and (self.requires not in ds or np.isnan(
+                ds[self.requires].sel(mach=self.mach, eta0=list(self.defining))).any()):
+            return f"needs {self.requires} at eta0 = {_points(self.defining)}"
+        return ""
 
     def in_scope(self, ds: xr.Dataset) -> list[At]:
         """The points of the range in the claim's scope, or that may be (undecided)."""
@@ -531,6 +538,16 @@ CLAIMS = (
                "(within a factor 3)", "high-acceleration events ... reach maximal magnitudes "
                "up to 40 times larger (Fig. 4)", 3.0, largest_over(2e-4), Band(40 / 3, 120.0),
                ("accel_largest",), (1e-4, 1e-4), (1e-4,), others=(2e-4,)),
+    Everywhere("Ma 3, eta0 = 1e-4: |a| goes with the density (Spearman r > 0.3 over the "
+               "particles of a snapshot)", "strong correlation was found between a and the "
+               "density field", 3.0, lambda at: at("accel_rho_correlation"), Band(0.3, 1.0),
+               ("accel_rho_correlation",), (1e-4, 1e-4), (1e-4,),
+               requires="accel_rho_correlation"),
+    Everywhere("Ma 3, eta0 = 1e-4: |a| does not go with the vorticity (|Spearman r| < 0.3)",
+               "we have tried to correlate a(x, y) with the vorticity field ... but without "
+               "success", 3.0, lambda at: at("accel_vorticity_correlation"), Band(-0.3, 0.3),
+               ("accel_vorticity_correlation",), (1e-4, 1e-4), (1e-4,),
+               requires="accel_vorticity_correlation"),
     *(Everywhere(f"Ma {m:g}: the velocity PDF is Gaussian (c_x kurtosis in [2.7, 3.3]) in the "
                  "kinetic regime", "we did not observe relevant deviations from Gaussian "
                  "behavior (the velocity statistics, against the accelerations' tails)", m,

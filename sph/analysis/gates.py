@@ -24,9 +24,12 @@ import xarray as xr
 from ..data.contract import BLOCKED, DRIFTING, VISCOSITIES
 
 #: the gates that stand for a quantity with none of its own: the samples of a_x carry
-#: the PDF and the largest |a_x|; the heating rate is read where no steady state is
-STANDS_FOR = {"accel_pdf": "accel_kurtosis", "accel_largest": "accel_kurtosis"}
-#: quantities judged where the flow is not steady: only a blow-up keeps them out
+#: the PDF, the largest |a_x| and the snapshots' correlations
+STANDS_FOR = {"accel_pdf": "accel_kurtosis", "accel_largest": "accel_kurtosis",
+              "accel_rho_correlation": "accel_kurtosis",
+              "accel_vorticity_correlation": "accel_kurtosis"}
+#: quantities judged where the flow is not steady (the heating rate): only a blow-up keeps
+#: them out
 UNSTEADY = ("kinetic_energy_rate",)
 
 

@@ -27,6 +27,7 @@ from ..data.contract import (BLOCKED, COMPONENTS, DRIFTING, KURTOSIS_BLOCKS, MOD
                              PROVENANCE_VARIABLES, RDF_BINS, RUN_DIMS, describe)
 from ..errors import ParameterError, positive_int
 from . import statistics as analysis
+from .fields import accel_correlations
 from .verdict import CODE, DISAGREES, MARGINS, equivalent
 
 #: dissipation bursts: the largest record of D over its median above this (clean runs
@@ -247,6 +248,9 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     data["kinetic_energy_rate_stderr"] = (RUN_DIMS, grid(heating[1]))
     data["accel_largest"] = (RUN_DIMS, grid(largest.mean))
     data["accel_largest_stderr"] = (RUN_DIMS, grid(largest.stderr))
+    for name, (mean, error) in accel_correlations(series, sample_cut_time).items():
+        data[name] = (RUN_DIMS, grid(mean))
+        data[f"{name}_stderr"] = (RUN_DIMS, grid(error))
     data["drift_max_z"] = (RUN_DIMS, grid(drift_z))
     data["drift_max_rel"] = (RUN_DIMS, grid(drift_rel))
     data["energy_balance_ok"] = (RUN_DIMS, grid(balance.code, np.int8))

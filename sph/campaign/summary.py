@@ -24,6 +24,7 @@ def open_points(paths) -> xr.Dataset:
         read_dataset(path, kind="point")
     try:
         with xr.open_mfdataset([str(p) for p in paths], combine="by_coords", data_vars="all",
+                               join="outer", compat="no_conflicts",
                                combine_attrs="drop_conflicts", engine="netcdf4") as ds:
             return ds.load()
     except (xr.MergeError, ValueError) as err:
@@ -53,18 +54,19 @@ GATE_FLAGS = ("stationary", "energy_balance_ok", *(f"{q}_stationary" for q in DR
               *(f"{q}_plateau" for q in BLOCKED))
 
 
-def _trusted_runs(ref: xr.Dataset, replicas: xr.Dataset | None) -> xr.Dataset:
+def _trusted_runs(ref: xr.Dataset, replicas: xr.Dataset | None) -> tuple[xr.Dataset, xr.DataArray]:
     """The viscosities of the reference-dt runs, the grid's seeds and the replicas, with
-    every run that blew up, broke its energy balance or drifts set to NaN: a replica
-    that cannot be trusted does not enter the spread."""
+    every run that blew up, broke its energy balance or drifts (each decided) set to NaN:
+    a replica known to be bad does not enter the spread. Also the number of runs per
+    (mach, eta0) before that."""
     numbers = [n for v in VISCOSITIES for n in (v, f"{v}_stderr")]
     flags = ["run_failed", "energy_balance_ok", "stationary"]
     runs = ref[numbers + flags]
     if replicas is not None:
         others = replicas.sel(dt_factor=1.0).drop_vars("dt_factor")[numbers + flags]
         runs = xr.combine_by_coords([runs, others], join="outer", combine_attrs="drop")
-    good = (runs["run_failed"] == 0) & (runs["energy_balance_ok"] == 1) & (runs["stationary"] == 1)
-    return runs[numbers].where(good)
+    good = (runs["run_failed"] == 0) & (runs["energy_balance_ok"] != -1) & (runs["stationary"] == 1)
+    return runs[numbers].where(good), runs["eta_total"].count("seed")
 
 
 def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
@@ -82,7 +84,9 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
     n_seeds = ref.sizes["seed"]
     out = xr.Dataset(coords={"mach": points["mach"].values, "eta0": points["eta0"].values})
     for name in VISCOSITIES + ("rho_mean", "accel_kurtosis", "velocity_kurtosis",
-                               "accel_largest", "profile_shear_ratio", "profile_deviation", "rdf"):
+                               "accel_largest", "accel_rho_correlation",
+                               "accel_vorticity_correlation", "profile_shear_ratio",
+                               "profile_deviation", "rdf"):
         out[name] = ref[name].mean("seed")
         out[f"{name}_stderr"] = np.sqrt((ref[f"{name}_stderr"] ** 2).sum("seed")) / n_seeds
     for name in ("profile_rms_deviation", "profile_rms_noise", "accel_kurtosis_within",
@@ -110,7 +114,9 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
     out["kinetic_energy_rate_stderr"] = np.sqrt(
         (ref["kinetic_energy_rate_stderr"] ** 2).sum("seed")) / n_seeds
     out["drift_max_rel"] = ref["drift_max_rel"].max("seed")
-    out = out.merge(replica_spread(_trusted_runs(ref, replicas)).reindex_like(out[["mach", "eta0"]]))
+    trusted, every = _trusted_runs(ref, replicas)
+    out = out.merge(replica_spread(trusted).reindex_like(out[["mach", "eta0"]]))
+    out["replica_runs"] = every.reindex_like(out[["mach", "eta0"]]).fillna(0).astype(np.int64)
     out["dissipation_burst_ratio"] = ref["dissipation_burst_ratio"].max("seed")
     run_vars = [v for v in points.data_vars
                 if not {"a_bin", "y_slab", "r_bin"} & set(points[v].dims)]

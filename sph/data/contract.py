@@ -147,6 +147,10 @@ DESCRIPTIONS = {
                            "from its halves (0 in a steady state) [mass length2 time-3]",
     "accel_largest": "mean over sample times of the largest |a_x| among the particles "
                      "[length time-2]",
+    "accel_rho_correlation": "Spearman correlation of |a| with rho over the particles of a "
+                             "snapshot, mean over the snapshots after the sample cut",
+    "accel_vorticity_correlation": "Spearman correlation of |a| with |vorticity| over the "
+                                   "particles of a snapshot, mean over the snapshots",
     "drift_max_z": "largest |second-half minus first-half mean| over its standard error, "
                    "over eta_kin, eta_pot, eta_diss, eta_total",
     "drift_max_rel": "largest |second-half minus first-half mean| over |eta_total|",
@@ -157,7 +161,10 @@ DESCRIPTIONS = {
     "run_failed": "1 if the run blew up (its values come from the records before the failure)",
     "failed": "1 if a run at the reference dt blew up: its values are not to be used",
     "failure": "diagnosis of the blow-up (empty: none)",
-    "replica_count": "runs at the reference dt (seeds: independent relaxations) at the point",
+    "replica_count": "runs at the reference dt (seeds: independent relaxations) at the point "
+                     "that enter the replica spread (none that blew up, broke its energy "
+                     "balance or drifts)",
+    "replica_runs": "runs at the reference dt (seeds) at the point, trusted or not",
 }
 
 for _name in DRIFTING:
