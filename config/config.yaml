@@ -28,7 +28,10 @@ shear:
   check_every: 0        # |eta_total|; steps the cap), tested every check_every steps (README)
 timestep_check:
   dt_factor: 0.5        # every point again at dt / 2 ("repeated with reduced time steps"),
-  steps: null           # continuing from the end of its run at dt for shear.steps steps
+  steps: null           # continuing from the end of its run at dt for up to shear.steps
+  sequential: true      # steps: it stops once its check is decided (docs/findings.md),
+  looks: 10             # testing itself every tenth of its steps from a fifth on
+  min_steps: null
 replicas:               # independent relaxations of some points: their spread checks the
   seeds: [2, 3]         # blocking errors (near the Ma 3 transition and at Ma 3, eta0 = 1)
   points:

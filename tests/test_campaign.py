@@ -19,11 +19,11 @@ SLABS = (np.arange(16) + 0.5) / 16
 
 
 def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3.0, eta0=1e-3,
-                profile=lambda y: 0.0 * y, accel_sd=lambda t: 1.0):
+                profile=lambda y: 0.0 * y, accel_sd=lambda t: 1.0, particles=50):
     """A series whose P_xy parts have means -eta_x * shear_rate plus white noise; the
     total carries an extra decaying transient of ``transient`` records. The velocity
-    deviation of each slab is ``profile(y)`` plus white noise of sd 1e-3; the 50 a_x
-    samples of each of 200 times are Gaussian with sd ``accel_sd(t)``."""
+    deviation of each slab is ``profile(y)`` plus white noise of sd 1e-3; the a_x samples
+    of ``particles`` particles at each of 200 times are Gaussian with sd ``accel_sd(t)``."""
     rng = np.random.default_rng(seed)
     time = np.arange(1, n + 1) * 0.1
     data = {}
@@ -39,10 +39,10 @@ def fake_series(eta_parts, *, n=4000, transient=0, seed=0, dt_factor=1.0, mach=3
                             profile(SLABS) + 1e-3 * rng.standard_normal((n, SLABS.size)))
     samples = 200
     sample_times = np.linspace(time[0], time[-1], samples)
-    data["accel_x"] = ("sample", (rng.standard_normal((samples, 50))
+    data["accel_x"] = ("sample", (rng.standard_normal((samples, particles))
                                   * np.vectorize(accel_sd)(sample_times)[:, None]).ravel())
-    data["velocity_x"] = ("sample", rng.standard_normal(samples * 50))
-    data["sample_time"] = ("sample", np.repeat(sample_times, 50))
+    data["velocity_x"] = ("sample", rng.standard_normal(samples * particles))
+    data["sample_time"] = ("sample", np.repeat(sample_times, particles))
     data["pair_count"] = (("rdf_time", "r_bin"), rng.poisson(50.0, (samples, 30)))
     attrs = {"sph_kind": "series", "shear_rate": SHEAR_RATE, "box_length": 1.0, "mach": mach,
              "eta0": eta0, "dt_factor": dt_factor, "seed": 1, "dt": 1e-3 * dt_factor,

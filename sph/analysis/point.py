@@ -280,6 +280,8 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
                                                  np.int64))
     data["records_kept"] = (RUN_DIMS, grid(time.size - cut, np.int64))
     data["dt"] = (RUN_DIMS, grid(float(attrs["dt"])))
+    data["steps_run"] = (RUN_DIMS, grid(int(attrs.get("steps_run", attrs["steps"])), np.int64))
+    data["stop_reason"] = (RUN_DIMS, grid(str(attrs.get("stop_reason", "steps")), object))
     data["wall_seconds"] = (RUN_DIMS, grid(float(attrs.get("wall_seconds", np.nan))))
     for name in PROVENANCE_VARIABLES:
         data[name] = (RUN_DIMS, grid(str(attrs.get(name, "unknown")), object))

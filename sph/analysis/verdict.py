@@ -19,6 +19,8 @@ quantity are :data:`MARGINS`.
 import math
 from dataclasses import dataclass
 
+from scipy.stats import norm
+
 #: half-width of a confidence interval in standard errors (two-sided 95.4%; each
 #: one-sided edge 97.7%, so an equivalence test at Z is at the 2.3% level)
 Z = 2.0
@@ -71,9 +73,10 @@ class Verdict:
 
 
 def place(low: float, high: float, band: Band, value: float = math.nan,
-          sigma: float = math.nan) -> Verdict:
+          sigma: float = math.nan, z: float = Z) -> Verdict:
     """The verdict on an interval [low, high] against ``band``; ``value`` and ``sigma``
-    (if given) say how much longer a run would clear a straddled edge."""
+    (if given, the interval being value +- z sigma) say how much longer a run would clear
+    a straddled edge."""
     if math.isnan(low) or math.isnan(high):
         return Verdict(UNDECIDED, low, high)
     if band.low <= low and high <= band.high:
@@ -84,23 +87,32 @@ def place(low: float, high: float, band: Band, value: float = math.nan,
     longer = math.nan
     if math.isfinite(value) and sigma > 0:
         distance = abs(value - edge)
-        longer = (Z * sigma / distance) ** 2 if distance > 0 else math.inf
+        longer = (z * sigma / distance) ** 2 if distance > 0 else math.inf
     return Verdict(UNDECIDED, low, high, edge, longer)
 
 
-def judge(value: float, sigma: float, band: Band) -> Verdict:
-    """The verdict on value +- Z sigma against ``band``; undecided without a value or
+def judge(value: float, sigma: float, band: Band, z: float = Z) -> Verdict:
+    """The verdict on value +- z sigma against ``band``; undecided without a value or
     with an error that is not a finite number >= 0."""
     value, sigma = float(value), float(sigma)
     if not (math.isfinite(value) and math.isfinite(sigma) and sigma >= 0):
         return Verdict(UNDECIDED, math.nan, math.nan)
-    return place(value - Z * sigma, value + Z * sigma, band, value, sigma)
+    return place(value - z * sigma, value + z * sigma, band, value, sigma, z)
 
 
-def equivalent(difference: float, sigma: float, margin: float) -> Verdict:
-    """Equivalence test: agrees when |difference| + Z sigma <= margin, disagrees when
-    |difference| - Z sigma > margin."""
-    return judge(difference, sigma, Band(-margin, margin))
+def equivalent(difference: float, sigma: float, margin: float, z: float = Z) -> Verdict:
+    """Equivalence test: agrees when |difference| + z sigma <= margin, disagrees when
+    |difference| - z sigma > margin."""
+    return judge(difference, sigma, Band(-margin, margin), z)
+
+
+def z_for_looks(looks: int) -> float:
+    """The z of each of ``looks`` tests of one sequential equivalence test, such that a
+    false "equivalent" at any of them has a probability of at most that of one test at
+    Z (Bonferroni over the looks: valid whatever the correlation between them)."""
+    if not (isinstance(looks, int) and looks >= 1):
+        raise ValueError(f"looks = {looks!r}: a whole number >= 1")
+    return float(norm.isf(norm.sf(Z) / looks))
 
 
 @dataclass(frozen=True)

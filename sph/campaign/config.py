@@ -155,6 +155,11 @@ def check_config(config: dict) -> None:
         if steps // shear["accel_every"] < 2:
             raise ConfigError(f"config error: shear.accel_every = {shear['accel_every']} is not "
                               f"allowed: it must be at most half of {key} = {steps}")
+    check = config["timestep_check"]
+    cap = steps_at(config, check["dt_factor"])
+    if check["sequential"] and check.get("min_steps") is not None and check["min_steps"] >= cap:
+        raise ConfigError(f"config error: timestep_check.min_steps = {check['min_steps']} is "
+                          f"not allowed: it must be below the repeat's {cap} steps (its cap)")
     for section in ("snapshots", "replicas"):
         for i, point in enumerate(config[section]["points"]):
             for key, grid in (("mach", config["mach"]), ("eta0", config["eta0"])):

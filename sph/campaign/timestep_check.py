@@ -13,12 +13,14 @@ The verdict is an equivalence test per quantity (:func:`sph.analysis.verdict.equ
 each against its own size: for eta_kin, eta_pot, eta_diss, eta_total, eta_energy, <rho>
 and the kurtoses of a_x and c_x, and every seed,
 
-    equivalent  when |eta(f dt) - eta(dt)| + Z sigma <= margin,
-    different   when |eta(f dt) - eta(dt)| - Z sigma >  margin,
+    equivalent  when |eta(f dt) - eta(dt)| + z sigma <= margin,
+    different   when |eta(f dt) - eta(dt)| - z sigma >  margin,
     undecided   otherwise,
 
 with the margins of :data:`sph.analysis.verdict.MARGINS` (3% of a viscosity's own size,
-with a floor in eta0 where it is consistent with zero). Large error bars therefore
+with a floor in eta0 where it is consistent with zero) and z = 2, or, for a repeat that
+stopped at the first of several looks to decide (:mod:`sph.campaign.sequential`), the z
+of that many looks. Large error bars therefore
 leave a check undecided; they never pass it. A quantity that the run at f dt cannot
 measure (it drifts there, or its blocking found no plateau) is at best undecided. Every
 quantity is different when either run blew up, broke its energy balance or had
@@ -30,9 +32,9 @@ import numpy as np
 import xarray as xr
 
 from ..analysis.point import BURST_RATIO
-from ..analysis.verdict import CODE, DISAGREES, MARGINS, Z, equivalent
+from ..analysis.verdict import CODE, DISAGREES, MARGINS, equivalent, z_for_looks
 from ..data.contract import VERDICT_FLAGS, format_value
-from ..errors import ParameterError
+from ..errors import ParameterError, positive_int
 
 CHECKED = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy", "rho_mean",
            "accel_kurtosis", "velocity_kurtosis")
@@ -83,13 +85,15 @@ def _own_gates(small: xr.Dataset, name: str) -> tuple[np.ndarray, np.ndarray]:
     return stationary, plateau
 
 
-def timestep_check(points: xr.Dataset, dt_factor: float,
+def timestep_check(points: xr.Dataset, dt_factor: float, looks: int = 1,
                    burst_ratio: float | None = None) -> xr.Dataset:
     """Verdict per (component, mach, eta0): are the runs at dt and at dt * dt_factor
-    equivalent? See the module docstring. ``timestep_verdict`` is the worst over seeds
+    equivalent? See the module docstring. ``looks``: the tests of a sequential repeat
+    (:mod:`sph.campaign.sequential`), whose z this check uses too. ``timestep_verdict`` is the worst over seeds
     (1 equivalent, 0 undecided, -1 different); ``timestep_ok`` is 1 where every
     component is equivalent; ``timestep_z`` keeps the differences in combined standard
     errors, ``timestep_rel`` as fractions of the quantity's own size at dt."""
+    z_used = z_for_looks(positive_int("looks", looks))
     ref, small = _reference_and_small(points, dt_factor)
     rho0 = float(points.attrs.get("rho0", 1.0))
     eta0 = ref["eta0"].values[None, :, None]
@@ -101,7 +105,8 @@ def timestep_check(points: xr.Dataset, dt_factor: float,
         diff = at_small - at_dt
         sigma = np.hypot(_values(ref, f"{name}_stderr"), _values(small, f"{name}_stderr"))
         margin[name] = np.vectorize(lambda v, e: MARGINS[name].of(v, e, rho0))(at_dt, eta0)
-        verdicts = np.vectorize(lambda d, s, m: equivalent(d, s, m).code)(diff, sigma, margin[name])
+        verdicts = np.vectorize(lambda d, s, m: equivalent(d, s, m, z_used).code)(
+            diff, sigma, margin[name])
         stationary, plateau = _own_gates(small, name)
         verdicts = np.where(stationary & plateau, verdicts, np.minimum(verdicts, 0))
         code[name] = np.where(broken, CODE[DISAGREES], verdicts).astype(np.int8)
@@ -127,7 +132,8 @@ def timestep_check(points: xr.Dataset, dt_factor: float,
         "timestep_verdict": (("component", *dims3), worst, {
             "long_name": f"equivalence of each component at dt and {dt_factor:g} dt, worst "
                          "over seeds", **VERDICT_FLAGS,
-            "criterion": f"|diff| + {Z:g} sigma <= margin (1), |diff| - {Z:g} sigma > margin "
+            "criterion": f"|diff| + {z_used:.3g} sigma <= margin (1), |diff| - {z_used:.3g} "
+                         "sigma > margin "
                          "(-1), else 0; margins of sph.analysis.verdict.MARGINS; -1 also when "
                          "either run blew up, broke its energy balance or had dissipation "
                          "bursts, at best 0 when the small-dt run drifts or has no plateau"}),
@@ -142,9 +148,14 @@ def timestep_check(points: xr.Dataset, dt_factor: float,
         "timestep_margin": (dims4, stack(margin)),
         "timestep_equivalent": (dims4, stack(code)),
         "timestep_run_problems": (("mach", "eta0", "seed"), problems),
+        "timestep_steps_run": (("mach", "eta0", "seed"), _values(small, "steps_run"), {
+            "long_name": "steps the run at the small dt made"}),
+        "timestep_stop_reason": (("mach", "eta0", "seed"), _values(small, "stop_reason"), {
+            "long_name": "why the run at the small dt stopped"}),
     }, coords={"mach": ref["mach"].values, "eta0": ref["eta0"].values,
                "seed": ref["seed"].values, "component": list(CHECKED)})
-    check.attrs = {"sph_kind": "timestep_check", "dt_factor": float(dt_factor), "z": Z}
+    check.attrs = {"sph_kind": "timestep_check", "dt_factor": float(dt_factor), "z": z_used,
+                   "looks": looks}
     return check
 
 
@@ -152,12 +163,14 @@ def timestep_table(points: xr.Dataset, check: xr.Dataset) -> str:
     """The check as CSV: one row per (mach, eta0, seed, component), with its verdict."""
     ref, small = _reference_and_small(points, check.attrs["dt_factor"])
     rows = ["mach,eta0,seed,component,value_dt,stderr_dt,value_small_dt,stderr_small_dt,z,"
-            "rel_diff,margin,runs,verdict"]
+            "rel_diff,margin,runs,small_dt_steps,small_dt_stopped,verdict"]
     for m in check["mach"].values:
         for e in check["eta0"].values:
             for s in check["seed"].values:
                 where = {"mach": m, "eta0": e, "seed": s}
                 runs = str(check["timestep_run_problems"].sel(**where).values)
+                stopped = (str(int(check["timestep_steps_run"].sel(**where))),
+                           str(check["timestep_stop_reason"].sel(**where).values))
                 for c in CHECKED:
                     at = {"component": c, **where}
                     rows.append(",".join([
@@ -169,7 +182,7 @@ def timestep_table(points: xr.Dataset, check: xr.Dataset) -> str:
                         f"{float(check['timestep_z'].sel(**at)):.3g}",
                         f"{float(check['timestep_rel'].sel(**at)):.3g}",
                         f"{float(check['timestep_margin'].sel(**at)):.3g}",
-                        f'"{runs or "ok"}"',
+                        f'"{runs or "ok"}"', *stopped,
                         WORDS[int(check["timestep_equivalent"].sel(**at))]]))
     return "\n".join(rows) + "\n"
 

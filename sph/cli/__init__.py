@@ -1,7 +1,8 @@
 """Command line (also ``python -m sph``): ``sph <command> ...``.
 
 Runs (:mod:`sph.cli.runs`): ``sph relax``, ``sph shear``, ``sph wave``; a run to a
-target precision (:mod:`sph.cli.precision`): ``sph shear-to-precision``. Analysis
+target precision (:mod:`sph.cli.precision`): ``sph shear-to-precision``; the time-step
+check's repeat (:mod:`sph.cli.equivalence`): ``sph shear-to-equivalence``. Analysis
 (:mod:`sph.cli.analysis`): ``sph analyse`` (one series -> one point file), ``sph
 timestep-check``, ``sph summarize`` (points -> summary), ``sph study-summary``,
 ``sph wave-summary``, ``sph findings``. Figures (:mod:`sph.cli.figures`): ``sph
@@ -23,12 +24,13 @@ from ..errors import InputError, RunFailed, RunInterrupted
 
 #: command-line arguments that name files a command reads, and files it writes
 INPUTS = ("state", "series", "points", "summary", "timestep", "resolution", "sizes", "replicas", "waves",
-          "file", "continue_from")
+          "file", "continue_from", "reference")
 OUTPUTS = ("out", "csv")
 
 #: the module of each command
 COMMANDS = {
     "relax": "runs", "shear": "runs", "wave": "runs", "shear-to-precision": "precision",
+    "shear-to-equivalence": "equivalence",
     "analyse": "analysis", "timestep-check": "analysis", "summarize": "analysis",
     "study-summary": "analysis", "wave-summary": "analysis", "findings": "analysis",
     "figures": "figures", "info": "info",

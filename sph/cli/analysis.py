@@ -31,6 +31,9 @@ def register(sub) -> None:
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     t.add_argument("points", nargs="+", help="point files written by 'sph analyse'")
     t.add_argument("--dt-factor", type=float, required=True, help="factor of the smaller dt")
+    t.add_argument("--looks", type=int, default=default_of(timestep_check, "looks"),
+                   help="tests of a sequential repeat (sph shear-to-equivalence --looks): "
+                   "the check uses their z")
     t.add_argument("--out", required=True, help="verdicts (netCDF)")
     t.add_argument("--csv", required=True, help="table of every comparison (CSV)")
     t.set_defaults(handler=_timestep_check)
@@ -90,7 +93,7 @@ def _analyse(args) -> None:
 
 def _timestep_check(args) -> None:
     points = open_points(args.points)
-    check = timestep_check(points, args.dt_factor)
+    check = timestep_check(points, args.dt_factor, args.looks)
     write_dataset(check, args.out)
     Path(args.csv).write_text(timestep_table(points, check))
 

@@ -167,9 +167,10 @@ def _relax(args) -> None:
     checkpoint.remove()
 
 
-def run_shear(args, stop_when=None, check_every: int = 0) -> None:
+def run_shear(args, stop_when=None, check_every: int = 0, inputs=()) -> None:
     """``sph shear``: the run, written to ``args.out`` (``stop_when`` and ``check_every``:
-    see :func:`sph.run.shear.shear`)."""
+    see :func:`sph.run.shear.shear`; ``inputs``: other files the run reads, for its
+    provenance)."""
     state = read_dataset(args.state, kind="state")
     changes = {"eta0": args.eta0, "dt": args.dt}
     if args.skin is not None:
@@ -182,7 +183,8 @@ def run_shear(args, stop_when=None, check_every: int = 0) -> None:
                        accel_every=args.accel_every, snapshot_every=args.snapshot_every,
                        dt_factor=args.dt_factor, continue_from=earlier, stop_when=stop_when,
                        check_every=check_every, progress=not args.quiet,
-                       inputs=[args.state, *([args.continue_from] if earlier is not None else [])],
+                       inputs=[args.state, *([args.continue_from] if earlier is not None else []),
+                               *inputs],
                        checkpoint=checkpoint)
     except SimulationError as err:
         if args.on_failure != "record" or err.partial is None:

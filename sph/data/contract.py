@@ -164,6 +164,8 @@ DESCRIPTIONS = {
     "replica_count": "runs at the reference dt (seeds: independent relaxations) at the point "
                      "that enter the replica spread (none that blew up, broke its energy "
                      "balance or drifts)",
+    "steps_run": "time steps the run made (at most its steps: a run that a test stops early)",
+    "stop_reason": "why the run stopped: steps (its length), or the test that stopped it",
     "replica_runs": "runs at the reference dt (seeds) at the point, trusted or not",
 }
 

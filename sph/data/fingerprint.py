@@ -27,6 +27,7 @@ PACKAGE_DIR = Path(__file__).resolve().parents[1]
 STAGES = {
     "run": ("sph.cli", "sph.cli.runs"),
     "precision": ("sph.cli", "sph.cli.precision"),
+    "equivalence": ("sph.cli", "sph.cli.equivalence"),
     "analysis": ("sph.cli", "sph.cli.analysis"),
     "figures": ("sph.cli", "sph.cli.figures"),
 }

@@ -29,7 +29,7 @@ DT_FACTORS = [1.0, config["timestep_check"]["dt_factor"]]
 # Code fingerprints per stage: an edit to the engine re-runs the simulations, an edit to
 # the analysis re-runs the analysis, an edit to the figure code only redraws.
 CODE = {stage: stage_fingerprint(stage)
-        for stage in ("engine", "run", "precision", "analysis", "figures")}
+        for stage in ("engine", "run", "precision", "equivalence", "analysis", "figures")}
 # Jobs find the `sph` of the Python environment that runs Snakemake, whatever the PATH.
 shell.prefix(f"set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.executable))}:$PATH; ")
 # Measured on one core: about 3e6 particle-steps/s (python -m sph.bench, N = 1024) on a

@@ -13,6 +13,8 @@ rule timestep_check:
     params:
         code=CODE["analysis"],
         check=config["timestep_check"],
+        # the z of the repeat's own looks: the final verdict is its last look
+        looks=config["timestep_check"]["looks"] if config["timestep_check"]["sequential"] else 1,
     log:
         f"{LOGS}/timestep_check.log",
     benchmark:
@@ -21,4 +23,4 @@ rule timestep_check:
         **job_resources(),
     shell:
         "sph timestep-check {input.points} --dt-factor {params.check[dt_factor]} "
-        "--out {output.check} --csv {output.table} > {log} 2>&1"
+        "--looks {params.looks} --out {output.check} --csv {output.table} > {log} 2>&1"

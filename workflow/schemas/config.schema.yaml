@@ -138,9 +138,23 @@ properties:
         exclusiveMaximum: 1
         default: 0.5
       steps:
-        description: steps of the run at dt times dt_factor (a multiple of shear.sample_every); null gives shear.steps, half the physical time of the run at dt at dt_factor 0.5
+        description: steps of the run at dt times dt_factor (a multiple of shear.sample_every); null gives shear.steps, half the physical time of the run at dt at dt_factor 0.5; with sequential, the cap
         type: [integer, "null"]
         minimum: 1
+        default: null
+      sequential:
+        description: the repeat stops once every checked quantity is decided against the run at dt, equivalent or different (sph shear-to-equivalence, a sequential equivalence test with the z of its looks); false runs every step
+        type: boolean
+        default: true
+      looks:
+        description: at most this many tests of a sequential repeat, every steps / looks steps; each at the z (Bonferroni) that keeps a false "equivalent" at any of them at 2.3%
+        type: integer
+        minimum: 1
+        default: 10
+      min_steps:
+        description: no test of a sequential repeat before this many steps (its own transient and blocking plateau); null gives a fifth of its steps
+        type: [integer, "null"]
+        minimum: 0
         default: null
   replicas:
     description: independent replicas (other seeds, each its own relaxation) of some points at the reference dt; the summary compares their spread with the blocking errors of the runs (the seeds of the main grid count too); an empty list runs none

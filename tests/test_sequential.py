@@ -1,0 +1,93 @@
+"""The time-step check's repeat as a sequential equivalence test (sph.campaign.sequential):
+on synthetic series it stops early on equal means, stops on a known shift, and stays
+undecided to its cap on a shift equal to the margin; its false-pass rate, simulated, stays
+within that of one test at z = 2."""
+
+import numpy as np
+import pytest
+from scipy.stats import norm
+
+from sph.analysis.point import analyse_run
+from sph.analysis.verdict import Z, equivalent, z_for_looks
+from sph.campaign.sequential import EquivalentTo, looks_schedule
+from sph.errors import InputError
+from .test_campaign import fake_series
+
+PARTS = (0.01, 0.02, 0.03)  # eta_kin, eta_pot, eta_diss; the margin of eta_pot is 6e-4
+
+
+def head(series, records):
+    """The series as a run writes it after ``records`` records: the samples up to then."""
+    end = float(series["time"][records - 1])
+    return series.isel(time=slice(0, records), sample=series["sample_time"].values <= end,
+                       rdf_time=series["rdf_time"].values <= end)
+
+
+def _looks(shift, looks=10, n=4000):
+    """The reference point at dt and what each look of a repeat (eta_pot moved by
+    ``shift``) returns, n / looks records apart (no look before a fifth); 1000 particles'
+    samples a time, so that the kurtoses are decided too."""
+    reference = analyse_run(fake_series(PARTS, seed=1, particles=1000))
+    repeat = fake_series((PARTS[0], PARTS[1] + shift, PARTS[2]), seed=2, dt_factor=0.5,
+                         particles=1000)
+    rule = EquivalentTo(reference, looks=looks, min_steps=int(repeat["step"][n // 5 - 1]))
+    every = n // looks
+    return [rule(head(repeat, k * every)) for k in range(1, looks)]
+
+
+def test_equal_means_stop_at_the_first_look():
+    """Equal means, errors about 2e-5 against the margin 6e-4: decided at the first look
+    after the minimum length (the second of ten)."""
+    found = _looks(0.0)
+    assert found[0] is None and found[1] == "equivalent", found
+
+
+def test_a_known_shift_stops_as_different():
+    """eta_pot moved by 5% of itself (50 standard errors, beyond its 3% margin)."""
+    assert _looks(1e-3)[1] == "different"
+
+
+def test_a_shift_on_the_margin_stays_undecided_to_the_cap():
+    """eta_pot moved by exactly its margin: the interval always straddles it."""
+    margin = 0.03 * PARTS[1]
+    assert all(v is None for v in _looks(margin)), _looks(margin)
+
+
+def test_the_false_pass_rate_is_that_of_one_test():
+    """A repeat whose true difference is on the margin (where "equivalent" is false) and
+    whose error falls as 1/sqrt(steps), looked at 9 times (10 looks, none before the
+    second): the chance that any look says "equivalent" is at most that of one test at
+    z = 2 (2.3%); 20000 simulated repeats, so the rate is known to +-0.2%. A z of 2 at
+    every look would pass far more often."""
+    rng = np.random.default_rng(7)
+    looks, margin, sigma_cap, n = 10, 1.0, 0.3, 20000
+    k = np.arange(2, looks + 1)
+    sigma = sigma_cap * np.sqrt(looks / k)  # the error at each look
+    # the running mean of independent increments: a random walk of the partial sums
+    increments = rng.standard_normal((n, looks))
+    walk = np.cumsum(increments, axis=1)[:, k - 1] / k  # mean of k unit-variance draws
+    diff = margin + walk * sigma_cap * np.sqrt(looks)
+    z = z_for_looks(looks)
+    passed = np.zeros(n, bool)
+    naive = np.zeros(n, bool)
+    for j in range(k.size):
+        passed |= np.abs(diff[:, j]) + z * sigma[j] <= margin
+        naive |= np.abs(diff[:, j]) + Z * sigma[j] <= margin
+    assert passed.mean() <= norm.sf(Z) + 3 * np.sqrt(norm.sf(Z) / n)
+    assert naive.mean() > 1.5 * norm.sf(Z)  # the inflation the correction avoids
+    assert equivalent(0.0, 0.1, 1.0, z).word == "agrees"
+
+
+def test_the_schedule_and_the_reference_are_checked():
+    """Looks sit on the sample grid; the reference must be a point at dt of the same
+    point of the grid, else the repeat is refused naming what differs."""
+    assert looks_schedule(1100000, 100, 10) == 110000
+    assert looks_schedule(2000, 20, 10) == 200
+    reference = analyse_run(fake_series(PARTS, seed=1))
+    rule = EquivalentTo(reference, looks=10, min_steps=0)
+    rule.check_against({"mach": 3.0, "eta0": 1e-3, "seed": 1})
+    with pytest.raises(InputError, match="eta0"):
+        rule.check_against({"mach": 3.0, "eta0": 1e-2, "seed": 1})
+    with pytest.raises(InputError, match="point of the run at dt"):
+        EquivalentTo(analyse_run(fake_series(PARTS, dt_factor=0.5)), looks=10, min_steps=0)
+    assert z_for_looks(1) == pytest.approx(Z) and z_for_looks(10) == pytest.approx(2.84, abs=0.01)
