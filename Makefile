@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 
-.PHONY: setup test campaign quick smoke report bench clean
+.PHONY: setup test campaign quick studies bench clean
 
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -24,6 +24,12 @@ campaign: setup  ## the paper's campaign (config/config.yaml): Figs. 1-4 and the
 quick: setup  ## the same grid and figures from short runs (a quick look)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml --report reports/quick.html
+
+studies: setup  ## beyond the paper, each its own campaign: kappa, N, replicas, schemes
+	for study in kappa size replicas schemes; do \
+	  $(BIN)/snakemake --cores $(CORES) --configfile config/$$study.yaml && \
+	  $(BIN)/snakemake --cores $(CORES) --configfile config/$$study.yaml --report reports/$$study.html || exit 1; \
+	done
 
 bench: setup  ## engine speed for N = 32^2 ... 256^2
 	$(BIN)/python -m sph.bench

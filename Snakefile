@@ -53,4 +53,5 @@ rule all:
         timestep=TIMESTEP_TABLE,
         figures=ALL_FIGURES,
         findings=FINDINGS,
+        cost=COST,
     default_target: True

@@ -1,12 +1,11 @@
 # The paper's campaign (Ellero, Espanol & Adams, PRE 82, 046702, 2010, Sec. IV) and the
 # default. Every key is described in workflow/schemas/config.schema.yaml.
 # Numbers in exponent form need a dot in YAML: 1.0e-5, not 1e-5.
-# Cost: 2 Mach x 12 eta0 = 24 runs of 1.1e6 steps at N = 1024 and the same 24 again at
-# dt/2, each continuing from the end of its run at dt for 1.1e6 steps: about 3.3 min a
-# million steps on one core, but about 6 min for the runs in the kinetic regime (Ma 3,
-# eta0 <= 1e-4), and 6 more runs of the resolution study (kappa 2.5, 4, 5; their cost
-# grows as kappa^2) and 6 replicas (2 of them in the kinetic regime): 2 h 29 min on 2 cores
-# (measured end to end on an AMD EPYC; README, "The campaign").
+# Cost: 2 Mach x 12 eta0 = 24 runs of 1.1e6 steps at N = 1024 (about 3.3 min a million
+# steps on one core, about 6 min in the kinetic regime, Ma 3 and eta0 <= 1e-4), and the
+# same 24 again at dt/2, each continuing from the end of its run at dt and stopping once
+# its check is decided (at most 1.1e6 steps). The studies beyond the paper (kappa, N,
+# replicas, schemes) are campaigns of their own: make studies.
 campaign: paper
 title: "Ellero, Espanol & Adams (2010): N = 32^2, kappa = 3, 1.1e6 steps"
 quick_look: false
@@ -32,12 +31,9 @@ timestep_check:
   sequential: true      # steps: it stops once its check is decided (docs/findings.md),
   looks: 10             # testing itself every tenth of its steps from a fifth on
   min_steps: null
-replicas:               # independent relaxations of some points: their spread checks the
-  seeds: [2, 3]         # blocking errors (near the Ma 3 transition and at Ma 3, eta0 = 1)
-  points:
-    - {mach: 3.0, eta0: 1.0e-4}
-    - {mach: 3.0, eta0: 2.0e-4}
-    - {mach: 3.0, eta0: 1.0}
+replicas:               # independent relaxations of some points, whose spread checks the
+  seeds: [2, 3]         # blocking errors: config/replicas.yaml (make studies)
+  points: []
 snapshots:
   points:
     - {mach: 3.0, eta0: 1.0e-4}
@@ -49,7 +45,7 @@ wave:                   # validation beyond the paper: shear-wave decay, no shea
   decay_times: 1.5
   max_steps: 40000
 resolution:             # beyond the paper: eta_pot against kappa = h / dx at fixed N
-  kappa: [2.5, 3.0, 4.0, 5.0]
+  kappa: []             # (config/kappa.yaml, make studies)
   mach: [0.1]
   eta0: [0.1, 1.0e-2]
 size:                   # beyond the paper: the viscosities against N (config/size.yaml)

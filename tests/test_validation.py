@@ -153,3 +153,14 @@ def test_a_large_error_bar_leaves_a_study_finding_undecided():
     study["eta_diss_stderr"][:] = 0.1 * 0.02
     diss = next(f for f in study_findings(study, "kappa") if "eta_diss independent" in f.claim)
     assert diss.verdict == "undecided" and "longer" in diss.decide, diss
+
+
+def test_a_study_not_run_says_how_to_run_it():
+    """Without a study's summary its rows stay, "not in this grid", naming make studies
+    and the config that runs it."""
+    from sph.analysis.findings import absent_study
+    for over, config, count in (("kappa", "config/kappa.yaml", 3), ("n_side", "config/size.yaml", 2)):
+        rows = absent_study(over)
+        assert len(rows) == count
+        assert all(r.verdict == "not in this grid" and "make studies" in r.ours
+                   and config in r.ours for r in rows)

@@ -610,8 +610,9 @@ def replica_finding(summary: xr.Dataset) -> Finding:
     paper = "(the paper gives no error bars)"
     points = "every (Mach, eta0) with at least 2 trusted replicas"
     if "replica_count" not in summary or not (summary["replica_count"] >= 2).any():
-        return Finding(claim, paper, points, "needs a point with replicas (config key "
-                       "replicas)", "not in this grid")
+        return Finding(claim, paper, points, "needs a point with trusted replicas: make "
+                       "studies (config/replicas.yaml), or the config key replicas",
+                       "not in this grid")
     n = summary["replica_count"].values
     dof = int(np.sum(np.where(n >= 2, n - 1, 0)))
     verdicts, parts = [], []
@@ -648,6 +649,7 @@ def study_findings(study: xr.Dataset, over: str) -> list[Finding]:
     label = STUDIES[over].label
     named = label.split(" ")[0]
     values = study[over].values
+    claims = study_claims(over)
     out = []
     for mach in study["mach"].values:
         for eta0 in study["eta0"].values:
@@ -680,20 +682,41 @@ def study_findings(study: xr.Dataset, over: str) -> list[Finding]:
                     (a, ea), (b, eb) = runs[0]("eta_pot"), runs[-1]("eta_pot")
                     return (a - b) / eta0, math.hypot(ea, eb) / eta0
                 out.append(rows("eta_pot drop / eta0", drop, Band(0.02, INF), ("eta_pot",),
-                                f"{text}: eta_pot falls as kappa = h/dx grows",
+                                f"{text}: {claims['eta_pot']}",
                                 "eta_pot decreases when increasing the overlap"))
             out.append(rows("eta_diss spread / eta0", spread, Band(-INF, 0.05), ("eta_diss",),
-                            f"{text}: eta_diss independent of {label}",
+                            f"{text}: {claims['eta_diss']}",
                             "whereas eta_diss ... (independent of the resolution)"))
             if LARGE[0] - 1e-12 <= eta0 <= LARGE[1] + 1e-12:
                 def largest(runs=runs):
                     vals = [ratio("eta_kin")(r) for r in runs]
                     return max(vals, key=lambda p: abs(p[0]) + Z * p[1])
                 out.append(rows("|eta_kin|/eta0 (the largest)", largest, Band(-1e-3, 1e-3),
-                                ("eta_kin",), f"{text}: eta_kin below 0.1% of eta0 at every "
-                                f"{label}", "very weakly dependent on both N and the number "
-                                "of neighbors"))
+                                ("eta_kin",), f"{text}: {claims['eta_kin']}",
+                                "very weakly dependent on both N and the number of neighbors"))
     return out
+
+
+#: the config that runs each study, by what it varies
+STUDY_CONFIGS = {"kappa": "config/kappa.yaml", "n_side": "config/size.yaml"}
+
+
+def study_claims(over: str) -> dict[str, str]:
+    """The claims of a study over ``over`` (before the point they are read at), by the
+    viscosity each reads."""
+    label = STUDIES[over].label
+    claims = {"eta_diss": f"eta_diss independent of {label}",
+              "eta_kin": f"eta_kin below 0.1% of eta0 at every {label}"}
+    if over == "kappa":
+        claims = {"eta_pot": f"eta_pot falls as {label} grows", **claims}
+    return claims
+
+
+def absent_study(over: str) -> list[Finding]:
+    """The rows of a study that was not run: "not in this grid", and how to run it."""
+    return [Finding(claim, "(Sec. IV, on the resolution)", f"a study over {over}",
+                    f"needs the study: make studies ({STUDY_CONFIGS[over]})", "not in this grid")
+            for claim in study_claims(over).values()]
 
 
 def findings_html(findings: list[Finding], title: str, footer: str = "") -> str:

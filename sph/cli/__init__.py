@@ -5,7 +5,7 @@ target precision (:mod:`sph.cli.precision`): ``sph shear-to-precision``; the tim
 check's repeat (:mod:`sph.cli.equivalence`): ``sph shear-to-equivalence``. Analysis
 (:mod:`sph.cli.analysis`): ``sph analyse`` (one series -> one point file), ``sph
 timestep-check``, ``sph summarize`` (points -> summary), ``sph study-summary``,
-``sph wave-summary``, ``sph findings``. Figures (:mod:`sph.cli.figures`): ``sph
+``sph wave-summary``, ``sph findings``, ``sph cost``. Figures (:mod:`sph.cli.figures`): ``sph
 figures``. Any file (:mod:`sph.cli.info`): ``sph info``.
 
 The command modules are found by name (:data:`COMMANDS`) and only the one a
@@ -33,6 +33,7 @@ COMMANDS = {
     "shear-to-equivalence": "equivalence",
     "analyse": "analysis", "timestep-check": "analysis", "summarize": "analysis",
     "study-summary": "analysis", "wave-summary": "analysis", "findings": "analysis",
+    "cost": "analysis",
     "figures": "figures", "info": "info",
 }
 

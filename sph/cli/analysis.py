@@ -5,8 +5,9 @@ import argparse
 import json
 from pathlib import Path
 
-from ..analysis.findings import findings_html, paper_findings, study_findings
+from ..analysis.findings import absent_study, findings_html, paper_findings, study_findings
 from ..analysis.point import analyse_run
+from ..campaign.cost import campaign_cost, cost_csv, cost_summary
 from ..campaign.summary import open_points, study_summary, summarize, wave_summary
 from ..campaign.timestep_check import timestep_check, timestep_table
 from ..data.contract import STUDIES
@@ -64,11 +65,18 @@ def register(sub) -> None:
     rs.add_argument("--out", required=True, help="summary file to write (netCDF)")
     rs.set_defaults(handler=_study_summary)
 
+    c = sub.add_parser("cost", help="a campaign's cost from its benchmark files (CSV)")
+    c.add_argument("benchmarks", help="folder of the campaign's Snakemake benchmark files")
+    c.add_argument("--out", required=True, help="CSV file to write")
+    c.set_defaults(handler=_cost)
+
     fd = sub.add_parser("findings", help="the paper's findings checked against a summary (HTML)")
     fd.add_argument("summary", help="summary file written by 'sph summarize'")
     fd.add_argument("--resolution", help="resolution summary (the claims about kappa)")
     fd.add_argument("--sizes", help="size summary (the claims about N)")
     fd.add_argument("--title", default="The paper's findings, checked", help="page title")
+    fd.add_argument("--benchmarks", help="folder of the campaign's benchmark files: its cost "
+                    "goes into the page's footer")
     fd.add_argument("--out", required=True, help="HTML file to write")
     fd.set_defaults(handler=_findings)
 
@@ -119,6 +127,18 @@ def _study_summary(args) -> None:
 def _findings(args) -> None:
     findings = paper_findings(read_dataset(args.summary, kind="summary"))
     for path, over in ((args.resolution, "kappa"), (args.sizes, "n_side")):
-        if path:
-            findings += study_findings(read_dataset(path, kind=STUDIES[over].kind), over)
-    Path(args.out).write_text(findings_html(findings, args.title))
+        findings += (study_findings(read_dataset(path, kind=STUDIES[over].kind), over) if path
+                     else absent_study(over))
+    footer = cost_summary(campaign_cost(_folder(args.benchmarks))) if args.benchmarks else ""
+    Path(args.out).write_text(findings_html(findings, args.title, footer))
+
+
+def _folder(path: str) -> Path:
+    """``path``, refused with a one-line error unless it is a folder."""
+    if not Path(path).is_dir():
+        raise ParameterError(f"{path} is not a folder of benchmark files")
+    return Path(path)
+
+
+def _cost(args) -> None:
+    Path(args.out).write_text(cost_csv(campaign_cost(_folder(args.benchmarks))))

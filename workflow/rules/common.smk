@@ -6,6 +6,8 @@ import os
 import shlex
 import sys
 
+import yaml
+
 from sph.campaign.config import steps_at
 from sph.data.contract import format_value, scheme_name
 from sph.data.fingerprint import stage_fingerprint
@@ -94,6 +96,7 @@ WAVE_MACHS, WAVE_ETA0S = fmt(config["wave"]["mach"]), fmt(config["wave"]["eta0"]
 WAVE = f"{RESULTS}/wave/ma{{mach}}/eta{{eta0}}.nc"
 WAVE_SUMMARY = f"{RESULTS}/wave_summary.nc"
 FINDINGS = f"{REPORTS}/findings.html"
+COST = f"{RESULTS}/cost.csv"
 ALL_WAVES = expand(WAVE, mach=WAVE_MACHS, eta0=WAVE_ETA0S)
 
 # the studies beyond the main grid: runs again at other kappa, or at other n_side (reference
@@ -120,6 +123,22 @@ SCHEME_POINTS = [POINT.format(**s, n_side=N_SIDE, kappa=KAPPA, mach=m, eta0=e,
                  for s in SCHEME_LIST for m in fmt(SCHEMES["mach"]) for e in fmt(SCHEMES["eta0"])]
 SCHEME_SUMMARY = f"{RESULTS}/scheme_summary.nc"
 RUN_SCHEMES = SCHEME_LIST if SCHEMES["models"] else [SCHEME]
+
+
+def study_result(own, values, campaign, name):
+    """The summary of a study for the findings: this campaign's (``own``) if it runs the
+    study (``values``), else that of the study's own campaign (make studies, whose model
+    is the default's) if it has been run and this campaign's model is the default's too,
+    else none (its rows then say how to run it)."""
+    if values:
+        return [own]
+    with open(os.path.join(workflow.basedir, "config/config.yaml")) as default:
+        model = yaml.safe_load(default)["model"]
+    same = all(config["model"][key] == value for key, value in model.items()) and (
+        tuple(SCHEME.values()) == (next(iter(KERNELS)), next(iter(VISCOUS_FORCES)),
+                                   next(iter(DENSITIES))))
+    other = f"results/{campaign}/{name}"
+    return [other] if same and campaign != CAMPAIGN and os.path.exists(other) else []
 
 
 def snapshot_every(wildcards):

@@ -46,19 +46,43 @@ rule wave_summary:
         "sph wave-summary {input.waves} --out {output.summary} > {log} 2>&1"
 
 
-rule findings:
-    """The paper's stated findings (Sec. IV), each with our value and a verdict,
-    computed from the summary (sph.analysis.findings)."""
+rule cost:
+    """What the campaign cost (sph.campaign.cost): core-seconds by stage and kind of run,
+    the wall time its jobs spanned, the cores busy and the CPU, from the benchmark files
+    of every job before it (the figures, the time-step table and the summaries)."""
     input:
         summary=SUMMARY,
-        resolution=[RESOLUTION] if STUDY["kappa"] else [],
-        sizes=[SIZE_SUMMARY] if SIZES["n_side"] else [],
+        timestep=TIMESTEP_TABLE,
+        figures=ALL_FIGURES,
+    output:
+        table=report(COST, caption="../report/cost.rst", category="Cost"),
+    params:
+        code=CODE["analysis"],
+        benchmarks=BENCH,
+    log:
+        f"{LOGS}/cost.log",
+    resources:
+        **job_resources(),
+    shell:
+        "sph cost {params.benchmarks} --out {output.table} > {log} 2>&1"
+
+
+rule findings:
+    """The paper's stated findings (Sec. IV), each with our value and a verdict,
+    computed from the summary (sph.analysis.findings), with the studies' claims from this
+    campaign's studies or else from their own campaigns' (make studies), where they exist."""
+    input:
+        summary=SUMMARY,
+        cost=COST,  # after every other job, whose cost goes into the footer
+        resolution=study_result(RESOLUTION, STUDY["kappa"], "kappa", "resolution_summary.nc"),
+        sizes=study_result(SIZE_SUMMARY, SIZES["n_side"], "size", "size_summary.nc"),
     output:
         html=report(FINDINGS, caption="../report/findings.rst", category="Validation",
                     labels={"figure": "findings"}),
     params:
         code=CODE["analysis"],
         title=lambda wildcards: shlex.quote(f"--title={config['title']}"),
+        benchmarks=BENCH,
         studies=lambda wildcards, input: " ".join(
             f"--{name} {paths[0]}" for name, paths in (("resolution", input.resolution),
                                                        ("sizes", input.sizes)) if paths),
@@ -69,5 +93,5 @@ rule findings:
     resources:
         **job_resources(),
     shell:
-        "sph findings {input.summary} {params.title} --out {output.html} "
-        "{params.studies} > {log} 2>&1"
+        "sph findings {input.summary} {params.title} --benchmarks {params.benchmarks} "
+        "--out {output.html} {params.studies} > {log} 2>&1"
