@@ -253,8 +253,9 @@ def test_integral_floats_are_taken_as_the_integers_they_are(tmp_path):
 
 
 def test_a_target_precision_runs_every_shear_to_it(tmp_path):
-    """shear.target_stderr turns every shear job into a run to that precision (its steps
-    the cap), the time-step check's runs included; without it, runs of fixed length."""
+    """shear.target_stderr turns every run at dt into a run to that precision (its steps
+    the cap); the time-step check's repeats run to their own check (sequential); without
+    it, the runs at dt are of fixed length."""
     where = workflow_copy(tmp_path)
     (where / "precise.yaml").write_text("shear: {target_stderr: 0.05, check_every: 1000}\n")
     commands = {}
@@ -265,10 +266,28 @@ def test_a_target_precision_runs_every_shear_to_it(tmp_path):
         commands[configs] = [line for line in run.stdout.splitlines() if " --eta0 " in line
                              and "--dt-factor" in line]
     fixed, precise = commands.values()
-    assert fixed and all("sph shear " in c and "precision" not in c for c in fixed)
+    repeat = [c for c in fixed if "--dt-factor 1 " not in c]
+    assert repeat and all("sph shear-to-equivalence --reference " in c for c in repeat)
+    at_dt = [c for c in fixed if c not in repeat]
+    assert at_dt and all("sph shear " in c and "precision" not in c for c in at_dt)
     assert len(precise) == len(fixed)
-    assert all("sph shear-to-precision --target-stderr 0.05 --check-every 1000 " in c
-               for c in precise)
+    for c in precise:  # the runs at dt to the precision, the repeats to their check
+        assert ("sph shear-to-precision --target-stderr 0.05 --check-every 1000 " in c if
+                "--dt-factor 1 " in c else "sph shear-to-equivalence --reference " in c), c
+
+
+@pytest.mark.workflow
+def test_a_fixed_length_repeat_on_request(tmp_path):
+    """timestep_check.sequential: false runs every repeat at dt/2 to its steps (sph shear),
+    and its check at z = 2 (one look)."""
+    where = workflow_copy(tmp_path)
+    (where / "fixed.yaml").write_text("timestep_check: {sequential: false}\n")
+    run = snakemake(where, "--dry-run", "--printshellcmds", "--configfile", "config/smoke.yaml",
+                    "fixed.yaml", timeout=300)
+    assert run.returncode == 0, run.stderr[-3000:]
+    lines = run.stdout.splitlines()
+    assert not any("shear-to-equivalence" in line for line in lines)
+    assert any("sph timestep-check" in line and "--looks 1 " in line for line in lines)
 
 
 @pytest.mark.workflow
@@ -315,20 +334,24 @@ def test_nothing_reruns_unless_it_changed(smoke):
     assert dry_run_jobs(smoke, "config/smoke.yaml") == {}
     (smoke / "longer.yaml").write_text("shear: {steps: 2020}\n")
     jobs = dry_run_jobs(smoke, "config/smoke.yaml", "longer.yaml")
-    assert jobs.get("shear") == 13 and jobs.get("summarize") == 1
+    assert jobs.get("shear") == 9 and jobs.get("repeat") == 4 and jobs.get("summarize") == 1
     assert "relax" not in jobs and "warm_numba_cache" not in jobs
 
 
 FIGURE_RULES = {"figure_viscosity", "figure_accel_pdf", "figure_kurtosis", "figure_snapshots",
                 "figure_profile", "figure_wave", "figure_kappa", "figure_rdf", "figure_size",
                 "figure_schemes"}
-RUN_RULES = {"warm_numba_cache", "relax", "shear", "wave"}
+RUN_RULES = {"warm_numba_cache", "relax", "shear", "repeat", "wave"}
 
 
 @pytest.mark.workflow
 @pytest.mark.parametrize("edited, reruns, keeps", [
-    ("campaign/figures.py", FIGURE_RULES, RUN_RULES | {"analyse", "summarize", "findings"}),
-    ("analysis/point.py", {"analyse", "summarize", "timestep_check", "findings"}, RUN_RULES),
+    # the findings' footer holds the cost of every job before it, the figures' too
+    ("campaign/figures.py", FIGURE_RULES | {"cost", "findings"},
+     RUN_RULES | {"analyse", "summarize"}),
+    # the repeats at dt/2 analyse themselves to decide where they stop (sequential)
+    ("analysis/point.py", {"analyse", "summarize", "timestep_check", "findings", "repeat"},
+     RUN_RULES - {"repeat"}),
     ("cli/analysis.py", {"analyse", "summarize", "findings"}, RUN_RULES),
     ("engine/forces.py", RUN_RULES, set()),
 ])
@@ -387,7 +410,7 @@ def test_the_costliest_runs_are_scheduled_first(tmp_path):
     paper = {"kernel": "lucy", "viscous_force": "espanol-revenga", "density": "summation"}
     shears = {tuple(w[k] for k in ("n_side", "kappa", "factor", "mach", "eta0", "seed")): p
               for rule, w, p in jobs
-              if rule == "shear" and all(w[k] == v for k, v in paper.items())}
+              if rule in ("shear", "repeat") and all(w[k] == v for k, v in paper.items())}
     point = ("0.1", "0.01", "1")
     assert shears[("16", "3", "1", *point)] > shears[("16", "3", "0.5", *point)] > 0
     assert shears[("16", "4", "1", *point)] > shears[("16", "3", "0.5", *point)]

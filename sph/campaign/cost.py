@@ -25,7 +25,7 @@ def cpu_name() -> str:
 
 def _kind(rule: str, relative: Path) -> str:
     """A job's kind: its rule, and for a run its Mach number and dt factor."""
-    if rule != "shear":
+    if rule != "shear":  # the runs at dt and the repeats share their benchmark folder
         return rule
     mach = next((p[2:] for p in relative.parts if p.startswith("ma")), "?")
     repeat = not relative.name.startswith("dt1_")

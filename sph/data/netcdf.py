@@ -59,7 +59,8 @@ def read_dataset(path, kind: str | None = None) -> xr.Dataset:
         raise FileContractError(f"{path}: expected a {kind} file, found sph_kind = {found!r}")
     missing = [name for name in REQUIRED.get(found, ()) if name not in ds.variables]
     if missing:
-        raise FileContractError(f"{path}: a {found} file without {', '.join(missing)}")
+        raise FileContractError(f"{path}: a {found} file without {', '.join(missing)} (an "
+                                "older version's? make it again)")
     if found == "state" and not all(np.all(np.isfinite(ds[v].values)) for v in REQUIRED[found]):
         raise FileContractError(f"{path}: a state file with non-finite positions or velocities")
     return ds

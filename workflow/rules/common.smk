@@ -176,12 +176,13 @@ def shear_cost(wildcards):
     return run_cost(steps_at(config, wildcards.factor), wildcards.n_side, wildcards.kappa)
 
 
-def reference_series(wildcards):
+def reference_series(wildcards, path=SERIES):
     """The series a time-step check's run (dt factor other than 1) continues from: the run
-    at dt of the same point; none for a run at dt."""
+    at dt of the same point (its ``path``: the series, or its point); none for a run at
+    dt."""
     if float(wildcards.factor) == 1.0:
         return []
-    return SERIES.format(**{**dict(wildcards.items()), "factor": format_value(1.0)})
+    return path.format(**{**dict(wildcards.items()), "factor": format_value(1.0)})
 
 
 def shear_priority(wildcards):
