@@ -349,10 +349,11 @@ RUN_RULES = {"warm_numba_cache", "relax", "shear", "repeat", "wave"}
     # the findings' footer holds the cost of every job before it, the figures' too
     ("campaign/figures.py", FIGURE_RULES | {"cost", "findings"},
      RUN_RULES | {"analyse", "summarize"}),
-    # the repeats at dt/2 analyse themselves to decide where they stop (sequential)
+    # the repeats at dt/2 analyse themselves against the points of the runs at dt to
+    # decide where they stop (sequential): a point made again makes them again
     ("analysis/point.py", {"analyse", "summarize", "timestep_check", "findings", "repeat"},
      RUN_RULES - {"repeat"}),
-    ("cli/analysis.py", {"analyse", "summarize", "findings"}, RUN_RULES),
+    ("cli/analysis.py", {"analyse", "summarize", "findings", "repeat"}, RUN_RULES - {"repeat"}),
     ("engine/forces.py", RUN_RULES, set()),
 ])
 def test_an_edit_reruns_the_stages_that_run_it(smoke, tmp_path, edited, reruns, keeps):

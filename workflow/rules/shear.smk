@@ -59,17 +59,16 @@ rule repeat:
     run at dt, over timestep_check.steps steps (from the relaxed state if that run failed),
     and with timestep_check.sequential stops once its check against that run's point is
     decided (sph shear-to-equivalence, sph.campaign.sequential; its steps the cap). The
-    point is taken as ancient: made again by an edit of the analysis's command line, it does
-    not re-run the repeat; an edit of the code that decides where it stops does (its
-    fingerprint)."""
+    repeat is made again whenever that point is, or the code that decides where it stops
+    changes (its fingerprint): an edit of the analysis re-runs the repeats, not the runs at
+    dt."""
     wildcard_constraints:
         factor=r"0\.[0-9]+|[0-9](?:\.[0-9]+)?e-[0-9]+",  # below 1, as format_value writes it
     input:
         warm=WARMUP,
         state=STATE,
         reference=reference_series,
-        reference_point=lambda wildcards: ancient(reference_series(wildcards, POINT))
-        if SEQUENTIAL else [],
+        reference_point=lambda wildcards: reference_series(wildcards, POINT) if SEQUENTIAL else [],
     output:
         series=SERIES,
     params:
