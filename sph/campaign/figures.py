@@ -18,7 +18,7 @@ fig_rdf: g(r) against r / dx, per Mach number, one line per eta0.
 fig_study: a study beyond the main grid, eta_pot / eta0 (and eta_diss, eta_kin)
       against kappa (fig_kappa), against N (fig_size) or across SPH schemes (fig_schemes).
 fig_wave: the shear-wave viscosity against eta0 beside the stress's.
-Points that failed the time-step check are circled in red, points whose kept
+Points not shown equivalent at dt/2 (the time-step check) are circled in red, points whose kept
 window drifts are boxed in orange, both listed under the plot; points whose run blew up (``failed`` in the summary) are not drawn
 and are listed under the plot in grey, with a grey line at their eta0.
 """
@@ -63,7 +63,7 @@ def _flagged(summary: xr.Dataset, mach: float, name: str, bad: int) -> list[floa
 
 
 #: points marked around their value: flag, bad value, marker, colour, footnote
-MARKED = (("timestep_ok", 0, "o", "C3", "red circles: failed the time-step check"),
+MARKED = (("timestep_ok", 0, "o", "C3", "red circles: not shown equivalent at dt/2"),
           ("stationary", 0, "s", "C1", "orange squares: the kept window drifts"))
 
 
