@@ -15,7 +15,8 @@ import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
-from sph.campaign.config import check_config, config_error_message, normalise_numbers
+from sph.campaign.config import (check_config, config_error_message, normalise_numbers,
+                                 refuse_duplicate_keys)
 from sph.errors import ConfigError
 
 min_version("9.17")  # 9.10-9.16 run more jobs than --cores (pyproject.toml)
@@ -25,6 +26,8 @@ configfile: "config/config.yaml"
 
 
 SCHEMA = "workflow/schemas/config.schema.yaml"
+for path in workflow.configfiles:  # the default's and every --configfile
+    refuse_duplicate_keys(path)
 try:
     validate(config, schema=SCHEMA)  # also fills the defaults
 except WorkflowError as err:

@@ -344,3 +344,21 @@ def test_a_replica_that_blew_up_is_left_out_of_the_spread():
     assert int(summary["replica_count"].sel(**at)) == 2
     two = [float(p["eta_pot"].squeeze()) for p in (runs[0], extra[0])]
     assert float(summary["eta_pot_replica_sd"].sel(**at)) == pytest.approx(np.std(two, ddof=1))
+
+
+@pytest.mark.parametrize("text, words", [
+    ("shear: {steps: 400}\nshear: {sample_every: 20, accel_every: 100}\n",
+     "the key 'shear' is given twice, at lines 1 and 2"),
+    ("eta0: [1.0e-3]\nmach: [3.0]\neta0: [1.0e-2]\n", "the key 'eta0' is given twice, at lines 1 and 3"),
+    ("shear:\n  steps: 400\n  steps: 800\n", "the key 'steps' is given twice, at lines 2 and 3"),
+])
+def test_a_config_with_a_key_twice_is_refused(tmp_path, text, words):
+    """YAML's loaders keep the last of two equal keys; the config loader refuses them,
+    naming the key and both lines. A file with each key once passes."""
+    from sph.campaign.config import refuse_duplicate_keys
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=words):
+        refuse_duplicate_keys(path)
+    path.write_text("shear: {steps: 400, sample_every: 20}\neta0: [1.0e-3]\n")
+    refuse_duplicate_keys(path)

@@ -222,6 +222,13 @@ BAD_CONFIGS = {
                                      "schemes.models[0].density = 'pressure'"),
     "model density unknown": ("model: {density: pressure}\n", "density = 'pressure'"),
     "scheme study Mach not finite": ("schemes: {mach: [.inf]}\n", "schemes.mach[0] = inf"),
+    "a key twice": ("shear: {steps: 400}\nshear: {sample_every: 20, accel_every: 100}\n",
+                    "the key 'shear' is given twice"),
+    "repeat tested no earlier than its cap": ("timestep_check: {min_steps: 2000}\n",
+                                             "timestep_check.min_steps = 2000"),
+    "repeat with no look": ("timestep_check: {looks: 0}\n", "timestep_check.looks"),
+    "sequential not a flag": ("timestep_check: {sequential: maybe}\n",
+                              "timestep_check.sequential"),
 }
 
 

@@ -5,6 +5,8 @@ import itertools
 import math
 import re
 
+import yaml
+
 from ..data.contract import format_value
 from ..errors import ConfigError, ParameterError
 from ..run.params import Params
@@ -37,6 +39,40 @@ def _allowed(error) -> str:
              "uniqueItems": "a list without repeated entries",
              "pattern": f"text matching {limit}", "enum": f"one of {limit}"}
     return words.get(kind, error.message)
+
+
+class _DuplicateKey(Exception):
+    """A mapping of a YAML file has a key twice: (key, first line, second line)."""
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """YAML's safe loader, but a mapping may not hold a key twice (YAML's own loaders
+    keep the last, so that a second ``shear:`` block silently replaces the first)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise _DuplicateKey(key, seen[key], line)
+            seen[key] = line
+        return super().construct_mapping(node, deep=deep)
+
+
+def refuse_duplicate_keys(path) -> None:
+    """Raise :class:`ConfigError` if a mapping of the config file ``path`` holds a key
+    twice, naming the key and both lines."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            yaml.load(f, Loader=_UniqueKeyLoader)
+    except _DuplicateKey as err:
+        key, first, second = err.args
+        raise ConfigError(f"config error: {path}: the key {key!r} is given twice, at lines "
+                          f"{first} and {second} (the second would replace the first): "
+                          "keep one") from None
+    except yaml.YAMLError:
+        return  # not YAML: Snakemake's own loader says so
 
 
 def config_error_message(error) -> str:
