@@ -116,14 +116,13 @@ MIN_PDF_BINS = 5
 class KeptWindow(NamedTuple):
     """The viscosities of a series after its transient: the total P_xy, the records cut,
     eta_kin, eta_pot, eta_diss and eta_total (blocking averages), each one's drift
-    (half_difference: second half less first, and its error) and its verdict,
-    |eta_total|, and whether every one is decided stationary."""
+    (half_difference: second half less first, and its error), |eta_total|, and whether
+    none drifts beyond its margin (decided, :func:`_drift_verdict` -1)."""
 
     total: np.ndarray
     cut: int
     eta: dict
     drifts: dict
-    drift_verdicts: dict
     scale: float
     stationary: bool
 
@@ -145,10 +144,10 @@ def viscosities(series: xr.Dataset) -> KeptWindow:
     eta = {f"eta_{c}": analysis.viscosity(values, shear_rate) for c, values in parts.items()}
     drifts = {f"eta_{c}": analysis.half_difference(-values / shear_rate)
               for c, values in parts.items()}
-    verdicts = {n: _drift_verdict(n, d, eta[n].mean, series.attrs) for n, d in drifts.items()}
     scale = abs(eta["eta_total"].mean)
-    return KeptWindow(total, cut, eta, drifts, verdicts, scale,
-                      all(v != CODE[DISAGREES] for v in verdicts.values()))
+    return KeptWindow(total, cut, eta, drifts, scale, all(
+        _drift_verdict(n, d, eta[n].mean, series.attrs) != CODE[DISAGREES]
+        for n, d in drifts.items()))
 
 
 def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Dataset:
