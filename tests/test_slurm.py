@@ -280,14 +280,19 @@ def test_slurm_every_job_went_through_slurm(slurm_smoke):
 
 
 def test_slurm_jobs_found_the_warm_numba_cache(slurm_smoke):
-    """The warm_numba_cache job compiled the kernels into the (shared) cache, and no job
-    after it had to compile again: every cache file is older than its marker."""
+    """The warm_numba_cache job compiled the engine's kernels into the (shared) cache, and
+    warm_analysis_cache the analysis's, and no job after them had to compile again: every
+    cache file is older than the marker of the warm-up of its stage."""
     dirs = list((slurm_smoke["cache"] / "sph-viscosity").glob("numba-*"))
     assert len(dirs) == 1, dirs
     files = [p for p in dirs[0].rglob("*") if p.suffix in (".nbi", ".nbc")]
     assert len(files) >= 10, files
-    marker = slurm_smoke["where"] / "results/smoke/warmup/numba_cache.txt"
-    late = [p for p in files if p.stat().st_mtime > marker.stat().st_mtime]
+    warmup = slurm_smoke["where"] / "results/smoke/warmup"
+    markers = {"engine": warmup / "numba_cache.txt", "analysis": warmup / "analysis_cache.txt"}
+    stage = {p: next(s for s in markers if p.relative_to(dirs[0]).parts[0].startswith(s))
+             for p in files}
+    assert set(stage.values()) == set(markers), stage
+    late = [p for p in files if p.stat().st_mtime > markers[stage[p]].stat().st_mtime]
     assert not late, f"written after the warm-up, by a later job: {late}"
 
 

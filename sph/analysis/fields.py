@@ -10,19 +10,22 @@ snapshots after the sample cut, with the spread over snapshots as its error.
 import math
 
 import numpy as np
-from numba import njit
+from numba import literally, njit
 from scipy.stats import spearmanr
 
 from ..engine.box import image_offset, separation
-from ..engine.kernel import KERNELS, kernel_w0
+from ..engine.kernel import kernel_dw_over_r, kernel_w0
 
 
 @njit(cache=True)
-def _vorticity(x, y, cx, cy, rho, mass, h, w0, box_length, offset, dw_over_r):
+def _vorticity(x, y, cx, cy, rho, mass, h, w0, box_length, offset, kernel):
     """omega_i = sum_j (m / rho_j) [(c_j - c_i) x grad_i w_ij]_z over all pairs inside h
     [1/time], with the Lees-Edwards minimum image; the peculiar velocity of a copy across
     the sheared boundary is that of the particle (the image's velocity and position shift
-    cancel), so it needs no shift."""
+    cancel), so it needs no shift. The kernel is named by a literal string, as the
+    engine's loops name theirs (a function passed in would be compiled again in every
+    process: its type does not key the cache)."""
+    literally(kernel)
     n = x.size
     omega = np.zeros(n)
     for i in range(n):
@@ -31,7 +34,7 @@ def _vorticity(x, y, cx, cy, rho, mass, h, w0, box_length, offset, dw_over_r):
             r = math.sqrt(dx * dx + dy * dy)
             if r >= h:
                 continue
-            g = dw_over_r(r / h, w0, h)  # grad_i w_ij = g (dx, dy)
+            g = kernel_dw_over_r(kernel, r / h, w0, h)  # grad_i w_ij = g (dx, dy)
             dvx, dvy = cx[j] - cx[i], cy[j] - cy[i]
             curl = dvy * g * dx - dvx * g * dy  # the pair's term, seen from i
             omega[i] += mass / rho[j] * curl
@@ -43,10 +46,12 @@ def vorticity(x, y, cx, cy, rho, *, mass: float, h: float, kernel: str, box_leng
               shear_rate: float, time: float) -> np.ndarray:
     """The SPH vorticity of the peculiar velocity at each particle [1/time] (the imposed
     shear adds the constant -shear_rate)."""
-    chosen = KERNELS[kernel]
-    return _vorticity(*(np.ascontiguousarray(v, dtype=np.float64) for v in (x, y, cx, cy, rho)),
-                      mass, h, kernel_w0(kernel, h), box_length,
-                      image_offset(shear_rate, box_length, time), chosen.dw_over_r)
+    # fresh float64 arrays and Python floats: the compiled version depends on the argument
+    # types only, so that the warm-up's compile serves every later call
+    arrays = (np.array(v, dtype=np.float64, order="C", copy=True) for v in (x, y, cx, cy, rho))
+    return _vorticity(*arrays, float(mass), float(h), float(kernel_w0(kernel, h)),
+                      float(box_length), float(image_offset(shear_rate, box_length, time)),
+                      str(kernel))
 
 
 def accel_correlations(series, after: float) -> dict[str, tuple[float, float]]:

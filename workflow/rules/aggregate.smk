@@ -5,6 +5,7 @@ rule analyse:
     """Transient cut (sph.analysis.statistics.equilibration_cut on the total P_xy), viscosities with
     blocking errors, <rho>, kurtosis and PDF of a_x after the cut."""
     input:
+        warm=WARM_ANALYSIS,
         series=SERIES,
     output:
         point=POINT,

@@ -77,6 +77,7 @@ SNAPSHOT_POINTS = [(format_value(p["mach"]), format_value(p["eta0"]))
                    for p in config["snapshots"]["points"]]
 
 WARMUP = f"{RESULTS}/warmup/numba_cache.txt"
+WARM_ANALYSIS = f"{RESULTS}/warmup/analysis_cache.txt"
 PRERUN = "{kernel}/{viscous_force}/{density}/n{n_side}/kappa{kappa}/ma{mach}_seed{seed}"
 STATE = f"{RESULTS}/relax/{PRERUN}.nc"
 RUN = "{kernel}/{viscous_force}/{density}/n{n_side}/kappa{kappa}/ma{mach}/eta{eta0}/dt{factor}_seed{seed}"

@@ -2,19 +2,34 @@
 force, density, n_side, kappa, mach, seed)."""
 
 
+# A tiny relax and shear of every scheme the campaign runs (each compiles its own loops),
+# then the command of the rule's stage ({params.then}); the marker names the code it warmed.
+WARM_SHELL = (
+    "(export NUMBA_NUM_THREADS={threads}; mkdir -p {params.tmp} && "
+    "for scheme in {params.schemes}; do IFS=, read kernel force density <<< $scheme; "
+    "sph relax --mach 3 --n-side 8 --kappa 2.5 --kernel $kernel --viscous-force $force "
+    "--density $density --out {params.tmp}/state.nc --quiet && "
+    "sph shear {params.tmp}/state.nc --eta0 0.01 --steps 20 --sample-every 10 "
+    "--accel-every 10 --snapshot-every 10 --out {params.tmp}/series.nc --quiet && "
+    "{params.then}rm {params.tmp}/state.nc {params.tmp}/series.nc || exit 1; done && "
+    "echo 'numba cache warm for code {params.code}' > {output.marker}) > {log} 2>&1")
+# each scheme the campaign runs compiles its own loops
+WARM_SCHEMES = " ".join(",".join(s[name] for name in SCHEME) for s in RUN_SCHEMES)
+
+
 rule warm_numba_cache:
-    """Compile (and cache) every numba kernel once before the fan-out: processes that
-    compile the same cached function at once can collide. The marker changes only when
-    the engine does (code param), and then every run is re-made anyway. (The runs must
-    not take it as ancient(): Snakemake then misses their own params changes in the
-    invocation that re-makes the marker.)"""
+    """Compile (and cache) every numba kernel of the engine once before the fan-out:
+    processes that compile the same cached function at once can collide. The marker
+    changes only when the engine does (code param), and then every run is re-made anyway.
+    (The runs must not take it as ancient(): Snakemake then misses their own params
+    changes in the invocation that re-makes the marker.)"""
     output:
         marker=WARMUP,
     params:
         code=CODE["engine"],
-        tmp=lambda wildcards, output: os.path.dirname(output.marker),
-        # each scheme the campaign runs compiles its own loops
-        schemes=" ".join(",".join(s[name] for name in SCHEME) for s in RUN_SCHEMES),
+        tmp=f"{RESULTS}/warmup/engine",
+        schemes=WARM_SCHEMES,
+        then="",
     log:
         f"{LOGS}/warm_numba_cache.log",
     benchmark:
@@ -22,15 +37,31 @@ rule warm_numba_cache:
     resources:
         **job_resources(mem_mb=ENGINE_MEM_MB),
     shell:
-        "(export NUMBA_NUM_THREADS={threads}; "
-        "for scheme in {params.schemes}; do IFS=, read kernel force density <<< $scheme; "
-        "sph relax --mach 3 --n-side 8 --kappa 2.5 --kernel $kernel --viscous-force $force "
-        "--density $density "
-        "--out {params.tmp}/state.nc --quiet && "
-        "sph shear {params.tmp}/state.nc --eta0 0.01 --steps 20 --sample-every 10 "
-        "--accel-every 10 --snapshot-every 10 --out {params.tmp}/series.nc --quiet && "
-        "rm {params.tmp}/state.nc {params.tmp}/series.nc || exit 1; done && "
-        "echo 'numba cache warm for code {params.code}' > {output.marker}) > {log} 2>&1"
+        WARM_SHELL
+
+
+rule warm_analysis_cache:
+    """The same for the compiled code of the analysis (the snapshots' vorticity), which
+    every analyse job would otherwise compile at once; made again when the analysis
+    changes, when its jobs run again anyway."""
+    input:
+        warm=WARMUP,
+    output:
+        marker=WARM_ANALYSIS,
+    params:
+        code=CODE["analysis"],
+        tmp=f"{RESULTS}/warmup/analysis",
+        schemes=WARM_SCHEMES,
+        then=f"sph analyse {RESULTS}/warmup/analysis/series.nc "
+        f"--out {RESULTS}/warmup/analysis/point.nc && rm {RESULTS}/warmup/analysis/point.nc && ",
+    log:
+        f"{LOGS}/warm_analysis_cache.log",
+    benchmark:
+        f"{BENCH}/warm_analysis_cache.tsv"
+    resources:
+        **job_resources(mem_mb=ENGINE_MEM_MB),
+    shell:
+        WARM_SHELL
 
 
 rule relax:
