@@ -1,7 +1,7 @@
 """SPH shear-viscosity campaign after Ellero, Espanol & Adams, PRE 82, 046702 (2010).
 
     snakemake --cores 2                                   # the paper's campaign (config/config.yaml)
-    snakemake --cores 2 --configfile config/quick.yaml    # the same grid, short runs (~40 min)
+    snakemake --cores 2 --configfile config/quick.yaml    # the same grid, short runs (~5 min)
     snakemake --cores 2 --configfile config/smoke.yaml    # CI smoke test (1-3 min)
     snakemake --report reports/report.html [--configfile ...]
 
@@ -10,13 +10,11 @@ workflow/schemas/config.schema.yaml before any job starts.
 """
 
 import os
+import sys
 
-import yaml
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
-from sph.campaign.config import (check_config, config_error_message, normalise_numbers,
-                                 refuse_duplicate_keys)
+from sph.campaign.config import check_campaign
 from sph.errors import ConfigError
 
 min_version("9.17")  # 9.10-9.16 run more jobs than --cores (pyproject.toml)
@@ -26,15 +24,14 @@ configfile: "config/config.yaml"
 
 
 SCHEMA = "workflow/schemas/config.schema.yaml"
-for path in workflow.configfiles:  # the default's and every --configfile
-    refuse_duplicate_keys(path)
+# no key twice, the schema (which fills the defaults), finite numbers, and the rules a
+# schema cannot state (points in the grid, multiples): sph.campaign.config. A refusal is
+# one line and exit code 2, as the sph commands give for bad input.
 try:
-    validate(config, schema=SCHEMA)  # also fills the defaults
-except WorkflowError as err:
-    raise ConfigError(config_error_message(err)) from None
-with open(os.path.join(workflow.basedir, SCHEMA)) as schema:
-    normalise_numbers(config, yaml.safe_load(schema))  # inf, nan; 2000.0 where an int is meant
-check_config(config)  # the rules a schema cannot state (points in the grid, multiples)
+    check_campaign(config, workflow.configfiles, os.path.join(workflow.basedir, SCHEMA))
+except ConfigError as err:
+    print(err, file=sys.stderr)
+    sys.exit(2)
 
 
 include: "workflow/rules/common.smk"

@@ -1,11 +1,11 @@
 """The Snakemake campaign workflow, end to end on config/smoke.yaml, and its config checks.
 
-The end-to-end test (marker ``workflow``, runs by default; skip it with
-``pytest -m "not workflow"``) copies the Snakefile, config/ and workflow/ into a
-temporary directory and runs ``snakemake --cores 2 --configfile config/smoke.yaml``
+Every test here runs Snakemake in a subprocess (marker ``workflow``; ``make check`` leaves
+them out). The end-to-end tests copy the Snakefile, config/ and workflow/ into a
+temporary directory and run ``snakemake --cores 2 --configfile config/smoke.yaml``
 there (1-3 minutes, numba compile included), then checks that every output exists,
-opens, and follows the data contract of DESIGN.md. The config tests check that a
-bad configuration is refused before any job starts, with a message naming the key.
+opens, and follows the data contract. The config's refusals are checked in-process in
+tests/test_config.py; here, that the Snakefile runs them before any job.
 """
 
 import shutil
@@ -183,69 +183,26 @@ def test_smoke_figures_and_report(smoke):
     check_figures_and_report(smoke)
 
 
-BAD_CONFIGS = {
-    "unknown key": ("etta0: [0.1]\n", "etta0"),
-    "unknown nested key": ("model: {nside: 32}\n", "model.nside"),
-    "wrong type": ("model: {n_side: 3.5}\n", "model.n_side"),
-    "text for a number": ("eta0: [1e-5]\n", "eta0[0]"),
-    "eta0 <= 0": ("eta0: [0.1, -1.0e-3]\n", "eta0[1]"),
-    "empty grid": ("eta0: []\n", "eta0"),
-    "not in grid": ("figures: {pdf_eta0: [5.0e-5]}\n", "figures.pdf_eta0[0]"),
-    "key moved to analysis": ("figures: {pdf_bins: 81}\n", "figures.pdf_bins"),
-    "title of two lines": ('title: "x\\n.. raw:: html"\n', "title"),
-    "dt/2 run of no whole number of records": ("timestep_check: {steps: 2010}\n",
-                                               "timestep_check.steps = 2010"),
-    "infinite eta0": ("eta0: [.inf]\n", "eta0[0] = inf"),
-    "nan eta0": ("eta0: [1.0e-2, .nan]\n", "eta0[1] = nan"),
-    "nan in a section": ("analysis: {pdf_span: .nan}\n", "analysis.pdf_span = nan"),
-    "values that share a file name": ("eta0: [1.0e-2, 1.0000001e-2]\n", "eta0[1]"),
-    "wave values that share a file name": ("wave: {eta0: [0.1, 0.10000001]}\n", "wave.eta0[1]"),
-    "Mach too small": ("mach: [1.0e-300]\n", "mach[0]"),
-    "Mach too large": ("mach: [1.0e+300]\n", "mach[0]"),
-    "eta0 too large": ("eta0: [1.0e+300]\n", "eta0[0]"),
-    "n_side too large": ("model: {n_side: 100000}\n", "n_side = 100000"),
-    "quoted number": ('eta0: ["0.1"]\n', "remove the quotes"),
-    "not a whole number of steps": ("shear: {steps: 2000.5}\n", "shear.steps"),
-    "precision checks not at records": ("shear: {target_stderr: 0.05, check_every: 150}\n",
-                                        "shear.check_every = 150"),
-    "target precision not a fraction": ("shear: {target_stderr: 1.0}\n", "target_stderr"),
-    "replica point not in the grid": ("replicas: {seeds: [2], points: [{mach: 0.5, eta0: 1.0e-2}]}\n",
-                                      "replicas.points[0].mach"),
-    "size study n_side too small": ("size: {n_side: [2]}\n", "size.n_side[0]"),
-    "size study n_side not whole": ("size: {n_side: [16.5]}\n", "size.n_side[0]"),
-    "size study box too small for its kernel": ("size: {n_side: [5]}\n", "size"),
-    "scheme study kernel unknown": ("schemes: {models: [{kernel: gauss, viscous_force: morris}]}\n",
-                                    "schemes.models[0].kernel = 'gauss'"),
-    "scheme study key missing": ("schemes: {models: [{kernel: cubic}]}\n", "schemes.models[0]"),
-    "scheme study density unknown": ("schemes: {models: [{kernel: cubic, viscous_force: morris, "
-                                     "density: pressure}]}\n",
-                                     "schemes.models[0].density = 'pressure'"),
-    "model density unknown": ("model: {density: pressure}\n", "density = 'pressure'"),
-    "scheme study Mach not finite": ("schemes: {mach: [.inf]}\n", "schemes.mach[0] = inf"),
-    "a key twice": ("shear: {steps: 400}\nshear: {sample_every: 20, accel_every: 100}\n",
-                    "the key 'shear' is given twice"),
-    "repeat tested no earlier than its cap": ("timestep_check: {min_steps: 2000}\n",
-                                             "timestep_check.min_steps = 2000"),
-    "repeat with no look": ("timestep_check: {looks: 0}\n", "timestep_check.looks"),
-    "sequential not a flag": ("timestep_check: {sequential: maybe}\n",
-                              "timestep_check.sequential"),
-}
-
-
-@pytest.mark.parametrize("case", sorted(BAD_CONFIGS))
-def test_bad_config_is_refused_before_any_job(tmp_path, case):
-    """A bad config stops Snakemake before any job, with a message naming the key and value."""
-    text, key = BAD_CONFIGS[case]
+@pytest.mark.workflow
+@pytest.mark.parametrize("text, key", [("model: {nside: 32}\n", "model.nside"),
+                                       ("shear: {steps: 400}\nshear: {steps: 800}\n",
+                                        "the key 'shear' is given twice")])
+def test_a_bad_config_stops_snakemake_before_any_job(tmp_path, text, key):
+    """The Snakefile runs the config checks (tests/test_config.py holds their table): a
+    bad config stops Snakemake before any job with exit code 2 and one line naming the
+    key, no traceback."""
     where = workflow_copy(tmp_path)
     (where / "bad.yaml").write_text("campaign: smoke\n" + text)
     run = snakemake(where, "--cores", "1", "--configfile", "config/smoke.yaml", "bad.yaml",
                     timeout=120)
-    assert run.returncode != 0
-    message = run.stdout + run.stderr
-    assert "config error" in message and key in message, message[-2000:]
+    assert run.returncode == 2
+    lines = run.stderr.strip().splitlines()
+    assert lines[-1].startswith("config error") and key in lines[-1], run.stderr[-2000:]
+    assert "Traceback" not in run.stderr and 'File "' not in run.stderr, run.stderr[-2000:]
     assert not (where / "results").exists()
 
 
+@pytest.mark.workflow
 def test_integral_floats_are_taken_as_the_integers_they_are(tmp_path):
     """steps: 2000.0 (likewise a seed, a bin count) is the integer 2000 in every job's
     command, not a text that fails in the job."""
@@ -259,6 +216,7 @@ def test_integral_floats_are_taken_as_the_integers_they_are(tmp_path):
     assert "2000.0" not in run.stdout and "seed1.0" not in run.stdout
 
 
+@pytest.mark.workflow
 def test_a_target_precision_runs_every_shear_to_it(tmp_path):
     """shear.target_stderr turns every run at dt into a run to that precision (its steps
     the cap); the time-step check's repeats run to their own check (sequential); without
@@ -301,20 +259,20 @@ def test_a_fixed_length_repeat_on_request(tmp_path):
 def test_a_hostile_title_breaks_nothing(smoke, tmp_path):
     """A title starting with "-", with braces and with mathtext: the figure and findings
     jobs run (a dry run schedules them without a wildcard error; the commands they run
-    draw and write), the HTML escapes it, and the report shows it as a literal."""
+    draw and write), the HTML escapes it, and the report shows it as a literal. On a copy
+    of the smoke campaign, which the other tests read as it is."""
     title = "-{x} $x^$ <script>"
-    (smoke / "hostile.yaml").write_text(f"title: '{title}'\n")
-    jobs = dry_run_jobs(smoke, "config/smoke.yaml", "hostile.yaml")
+    where = Path(shutil.copytree(smoke, tmp_path / "smoke", symlinks=True))
+    (where / "hostile.yaml").write_text(f"title: '{title}'\n")
+    jobs = dry_run_jobs(where, "config/smoke.yaml", "hostile.yaml")
     assert "findings" in jobs and "figure_viscosity" in jobs
-    run = snakemake(smoke, "--cores", "2", "--configfile", "config/smoke.yaml", "hostile.yaml")
+    assert "shear" not in jobs  # the copy is the smoke campaign, complete
+    run = snakemake(where, "--cores", "2", "--configfile", "config/smoke.yaml", "hostile.yaml")
     assert run.returncode == 0, run.stderr[-3000:]
-    findings = (smoke / "reports/smoke/findings.html").read_text()
+    findings = (where / "reports/smoke/findings.html").read_text()
     assert "&lt;script&gt;" in findings and "<script>" not in findings
-    run = snakemake(smoke, "--configfile", "config/smoke.yaml", "hostile.yaml", "--report",
+    run = snakemake(where, "--configfile", "config/smoke.yaml", "hostile.yaml", "--report",
                     str(tmp_path / "report.html"))
-    assert run.returncode == 0, run.stderr[-3000:]
-    # put the smoke campaign back as the other tests expect it
-    run = snakemake(smoke, "--cores", "2", "--configfile", "config/smoke.yaml")
     assert run.returncode == 0, run.stderr[-3000:]
 
 
@@ -396,6 +354,7 @@ def dry_run_priorities(where: Path, *configs: str) -> list[tuple[str, dict, floa
     return [tuple(job) for job in jobs]
 
 
+@pytest.mark.workflow
 def test_a_scheme_without_a_density_has_the_summation(tmp_path):
     """A scheme study's model that names no density relaxes and runs with the summation
     density (the schema's default), one that names it with its own."""
@@ -409,6 +368,7 @@ def test_a_scheme_without_a_density_has_the_summation(tmp_path):
     assert densities == {"summation", "continuity"}
 
 
+@pytest.mark.workflow
 def test_the_costliest_runs_are_scheduled_first(tmp_path):
     """Longest processing time first: a shear run's priority grows with the cost of the
     runs that wait for it (the dt run above the dt/2 run that continues from it, kappa = 4
@@ -430,12 +390,22 @@ def test_the_costliest_runs_are_scheduled_first(tmp_path):
         assert gated and p > max(gated), (w, p, gated)
 
 
+def recorded(where: Path, output: Path) -> bool:
+    """Snakemake has recorded ``output`` as made by a job that finished (its metadata, named
+    by the base64 of the path relative to the working directory)."""
+    import base64
+
+    name = base64.urlsafe_b64encode(str(output.relative_to(where)).encode()).decode()
+    return ((where / ".snakemake/metadata" / name).exists()
+            and not (where / ".snakemake/incomplete" / name).exists())
+
+
 @pytest.mark.workflow
 @pytest.mark.slow
 def test_killed_campaign_resumes_from_checkpoints(tmp_path):
     """The whole campaign killed with SIGKILL (a crash: no process can save anything)
     while shear runs are going: only their periodic checkpoints (here every 0.3 s)
-    survive. After ``snakemake --unlock``, the same command with ``--rerun-incomplete``
+    survive. The kill lands on a frozen campaign, so the test knows what it leaves. After ``snakemake --unlock``, the same command with ``--rerun-incomplete``
     (a job may have written its output just before the kill) finishes the campaign: the
     interrupted runs resume from their checkpoints (series attribute resumed = 1) and
     the runs that had finished are not re-run (their files are untouched)."""
@@ -454,23 +424,19 @@ def test_killed_campaign_resumes_from_checkpoints(tmp_path):
                             stderr=subprocess.DEVNULL, start_new_session=True)
     shear = where / "results/smoke/shear"
     deadline = time.monotonic() + 600
-    # Kill when a run finished over 1.5 s ago (so Snakemake has recorded it as complete)
-    # and a run under way saved its first checkpoint less than 3 s ago: such a run has
-    # most of its ~10 s still to go, so its checkpoint (removed when done) is there at
-    # the kill. Runs started together finish together, hence the age test.
-    first_seen = {}
+    # Freeze Snakemake and every job (SIGSTOP), look, and kill only when what is seen is
+    # what the kill leaves: a run that Snakemake recorded as complete (its metadata
+    # written) and a run under way that saved a checkpoint. Otherwise let them go on.
     while True:
         assert proc.poll() is None and time.monotonic() < deadline
-        now = time.monotonic()
-        for path in [*shear.rglob("*.checkpoint"), *shear.rglob("*.nc")]:
-            first_seen.setdefault(path, now)
-        old = [p for p, t in first_seen.items() if p.suffix == ".nc" and now - t > 1.5]
-        young = [p for p, t in first_seen.items()
-                 if p.suffix == ".checkpoint" and now - t < 3.0 and p.exists()]
+        os.killpg(proc.pid, signal.SIGSTOP)
+        old = [p for p in shear.rglob("*.nc") if recorded(where, p)]
+        young = list(shear.rglob("*.checkpoint"))
         if old and young:
             break
+        os.killpg(proc.pid, signal.SIGCONT)
         time.sleep(0.1)
-    os.killpg(proc.pid, signal.SIGKILL)  # snakemake and every job
+    os.killpg(proc.pid, signal.SIGKILL)  # snakemake and every job, stopped as they were
 
     def made_at(path):
         with xr.open_dataset(path) as ds:

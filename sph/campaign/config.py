@@ -1,5 +1,9 @@
-"""Campaign configuration: the checks a JSON schema cannot state, and schema errors
-in plain words (key, value, what is allowed)."""
+"""Campaign configuration: every check of a config before any job starts, the rules a
+JSON schema cannot state, and schema errors in plain words (key, value, what is allowed).
+
+The Snakefile and the tests call :func:`check_campaign` (on the config Snakemake merged)
+and :func:`load_campaign` (on files, as Snakemake merges them): one sequence of checks.
+"""
 
 import itertools
 import math
@@ -229,3 +233,37 @@ def check_config(config: dict) -> None:
         if not _in_grid(value, config["eta0"]):
             raise ConfigError(f"config error: figures.pdf_eta0[{i}] = {value!r} is not allowed: "
                               f"it must be one of eta0 {config['eta0']}")
+
+
+def check_campaign(config: dict, configfiles, schema_path) -> None:
+    """Every check of a campaign's config, in the order a user meets them: no key twice in
+    any of ``configfiles``, the schema (which also fills its defaults into ``config``, in
+    place), finite numbers and integral floats as ints, then :func:`check_config`.
+    Raises :class:`ConfigError` naming the key and value. Needs Snakemake (the workflow
+    extra), whose validator fills the defaults as the workflow's own does."""
+    from snakemake.exceptions import WorkflowError
+    from snakemake.utils import validate
+
+    for path in configfiles:
+        refuse_duplicate_keys(path)
+    try:
+        validate(config, schema=str(schema_path))
+    except WorkflowError as err:
+        raise ConfigError(config_error_message(err)) from None
+    with open(schema_path, encoding="utf-8") as schema:
+        normalise_numbers(config, yaml.safe_load(schema))
+    check_config(config)
+
+
+def load_campaign(configfiles, schema_path) -> dict:
+    """The checked config of ``configfiles`` merged as Snakemake merges them (each file
+    updates the ones before it, key by key): the workflow's default first, then the
+    ``--configfile``s."""
+    from snakemake.utils import update_config
+
+    config = {}
+    for path in configfiles:
+        with open(path, encoding="utf-8") as f:
+            update_config(config, yaml.safe_load(f) or {})
+    check_campaign(config, configfiles, schema_path)
+    return config
