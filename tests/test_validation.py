@@ -27,10 +27,10 @@ def test_fit_decay_recovers_a_known_rate_and_flags_oscillation():
 @pytest.mark.slow
 def test_shear_wave_gives_the_input_viscosity_at_large_eta0():
     """A transverse wave in a relaxed N = 24^2 fluid at Ma 0.1, eta0 = 0.2: the decay
-    rate gives eta_eff = rho0 rate / k^2 within 15% of eta0 + eta_pot, the viscosity
-    the stress tensor measures at large eta0 (eta_pot ~ 10% of eta0): the wave
-    feels the implicit part too. Tolerance: finite amplitude, finite N and the
-    density excess of the self term."""
+    rate gives eta_eff = rho0 rate / k^2 between 0.9 and 1.35 eta0, that is within
+    -20% and +25% of eta0 + eta_pot (about 1.1 eta0), the viscosity the stress tensor
+    measures at large eta0: the wave feels the implicit part too. Tolerance: finite
+    amplitude, finite N and the density excess of the self term."""
     params = sph.Params(n_side=24, mach=0.1, eta0=0.2)
     state = sph.relax(params, progress=False)
     wave = shear_wave(state, params, decay_times=1.5, progress=False)

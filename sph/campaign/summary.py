@@ -175,14 +175,14 @@ def wave_summary(waves: list[xr.Dataset], inputs=()) -> xr.Dataset:
                                  noise=float(np.std(w["amplitude_cos"].values)))
         scale = float(a["rho0"]) / float(a["wave_number"]) ** 2
         rows.append((float(a["mach"]), float(a["eta0"]), fit.rate * scale,
-                     fit.rate_stderr * scale, fit, str(a.get("code_sha256", "unknown"))))
+                     fit.rate_stderr * scale, fit))
     machs = sorted({r[0] for r in rows})
     eta0s = sorted({r[1] for r in rows})
     shape = (len(machs), len(eta0s))
     out = {name: np.full(shape, np.nan) for name in ("eta_eff", "eta_eff_stderr", "fit_t_end")}
     flags = {name: np.zeros(shape, np.int8) for name in ("fit_valid", "oscillating")}
     reason = np.full(shape, "not run", dtype=object)
-    for mach, eta0, eta, err, fit, _ in rows:
+    for mach, eta0, eta, err, fit in rows:
         i, j = machs.index(mach), eta0s.index(eta0)
         out["eta_eff"][i, j], out["eta_eff_stderr"][i, j] = eta, err
         out["fit_t_end"][i, j] = fit.t_end
