@@ -11,7 +11,8 @@ import pytest
 import xarray as xr
 
 from sph.analysis import statistics
-from sph.analysis.findings import CLAIMS, findings_html, paper_findings, replica_finding
+from sph.analysis.findings import (CLAIMS, findings_html, findings_markdown, paper_findings,
+                                  replica_finding)
 from sph.data.contract import BLOCKED, DRIFTING
 from sph.campaign.timestep_check import CHECKED
 
@@ -127,6 +128,10 @@ def test_the_paper_shaped_summary_agrees_everywhere():
     table = findings_html(found, "Findings", footer="cost")
     assert table.count("<tr>") == len(found) + 1 and "class='bad'" not in table
     assert f"{len(found)} agrees" in table and "cost" in table
+    markdown = findings_markdown(found, "Findings", footer="cost").splitlines()
+    rows = [line for line in markdown if line.startswith("| ")]
+    assert len(rows) == len(found) + 1 and all(r.count(" | ") == 5 for r in rows)
+    assert f"{len(found)} agrees" in markdown[2] and markdown[-1] == "cost"
 
 
 LARGE = ETA0[ETA0 >= 1e-2]

@@ -719,6 +719,31 @@ def absent_study(over: str) -> list[Finding]:
             for claim in study_claims(over).values()]
 
 
+def tally(findings: list[Finding]) -> str:
+    """How many rows agree, disagree, are undecided and are not in this grid."""
+    counts = {w: sum(x.verdict.startswith(w) for x in findings)
+              for w in ("agrees", "disagrees", "undecided", "not in this grid")}
+    return ", ".join(f"{n} {w}" for w, n in counts.items())
+
+
+#: the columns of a findings table
+COLUMNS = ("claim", "the paper says", "points", "we measure", "verdict", "what would decide it")
+
+
+def _cells(x: Finding) -> tuple[str, ...]:
+    return x.claim, x.paper, x.points, x.ours, x.verdict, x.decide
+
+
+def findings_markdown(findings: list[Finding], title: str, footer: str = "") -> str:
+    """The table as Markdown (a pipe table), for the docs."""
+    def row(cells) -> str:
+        return "| " + " | ".join(c.replace("|", "\\|").replace("\n", " ") for c in cells) + " |"
+
+    lines = [f"## {title}", "", tally(findings), "", row(COLUMNS),
+             "|" + "---|" * len(COLUMNS), *(row(_cells(x)) for x in findings)]
+    return "\n".join(lines + (["", footer] if footer else [])) + "\n"
+
+
 def findings_html(findings: list[Finding], title: str, footer: str = "") -> str:
     """A self-contained HTML table, for the report."""
     from html import escape
@@ -727,18 +752,13 @@ def findings_html(findings: list[Finding], title: str, footer: str = "") -> str:
         return next((c for word, c in (("agrees", "ok"), ("undecided", "undecided"),
                                        ("not in", "undecided")) if verdict.startswith(word)), "bad")
 
-    rows = "".join(f"<tr><td>{escape(x.claim)}</td><td>{escape(x.paper)}</td>"
-                   f"<td>{escape(x.points)}</td><td>{escape(x.ours)}</td>"
+    rows = "".join("<tr>" + "".join(f"<td>{escape(c)}</td>" for c in _cells(x)[:4]) +
                    f"<td class='{css(x.verdict)}'>{escape(x.verdict)}</td>"
                    f"<td>{escape(x.decide)}</td></tr>" for x in findings)
-    counts = {w: sum(x.verdict.startswith(w) for x in findings)
-              for w in ("agrees", "disagrees", "undecided", "not in this grid")}
-    tally = ", ".join(f"{n} {w}" for w, n in counts.items())
     return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>" + escape(title) +
             "</title><style>td,th{border:1px solid #999;padding:4px;vertical-align:top}"
             "table{border-collapse:collapse}.ok{color:#070}.bad{color:#b00}"
             ".undecided{color:#a60}</style></head><body><h2>" + escape(title) +
-            "</h2><p>" + escape(tally) + "</p><table><tr><th>claim</th><th>the paper says"
-            "</th><th>points</th><th>we measure</th><th>verdict</th><th>what would decide "
-            "it</th></tr>" + rows + "</table>" + (f"<p>{escape(footer)}</p>" if footer else "")
-            + "</body></html>\n")
+            "</h2><p>" + escape(tally(findings)) + "</p><table><tr>" +
+            "".join(f"<th>{c}</th>" for c in COLUMNS) + "</tr>" + rows + "</table>" +
+            (f"<p>{escape(footer)}</p>" if footer else "") + "</body></html>\n")

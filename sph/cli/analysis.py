@@ -5,7 +5,8 @@ import argparse
 import json
 from pathlib import Path
 
-from ..analysis.findings import absent_study, findings_html, paper_findings, study_findings
+from ..analysis.findings import (absent_study, findings_html, findings_markdown, paper_findings,
+                                 study_findings)
 from ..analysis.point import analyse_run
 from ..campaign.cost import campaign_cost, cost_csv, cost_summary
 from ..campaign.summary import open_points, study_summary, summarize, wave_summary
@@ -70,14 +71,16 @@ def register(sub) -> None:
     c.add_argument("--out", required=True, help="CSV file to write")
     c.set_defaults(handler=_cost)
 
-    fd = sub.add_parser("findings", help="the paper's findings checked against a summary (HTML)")
+    fd = sub.add_parser("findings", help="the paper's findings checked against a summary "
+                        "(HTML or Markdown)")
     fd.add_argument("summary", help="summary file written by 'sph summarize'")
     fd.add_argument("--resolution", help="resolution summary (the claims about kappa)")
     fd.add_argument("--sizes", help="size summary (the claims about N)")
     fd.add_argument("--title", default="The paper's findings, checked", help="page title")
     fd.add_argument("--benchmarks", help="folder of the campaign's benchmark files: its cost "
                     "goes into the page's footer")
-    fd.add_argument("--out", required=True, help="HTML file to write")
+    fd.add_argument("--out", required=True, help="file to write: HTML, or Markdown if it ends "
+                    "in .md")
     fd.set_defaults(handler=_findings)
 
 
@@ -130,7 +133,8 @@ def _findings(args) -> None:
         findings += (study_findings(read_dataset(path, kind=STUDIES[over].kind), over) if path
                      else absent_study(over))
     footer = cost_summary(campaign_cost(_folder(args.benchmarks))) if args.benchmarks else ""
-    Path(args.out).write_text(findings_html(findings, args.title, footer))
+    page = findings_markdown if args.out.endswith(".md") else findings_html
+    Path(args.out).write_text(page(findings, args.title, footer))
 
 
 def _folder(path: str) -> Path:
