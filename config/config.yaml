@@ -24,7 +24,7 @@ shear:
   sample_every: 100
   accel_every: 1000
   target_stderr: 0      # > 0: each run stops once every eta is this precise (a fraction of
-  check_every: 0        # |eta_total|; steps the cap), tested every check_every steps (README)
+  check_every: 0        # |eta_total|; steps the cap), tested every check_every steps (docs/protocol.md)
 timestep_check:
   dt_factor: 0.5        # every point again at dt / 2 ("repeated with reduced time steps"),
   steps: null           # continuing from the end of its run at dt for up to shear.steps

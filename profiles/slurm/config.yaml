@@ -17,7 +17,7 @@ default-resources:
   mem_mb: 1000
 latency-wait: 60                  # seconds to wait for a job's outputs on the shared file system
 retries: 1                        # a failed job is submitted once more; an interrupted run
-                                  # resumes from its checkpoint (README: "When a run is killed")
+                                  # resumes from its checkpoint (docs/campaign.md: "When a run is killed")
 rerun-incomplete: true            # after a crash, incomplete outputs are re-made
 keep-going: true                  # independent runs go on when one fails
 max-jobs-per-second: 5

@@ -34,11 +34,11 @@ CODE = {stage: stage_fingerprint(stage)
         for stage in ("engine", "run", "precision", "equivalence", "analysis", "figures")}
 # Jobs find the `sph` of the Python environment that runs Snakemake, whatever the PATH.
 shell.prefix(f"set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.executable))}:$PATH; ")
-# Measured on one core: about 3e6 particle-steps/s (python -m sph.bench, N = 1024) on a
-# fast machine, 1.2e6 in a campaign's run on the development machine (Xeon @ 2.00 GHz, two
-# runs side by side as fast each as one alone), and up to 1.45 times less in the kinetic
-# regime (Ma 3, eta0 <= 1e-4: a list rebuild nearly every step). Hence the margin of 8 on
-# 2.5e6. The cost grows with the number of neighbours, as kappa^2 (measured at kappa = 3).
+# Engine speed on one core [particle-steps/s] from which the runs' time limits are
+# estimated (run_minutes), with a margin, so that a slow node, two runs sharing a machine
+# or the kinetic regime (a list rebuild at nearly every step) stay inside the limit. The
+# cost grows with the number of neighbours, as kappa^2. Measured speeds:
+# docs/performance.md.
 PARTICLE_STEPS_PER_SECOND = 2.5e6
 # Memory of the Snakemake processes in a cluster job, on top of the rule's command: under
 # SLURM (profiles/slurm) the job runs Snakemake, which starts the rule through srun in a
