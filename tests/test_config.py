@@ -65,6 +65,13 @@ BAD_CONFIGS = {
     "repeat with no look": ("timestep_check: {looks: 0}\n", "timestep_check.looks"),
     "sequential not a flag": ("timestep_check: {sequential: maybe}\n",
                               "timestep_check.sequential"),
+    "repeat factor that is 1 in file names": ("timestep_check: {dt_factor: 0.9999999}\n",
+                                              "timestep_check.dt_factor = 0.9999999"),
+    "replica point twice": ("replicas: {seeds: [2], points: [{mach: 3.0, eta0: 1.0e-4}, "
+                            "{mach: 3.0, eta0: 0.0001}]}\n", "replicas.points[1]"),
+    "campaign name too long": (f"campaign: {'c' * 300}\n", "campaign = 'ccc"),
+    "title with a NUL": ('title: "a\\0b"\n', "title = 'a\\x00b'"),
+    "seed beyond 32 bits": ("seeds: [100000000000000000000]\n", "seeds[0]"),
 }
 
 
@@ -74,7 +81,8 @@ BAD_CONFIGS = {
 def test_a_bad_config_is_refused_naming_the_key(tmp_path, case):
     """The refusal is one ConfigError whose message says "config error" and names the key."""
     text, key = BAD_CONFIGS[case]
-    (tmp_path / "bad.yaml").write_text("campaign: smoke\n" + text)
+    name = "" if text.startswith("campaign:") else "campaign: smoke\n"
+    (tmp_path / "bad.yaml").write_text(name + text)
     with pytest.raises(ConfigError) as refused:
         load_campaign([DEFAULT, REPO / "config/smoke.yaml", tmp_path / "bad.yaml"], SCHEMA)
     message = str(refused.value)
@@ -88,3 +96,21 @@ def test_every_shipped_config_is_accepted(path):
     files = [DEFAULT] if path == DEFAULT else [DEFAULT, path]
     config = load_campaign(files, SCHEMA)
     assert config["eta0"] and config["shear"]["steps"] > 0
+
+
+def test_a_default_that_does_not_fit_the_grid_is_named_as_the_default(tmp_path):
+    """A user's grid without Ma 3 leaves snapshots.points at its default (Ma 3 points): the
+    refusal names the key, and says that the value is the default's, which the user never
+    wrote; the same value written by the user is refused without a word of defaults."""
+    (tmp_path / "mine.yaml").write_text("campaign: mine\nmach: [0.1]\n")
+    with pytest.raises(ConfigError) as refused:
+        load_campaign([DEFAULT, tmp_path / "mine.yaml"], SCHEMA)
+    message = str(refused.value)
+    assert message.startswith("config error: snapshots.points[0].mach = 3") and "\n" not in message
+    assert "is the default of" in message and "set snapshots.points in it" in message
+    (tmp_path / "mine.yaml").write_text("campaign: mine\nmach: [0.1]\n"
+                                        "snapshots: {points: [{mach: 3.0, eta0: 1.0e-4}]}\n")
+    with pytest.raises(ConfigError) as refused:
+        load_campaign([DEFAULT, tmp_path / "mine.yaml"], SCHEMA)
+    assert str(refused.value).startswith("config error: snapshots.points[0].mach = 3")
+    assert "default" not in str(refused.value)

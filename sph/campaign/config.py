@@ -196,17 +196,28 @@ def check_config(config: dict) -> None:
             raise ConfigError(f"config error: shear.accel_every = {shear['accel_every']} is not "
                               f"allowed: it must be at most half of {key} = {steps}")
     check = config["timestep_check"]
+    if format_value(check["dt_factor"]) == format_value(1.0):
+        raise ConfigError(f"config error: timestep_check.dt_factor = {check['dt_factor']!r} is "
+                          "not allowed: it is '1' in file names and wildcards (6 significant "
+                          "digits), the reference dt's; make it at most 0.99999")
     cap = steps_at(config, check["dt_factor"])
     if check["sequential"] and check.get("min_steps") is not None and check["min_steps"] >= cap:
         raise ConfigError(f"config error: timestep_check.min_steps = {check['min_steps']} is "
                           f"not allowed: it must be below the repeat's {cap} steps (its cap)")
     for section in ("snapshots", "replicas"):
+        seen = {}
         for i, point in enumerate(config[section]["points"]):
             for key, grid in (("mach", config["mach"]), ("eta0", config["eta0"])):
                 if not _in_grid(point[key], grid):
                     raise ConfigError(f"config error: {section}.points[{i}].{key} = "
                                       f"{point[key]!r} is not allowed: it must be one of the "
                                       f"grid's {key} {grid}")
+            name = (format_value(point["mach"]), format_value(point["eta0"]))
+            if name in seen:
+                raise ConfigError(f"config error: {section}.points[{i}] = {point!r} is not "
+                                  f"allowed: it is {section}.points[{seen[name]}] again; "
+                                  "list each point once")
+            seen[name] = i
     model, study, size = config["model"], config["resolution"], config["size"]
     own = [{name: model[name] for name in ("kernel", "viscous_force", "density")}]
     for key, n_sides, kappas, machs, schemes in (
@@ -247,12 +258,46 @@ def check_campaign(config: dict, configfiles, schema_path) -> None:
     for path in configfiles:
         refuse_duplicate_keys(path)
     try:
-        validate(config, schema=str(schema_path))
-    except WorkflowError as err:
-        raise ConfigError(config_error_message(err)) from None
-    with open(schema_path, encoding="utf-8") as schema:
-        normalise_numbers(config, yaml.safe_load(schema))
-    check_config(config)
+        try:
+            validate(config, schema=str(schema_path))
+        except WorkflowError as err:
+            raise ConfigError(config_error_message(err)) from None
+        with open(schema_path, encoding="utf-8") as schema:
+            normalise_numbers(config, yaml.safe_load(schema))
+        check_config(config)
+    except ConfigError as err:
+        raise ConfigError(_say_if_default(str(err), configfiles)) from None
+
+
+def _given(key: str, configfiles) -> bool:
+    """Whether any of ``configfiles`` after the first (the workflow's default) sets the key
+    path ``key`` (``figures.pdf_eta0[0]``: figures, then pdf_eta0, then its first entry)."""
+    parts = [int(p[1:-1]) if p.startswith("[") else p
+             for p in re.findall(r"[^.\[\]]+|\[\d+\]", key)]
+    for path in list(configfiles)[1:]:
+        with open(path, encoding="utf-8") as f:
+            node = yaml.safe_load(f) or {}
+        for part in parts:
+            inside = (isinstance(node, dict) and part in node if isinstance(part, str) else
+                      isinstance(node, list) and part < len(node))
+            if not inside:
+                break
+            node = node[part]
+        else:
+            return True
+    return False
+
+
+def _say_if_default(message: str, configfiles) -> str:
+    """``message``, saying so when the key it names is one the user's configs never set: a
+    default of the workflow's config that does not fit the user's grid."""
+    found = re.match(r"config error: ([A-Za-z_][\w.\[\]]*)", message)
+    configfiles = list(configfiles)
+    if found is None or len(configfiles) < 2 or _given(found.group(1), configfiles):
+        return message
+    key = found.group(1).split("[")[0]
+    return (f"{message} (the value is the default of {configfiles[0]}, which your config does "
+            f"not set: set {key} in it)")
 
 
 def load_campaign(configfiles, schema_path) -> dict:

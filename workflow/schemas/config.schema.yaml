@@ -8,14 +8,15 @@ type: object
 additionalProperties: false
 properties:
   campaign:
-    description: name of the campaign; its outputs go to results/<campaign>/ and reports/<campaign>/
+    description: name of the campaign; its outputs go to results/<campaign>/ and reports/<campaign>/ (a folder name, at most 100 characters)
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    maxLength: 100
     default: paper
   title:
-    description: one-line label printed on every figure and in the report (no line breaks, at most 200 characters)
+    description: one-line label printed on every figure and in the report (no line breaks or other control characters, at most 200 characters)
     type: string
-    pattern: "^[^\\n\\r]*$"
+    pattern: "^[^\\x00-\\x1f\\x7f]*$"
     maxLength: 200
     default: "Ellero, Espanol & Adams (2010) campaign"
   quick_look:
@@ -60,7 +61,7 @@ properties:
   seeds:
     description: seeds of the initial perturbation; each seed is an independent replica of every point
     type: array
-    items: {type: integer, minimum: 0}
+    items: {type: integer, minimum: 0, maximum: 4294967295}
     minItems: 1
     uniqueItems: true
     default: [1]
@@ -165,7 +166,7 @@ properties:
       seeds:
         description: further seeds of the replicas
         type: array
-        items: {type: integer, minimum: 0}
+        items: {type: integer, minimum: 0, maximum: 4294967295}
         uniqueItems: true
         default: []
       points:
