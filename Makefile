@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 
-.PHONY: setup test campaign quick studies bench clean
+.PHONY: setup check test campaign quick studies bench clean
 
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -14,7 +14,10 @@ $(BIN)/.installed: pyproject.toml
 
 setup: $(BIN)/.installed
 
-test: setup  ## the test suite, including the smoke workflow end to end
+check: setup  ## every unit test of every layer, in-process (under 2 minutes on a warm numba cache)
+	$(BIN)/python -m pytest -m "not slow and not workflow and not slurm and not lammps"
+
+test: setup  ## the whole test suite, as CI runs it: the smoke workflow end to end, SLURM, LAMMPS
 	$(BIN)/python -m pytest
 
 campaign: setup  ## the paper's campaign (config/config.yaml): Figs. 1-4 and the report
