@@ -293,12 +293,12 @@ def dry_run_jobs(where: Path, *configs: str, env=None) -> dict[str, int]:
 
 
 @pytest.mark.workflow
-def test_nothing_reruns_unless_it_changed(smoke):
+def test_nothing_reruns_unless_it_changed(smoke, tmp_path):
     """After a complete run nothing is re-run; a changed production length re-runs the
     shear runs and what depends on them, but neither the prerun nor the warm-up."""
     assert dry_run_jobs(smoke, "config/smoke.yaml") == {}
-    (smoke / "longer.yaml").write_text("shear: {steps: 2020}\n")
-    jobs = dry_run_jobs(smoke, "config/smoke.yaml", "longer.yaml")
+    (tmp_path / "longer.yaml").write_text("shear: {steps: 2020}\n")
+    jobs = dry_run_jobs(smoke, "config/smoke.yaml", str(tmp_path / "longer.yaml"))
     assert jobs.get("shear") == 9 and jobs.get("repeat") == 4 and jobs.get("summarize") == 1
     assert "relax" not in jobs and "warm_numba_cache" not in jobs
 
