@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 import xarray as xr
 
-from ..data.contract import BLOCKED, DRIFTING, VISCOSITIES
+from ..data.variables import BLOCKED, DRIFTING, VISCOSITIES
 
 #: the gates that stand for a quantity with none of its own: the samples of a_x carry
 #: the PDF, the largest |a_x| and the snapshots' correlations

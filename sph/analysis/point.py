@@ -23,8 +23,9 @@ from typing import NamedTuple
 import numpy as np
 import xarray as xr
 
-from ..data.contract import (BLOCKED, COMPONENTS, DRIFTING, KURTOSIS_BLOCKS, MODEL_ATTRS,
-                             PROVENANCE_VARIABLES, RDF_BINS, RUN_DIMS, describe)
+from ..data.contract import COMPONENTS, MODEL_ATTRS, RDF_BINS
+from ..data.variables import (BLOCKED, DRIFTING, KURTOSIS_BLOCKS, PROVENANCE_VARIABLES,
+                              point_dataset)
 from ..errors import ParameterError, positive_int
 from . import statistics as analysis
 from .fields import accel_correlations
@@ -151,12 +152,44 @@ def viscosities(series: xr.Dataset) -> KeptWindow:
 
 
 def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Dataset:
-    """Viscosities, density and acceleration statistics of one sheared run.
+    """Viscosities, density and acceleration statistics of one sheared run: the point
+    file of :func:`measurements`, its variables as :data:`sph.data.variables.POINT` says.
 
     A run that blew up (``status`` failed: the partial series that ``sph shear
     --on-failure record`` keeps) is analysed over what it recorded and marked
     ``run_failed`` = 1 with its diagnosis in ``failure``; the summary, the
     figures and the findings then mark the point failed instead of using it.
+    """
+    bins = positive_int("bins", bins, minimum=MIN_PDF_BINS)
+    if not (isinstance(span, int | float | np.floating) and math.isfinite(span) and span > 0):
+        raise ParameterError(f"span = {span!r} is not allowed: a number of standard deviations > 0")
+    point = point_dataset(measurements(series, bins, span), _coordinates(series, bins, span))
+    attrs = series.attrs
+    model = {k: attrs[k].item() if hasattr(attrs[k], "item") else attrs[k] for k in MODEL_ATTRS}
+    point.attrs = {"sph_kind": "point", **model,
+                   "transient_criterion": "sph.analysis.statistics.equilibration_cut on "
+                                          "P_xy_kin + P_xy_pot + P_xy_diss (max effective "
+                                          "samples, Chodera 2016)"}
+    return point
+
+
+def _coordinates(series: xr.Dataset, bins: int, span: float) -> dict:
+    """The point's run coordinates (one value each) and its bins: a_x / sigma (the bin
+    centres of :func:`sph.analysis.statistics.scaled_pdf`), y / L of the slabs, r / dx."""
+    attrs = series.attrs
+    edges = np.histogram_bin_edges(np.zeros(1), bins=bins, range=(-span, span))
+    return {"mach": [float(attrs["mach"])], "eta0": [float(attrs["eta0"])],
+            "dt_factor": [float(attrs["dt_factor"])], "seed": [int(attrs["seed"])],
+            "a_bin": ("a_bin", 0.5 * (edges[:-1] + edges[1:]),
+                      {"long_name": "a_x / sigma(a_x), bin centre"}),
+            "y_slab": ("y_slab", series["y_slab"].values / float(attrs["box_length"]),
+                       {"long_name": "y / L of the slab centre"}),
+            "r_bin": ("r_bin", series["r_bin"].values / float(attrs["spacing"]),
+                      {"long_name": "r / dx of the bin centre (dx = L / n_side)"})}
+
+
+def measurements(series: xr.Dataset, bins: int, span: float) -> dict:
+    """Every variable of the point file of ``series``: name -> scalar, or array along its bins.
 
     The transient is cut by :func:`sph.analysis.statistics.equilibration_cut` on the
     total P_xy; records from the cut on, and acceleration samples taken after
@@ -165,9 +198,6 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     scaled to unit variance (:func:`sph.analysis.statistics.scaled_pdf`, ``bins`` bins
     over +-``span`` standard deviations).
     """
-    bins = positive_int("bins", bins, minimum=MIN_PDF_BINS)
-    if not (isinstance(span, int | float | np.floating) and math.isfinite(span) and span > 0):
-        raise ParameterError(f"span = {span!r} is not allowed: a number of standard deviations > 0")
     attrs = series.attrs
     shear_rate = float(attrs["shear_rate"])
     box_length = float(attrs["box_length"])
@@ -176,20 +206,20 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     time = series["time"].values
     cut_time = float(time[cut - 1]) if cut > 0 else 0.0
     kept = slice(cut, None)
-    values = dict(window.eta)
-    values["eta_energy"] = analysis.block_average(
+    averages = dict(window.eta)
+    averages["eta_energy"] = analysis.block_average(
         series["dissipation"].values[kept] / (shear_rate**2 * box_length**2))
-    values["rho_mean"] = analysis.block_average(series["rho_mean"].values[kept])
+    averages["rho_mean"] = analysis.block_average(series["rho_mean"].values[kept])
     profile = analysis.velocity_profile(series["vx_deviation"].values[kept],
                                         series["y_slab"].values, shear_rate, box_length)
-    values["profile_shear_ratio"] = profile.shear_ratio
+    averages["profile_shear_ratio"] = profile.shear_ratio
     drift_z = max(abs(d) / e if e > 0 else (0.0 if d == 0 else np.inf) for d, e in drifts.values())
     drift_rel = max(abs(d) for d, _ in drifts.values()) / scale if scale > 0 else np.inf
     drifts = dict(drifts)
     drifts["rho_mean"] = analysis.half_difference(series["rho_mean"].values[kept])
     # the energy balance: eta_energy against eta_total, within eta_total's margin
-    balance = equivalent(values["eta_energy"].mean - values["eta_total"].mean,
-                         np.hypot(values["eta_energy"].stderr, values["eta_total"].stderr),
+    balance = equivalent(averages["eta_energy"].mean - averages["eta_total"].mean,
+                         np.hypot(averages["eta_energy"].stderr, averages["eta_total"].stderr),
                          MARGINS["eta_total"].of(scale, float(attrs["eta0"]), float(attrs["rho0"])))
     heating = _heating_rate(series["kinetic_energy"].values[kept], time[kept])
     dissipation = series["dissipation"].values[kept]
@@ -208,7 +238,7 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
         v_kurt, v_kurt_err = _kurtosis_with_error(velocity[after], accel_time[after])
         drifts["accel_kurtosis"] = _kurtosis_drift(accel[after], accel_time[after])
         drifts["velocity_kurtosis"] = _kurtosis_drift(velocity[after], accel_time[after])
-        centers, pdf, pdf_err = analysis.scaled_pdf(accel[after], bins=bins, span=span)
+        _, pdf, pdf_err = analysis.scaled_pdf(accel[after], bins=bins, span=span)
         per_time = np.unique(accel_time[after], return_counts=True)[1]
         if np.all(per_time == per_time[0]):  # the samples of one time are one row
             kurt_within, kurt_across = analysis.kurtosis_factors(
@@ -216,91 +246,60 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     else:  # too few samples to say anything: NaN, never a made-up number
         kurt = kurt_err = v_kurt = v_kurt_err = float("nan")
         drifts["accel_kurtosis"] = drifts["velocity_kurtosis"] = (float("nan"), float("nan"))
-        centers = np.linspace(-span, span, bins + 1)
-        centers = 0.5 * (centers[1:] + centers[:-1])
         pdf = pdf_err = np.full(bins, np.nan)
 
-    def grid(value, dtype=float):
-        return np.full((1, 1, 1, 1), value, dtype=dtype)
-
-    data = {}
-    for name, result in values.items():
-        data[name] = (RUN_DIMS, grid(result.mean))
-        data[f"{name}_stderr"] = (RUN_DIMS, grid(result.stderr))
+    values = {}
+    for name, result in averages.items():
+        values[name], values[f"{name}_stderr"] = result.mean, result.stderr
     record_time = float(attrs["sample_every"]) * float(attrs["dt"])
-    data["tau_int_P_xy"] = (RUN_DIMS, grid(
-        analysis.integrated_autocorrelation_time(total[kept]) * record_time
-        if time.size - cut > 1 else float("nan")))
-    data["dt_within_run_limits"] = (RUN_DIMS, grid(int(attrs.get("dt_within_run_limits", -1)),
-                                                   np.int8))
+    values["tau_int_P_xy"] = (analysis.integrated_autocorrelation_time(total[kept]) * record_time
+                              if time.size - cut > 1 else float("nan"))
     sizes = {"accel_kurtosis": kurt, "velocity_kurtosis": v_kurt,
-             **{name: values[name].mean for name in BLOCKED}}
+             **{name: averages[name].mean for name in BLOCKED}}
     for name in BLOCKED:
-        data[f"{name}_plateau"] = (RUN_DIMS, grid(int(values[name].plateau), np.int8))
+        values[f"{name}_plateau"] = int(averages[name].plateau)
     for name in DRIFTING:
-        data[f"{name}_drift"] = (RUN_DIMS, grid(drifts[name][0]))
-        data[f"{name}_drift_stderr"] = (RUN_DIMS, grid(drifts[name][1]))
-        data[f"{name}_stationary"] = (RUN_DIMS, grid(
-            _drift_verdict(name, drifts[name], sizes[name], attrs), np.int8))
-    data["stationary"] = (RUN_DIMS, grid(int(window.stationary), np.int8))
-    data["kinetic_energy_rate"] = (RUN_DIMS, grid(heating[0]))
-    data["kinetic_energy_rate_stderr"] = (RUN_DIMS, grid(heating[1]))
-    data["accel_largest"] = (RUN_DIMS, grid(largest.mean))
-    data["accel_largest_stderr"] = (RUN_DIMS, grid(largest.stderr))
+        values[f"{name}_drift"], values[f"{name}_drift_stderr"] = drifts[name]
+        values[f"{name}_stationary"] = _drift_verdict(name, drifts[name], sizes[name], attrs)
+    values["stationary"] = int(window.stationary)
+    values["kinetic_energy_rate"], values["kinetic_energy_rate_stderr"] = heating
+    values["accel_largest"], values["accel_largest_stderr"] = largest.mean, largest.stderr
     for name, (mean, error) in accel_correlations(series, sample_cut_time).items():
-        data[name] = (RUN_DIMS, grid(mean))
-        data[f"{name}_stderr"] = (RUN_DIMS, grid(error))
-    data["drift_max_z"] = (RUN_DIMS, grid(drift_z))
-    data["drift_max_rel"] = (RUN_DIMS, grid(drift_rel))
-    data["energy_balance_ok"] = (RUN_DIMS, grid(balance.code, np.int8))
-    data["dissipation_burst_ratio"] = (RUN_DIMS, grid(burst_ratio))
-    data["eta_total_block_size"] = (RUN_DIMS, grid(values["eta_total"].block_size, np.int64))
-    data["accel_kurtosis"] = (RUN_DIMS, grid(kurt))
-    data["accel_kurtosis_stderr"] = (RUN_DIMS, grid(kurt_err))
-    data["velocity_kurtosis"] = (RUN_DIMS, grid(v_kurt))
-    data["velocity_kurtosis_stderr"] = (RUN_DIMS, grid(v_kurt_err))
-    data["accel_kurtosis_within"] = (RUN_DIMS, grid(kurt_within))
-    data["accel_kurtosis_across"] = (RUN_DIMS, grid(kurt_across))
-    data["accel_samples"] = (RUN_DIMS, grid(int(after.sum()), np.int64))
-    data["sample_cut_time"] = (RUN_DIMS, grid(sample_cut_time))
-    rdf, rdf_err = _rdf(series, sample_cut_time)
-    data["rdf"] = ((*RUN_DIMS, "r_bin"), rdf.reshape(1, 1, 1, 1, -1))
-    data["rdf_stderr"] = ((*RUN_DIMS, "r_bin"), rdf_err.reshape(1, 1, 1, 1, -1))
-    data["profile_rms_deviation"] = (RUN_DIMS, grid(profile.rms))
-    data["profile_rms_noise"] = (RUN_DIMS, grid(profile.rms_noise))
-    data["profile_deviation"] = ((*RUN_DIMS, "y_slab"), profile.mean.reshape(1, 1, 1, 1, -1))
-    data["profile_deviation_stderr"] = ((*RUN_DIMS, "y_slab"),
-                                        profile.stderr.reshape(1, 1, 1, 1, -1))
-    data["accel_pdf"] = ((*RUN_DIMS, "a_bin"), pdf.reshape(1, 1, 1, 1, -1))
-    data["accel_pdf_stderr"] = ((*RUN_DIMS, "a_bin"), pdf_err.reshape(1, 1, 1, 1, -1))
-    data["transient_cut_index"] = (RUN_DIMS, grid(cut, np.int64))
-    data["transient_cut_time"] = (RUN_DIMS, grid(cut_time))
-    data["transient_cut_step"] = (RUN_DIMS, grid(int(series["step"].values[cut - 1]) if cut else 0,
-                                                 np.int64))
-    data["records_kept"] = (RUN_DIMS, grid(time.size - cut, np.int64))
-    data["dt"] = (RUN_DIMS, grid(float(attrs["dt"])))
-    data["steps_run"] = (RUN_DIMS, grid(int(attrs.get("steps_run", attrs["steps"])), np.int64))
-    data["stop_reason"] = (RUN_DIMS, grid(str(attrs.get("stop_reason", "steps")), object))
-    data["wall_seconds"] = (RUN_DIMS, grid(float(attrs.get("wall_seconds", np.nan))))
-    for name in PROVENANCE_VARIABLES:
-        data[name] = (RUN_DIMS, grid(str(attrs.get(name, "unknown")), object))
-    data["git_dirty"] = (RUN_DIMS, grid(int(attrs.get("git_dirty", -1)), np.int8))
-    data["dt_source"] = (RUN_DIMS, grid(str(attrs.get("dt_source", "unknown")), object))
+        values[name], values[f"{name}_stderr"] = mean, error
+    values["drift_max_z"] = drift_z
+    values["drift_max_rel"] = drift_rel
+    values["energy_balance_ok"] = balance.code
+    values["dissipation_burst_ratio"] = burst_ratio
+    values["eta_total_block_size"] = averages["eta_total"].block_size
+    values["accel_kurtosis"], values["accel_kurtosis_stderr"] = kurt, kurt_err
+    values["velocity_kurtosis"], values["velocity_kurtosis_stderr"] = v_kurt, v_kurt_err
+    values["accel_kurtosis_within"] = kurt_within
+    values["accel_kurtosis_across"] = kurt_across
+    values["accel_samples"] = int(after.sum())
+    values["sample_cut_time"] = sample_cut_time
+    values["rdf"], values["rdf_stderr"] = _rdf(series, sample_cut_time)
+    values["profile_rms_deviation"] = profile.rms
+    values["profile_rms_noise"] = profile.rms_noise
+    values["profile_deviation"], values["profile_deviation_stderr"] = profile.mean, profile.stderr
+    values["accel_pdf"], values["accel_pdf_stderr"] = pdf, pdf_err
+    values["transient_cut_index"] = cut
+    values["transient_cut_time"] = cut_time
+    values["transient_cut_step"] = int(series["step"].values[cut - 1]) if cut else 0
+    values["records_kept"] = time.size - cut
+    return values | recorded_by_the_run(attrs)
+
+
+def recorded_by_the_run(attrs) -> dict:
+    """The point variables that the run recorded in its series' attributes (stage shear of
+    :data:`sph.data.variables.POINT`); -1, "unknown" or the like where a series has none."""
     failed = attrs.get("status") == "failed"
-    data["run_failed"] = (RUN_DIMS, grid(int(failed), np.int8))
-    data["failure"] = (RUN_DIMS, grid(str(attrs.get("failure", "")) if failed else "", object))
-    coords = {"mach": [float(attrs["mach"])], "eta0": [float(attrs["eta0"])],
-              "dt_factor": [float(attrs["dt_factor"])], "seed": [int(attrs["seed"])],
-              "a_bin": ("a_bin", centers, {"long_name": "a_x / sigma(a_x), bin centre"}),
-              "y_slab": ("y_slab", series["y_slab"].values / box_length,
-                         {"long_name": "y / L of the slab centre"}),
-              "r_bin": ("r_bin", series["r_bin"].values / float(attrs["spacing"]),
-                        {"long_name": "r / dx of the bin centre (dx = L / n_side)"})}
-    point = xr.Dataset(data, coords=coords)
-    describe(point)
-    model = {k: attrs[k].item() if hasattr(attrs[k], "item") else attrs[k] for k in MODEL_ATTRS}
-    point.attrs = {"sph_kind": "point", **model,
-                   "transient_criterion": "sph.analysis.statistics.equilibration_cut on "
-                                          "P_xy_kin + P_xy_pot + P_xy_diss (max effective "
-                                          "samples, Chodera 2016)"}
-    return point
+    return {"dt_within_run_limits": int(attrs.get("dt_within_run_limits", -1)),
+            "dt": float(attrs["dt"]),
+            "steps_run": int(attrs.get("steps_run", attrs["steps"])),
+            "stop_reason": str(attrs.get("stop_reason", "steps")),
+            "wall_seconds": float(attrs.get("wall_seconds", np.nan)),
+            **{name: str(attrs.get(name, "unknown")) for name in PROVENANCE_VARIABLES},
+            "git_dirty": int(attrs.get("git_dirty", -1)),
+            "dt_source": str(attrs.get("dt_source", "unknown")),
+            "run_failed": int(failed),
+            "failure": str(attrs.get("failure", "")) if failed else ""}

@@ -10,7 +10,10 @@ import numpy as np
 import xarray as xr
 
 from ..analysis import statistics as analysis
-from ..data.contract import BLOCKED, DRIFTING, MODEL_ATTRS, PROVENANCE_VARIABLES, STUDIES, VISCOSITIES, describe
+from ..data.contract import MODEL_ATTRS, STUDIES
+from ..data.variables import (EXTRA_DIMS, MAX, MEAN, MEAN_STDERR, POINT, POOLED,
+                              PROVENANCE_VARIABLES, SUM, VISCOSITIES, WORST, WORST_AT_ANY_DT,
+                              Variable, describe, describe_summary)
 from ..data.netcdf import read_dataset
 from ..data.provenance import provenance_attrs
 from ..errors import FileContractError, ParameterError
@@ -50,8 +53,47 @@ def replica_spread(runs: xr.Dataset) -> xr.Dataset:
 
 #: per-run flags that gate the findings (:mod:`sph.analysis.gates`), kept per point as the
 #: worst over seeds
-GATE_FLAGS = ("stationary", "energy_balance_ok", *(f"{q}_stationary" for q in DRIFTING),
-              *(f"{q}_plateau" for q in BLOCKED))
+GATE_FLAGS = tuple(v.name for v in POINT if v.across_seeds == WORST)
+
+
+def _mean_with_stderr(ref: xr.Dataset, v: Variable) -> dict:
+    """The mean over seeds, and its error sqrt(sum se^2) / seeds (independent replicas)."""
+    error = np.sqrt((ref[f"{v.name}_stderr"] ** 2).sum("seed")) / ref.sizes["seed"]
+    return {v.in_summary: ref[v.name].mean("seed"), f"{v.in_summary}_stderr": error}
+
+
+def _pooled(ref: xr.Dataset, v: Variable) -> dict:
+    """The seeds' values pooled with the weights ``v.weights`` (a PDF by its samples)."""
+    weight = ref[v.weights].astype(float)
+    total = weight.sum("seed")
+    error = np.sqrt(((ref[f"{v.name}_stderr"] * weight) ** 2).sum("seed")) / total
+    return {v.in_summary: (ref[v.name] * weight).sum("seed") / total,
+            f"{v.in_summary}_stderr": error}
+
+
+#: the reductions of :data:`sph.data.variables.REDUCTIONS` but per run only: (the runs at
+#: the reference dt, the runs at every dt, the variable) -> its summary variables
+_ACROSS_SEEDS = {
+    MEAN_STDERR: lambda ref, every, v: _mean_with_stderr(ref, v),
+    MEAN: lambda ref, every, v: {v.in_summary: ref[v.name].mean("seed")},
+    SUM: lambda ref, every, v: {v.in_summary: ref[v.name].sum("seed")},
+    MAX: lambda ref, every, v: {v.in_summary: ref[v.name].max("seed")},
+    WORST: lambda ref, every, v: {v.in_summary: ref[v.name].min("seed")},
+    WORST_AT_ANY_DT: lambda ref, every, v: {v.in_summary: every[v.name].min(("seed", "dt_factor"))},
+    POOLED: lambda ref, every, v: _pooled(ref, v),
+}
+
+
+def combine_seeds(points: xr.Dataset, registry=POINT) -> xr.Dataset:
+    """The point variables per (mach, eta0), combined over the seeds of the reference dt
+    as ``registry`` says of each (:data:`sph.data.variables.REDUCTIONS`), with the bins of
+    the points."""
+    ref = points.sel(dt_factor=1.0).drop_vars("dt_factor")
+    out = xr.Dataset(coords={"mach": points["mach"].values, "eta0": points["eta0"].values})
+    for variable in registry:
+        if variable.across_seeds in _ACROSS_SEEDS:
+            out = out.assign(_ACROSS_SEEDS[variable.across_seeds](ref, points, variable))
+    return out.assign_coords({dim: points[dim] for dim in EXTRA_DIMS})
 
 
 def _trusted_runs(ref: xr.Dataset, replicas: xr.Dataset | None) -> tuple[xr.Dataset, xr.DataArray]:
@@ -73,64 +115,32 @@ def summarize(points: xr.Dataset, check: xr.Dataset, config: dict, inputs=(),
               replicas: xr.Dataset | None = None) -> xr.Dataset:
     """The campaign summary over (mach, eta0) at the reference time step.
 
-    Replicas (seeds) are combined: means are averaged, standard errors combined
-    as sqrt(sum se^2) / n_seeds (independent replicas), PDFs pooled with the
-    sample counts as weights. Every per-run quantity, the provenance included,
-    is also kept as ``run_<name>`` over (mach, eta0, dt_factor, seed). ``replicas``
-    (points of other seeds at some (mach, eta0), reference dt) enter only
+    Replicas (seeds) are combined by :func:`combine_seeds`: means are averaged, standard
+    errors combined as sqrt(sum se^2) / n_seeds (independent replicas), PDFs pooled with
+    the sample counts as weights, flags kept as the worst. Every per-run quantity, the
+    provenance included, is also kept as ``run_<name>`` over (mach, eta0, dt_factor,
+    seed). ``replicas`` (points of other seeds at some (mach, eta0), reference dt) enter only
     :func:`replica_spread`, with the grid's own seeds.
     """
     ref = points.sel(dt_factor=1.0).drop_vars("dt_factor")
-    n_seeds = ref.sizes["seed"]
-    out = xr.Dataset(coords={"mach": points["mach"].values, "eta0": points["eta0"].values})
-    for name in VISCOSITIES + ("rho_mean", "accel_kurtosis", "velocity_kurtosis",
-                               "accel_largest", "accel_rho_correlation",
-                               "accel_vorticity_correlation", "profile_shear_ratio",
-                               "profile_deviation", "rdf"):
-        out[name] = ref[name].mean("seed")
-        out[f"{name}_stderr"] = np.sqrt((ref[f"{name}_stderr"] ** 2).sum("seed")) / n_seeds
-    for name in ("profile_rms_deviation", "profile_rms_noise", "accel_kurtosis_within",
-                 "accel_kurtosis_across"):
-        out[name] = ref[name].mean("seed")
-    weights = ref["accel_samples"].astype(float)
-    total = weights.sum("seed")
-    out["accel_samples"] = ref["accel_samples"].sum("seed")
-    out["accel_pdf"] = (ref["accel_pdf"] * weights).sum("seed") / total
-    out["accel_pdf_stderr"] = np.sqrt(((ref["accel_pdf_stderr"] * weights) ** 2).sum("seed")) / total
-    out = out.assign_coords(a_bin=points["a_bin"], y_slab=points["y_slab"], r_bin=points["r_bin"])
-    out["tau_int_P_xy"] = ref["tau_int_P_xy"].mean("seed")
-    out["dt_within_run_limits"] = points["dt_within_run_limits"].min(("seed", "dt_factor"))
-    out["transient_cut_time"] = ref["transient_cut_time"].max("seed")
-    out["transient_cut_step"] = ref["transient_cut_step"].max("seed")
-    out["sample_cut_time"] = ref["sample_cut_time"].max("seed")
+    out = combine_seeds(points)
     for name in ("timestep_ok", "timestep_max_z", "timestep_max_rel", "timestep_failed",
                  "timestep_verdict"):
         if name in check:
             out[name] = check[name].reindex_like(out[["mach", "eta0"]])
-    out["failed"] = ref["run_failed"].max("seed")
-    for name in GATE_FLAGS:  # the worst over seeds: good only if every seed is
-        out[name] = ref[name].min("seed")
-    out["kinetic_energy_rate"] = ref["kinetic_energy_rate"].mean("seed")
-    out["kinetic_energy_rate_stderr"] = np.sqrt(
-        (ref["kinetic_energy_rate_stderr"] ** 2).sum("seed")) / n_seeds
-    out["drift_max_rel"] = ref["drift_max_rel"].max("seed")
     trusted, every = _trusted_runs(ref, replicas)
     out = out.merge(replica_spread(trusted).reindex_like(out[["mach", "eta0"]]))
     out["replica_runs"] = every.reindex_like(out[["mach", "eta0"]]).fillna(0).astype(np.int64)
-    out["dissipation_burst_ratio"] = ref["dissipation_burst_ratio"].max("seed")
-    run_vars = [v for v in points.data_vars
-                if not {"a_bin", "y_slab", "r_bin"} & set(points[v].dims)]
+    run_vars = [v for v in points.data_vars if not set(EXTRA_DIMS) & set(points[v].dims)]
     for name in run_vars:
         out[f"run_{name}"] = points[name]
-    describe(out)
-    out["transient_cut_time"].attrs["long_name"] += " (latest over seeds)"
-    out["accel_pdf"].attrs["long_name"] = "PDF of a_x / sigma after the transient cut"
+    describe_summary(out)
     for name in PROVENANCE_VARIABLES:
         out[f"run_{name}"].attrs["long_name"] = f"{name} of each run"
     keep = {k: v for k, v in points.attrs.items() if k in (*MODEL_ATTRS, "transient_criterion")}
     out.attrs = {"sph_kind": "summary", **keep,
                  "reference_dt_factor": 1.0, "timestep_dt_factor": check.attrs["dt_factor"],
-                 "seeds_combined": n_seeds,
+                 "seeds_combined": ref.sizes["seed"],
                  **provenance_attrs(config, inputs=inputs,
                                     what="Summary of an SPH shear-viscosity campaign")}
     return out

@@ -33,7 +33,8 @@ import xarray as xr
 
 from ..analysis.point import BURST_RATIO
 from ..analysis.verdict import CODE, DISAGREES, MARGINS, equivalent, z_for_looks
-from ..data.contract import VERDICT_FLAGS, format_value
+from ..data.contract import format_value
+from ..data.variables import VERDICT_FLAGS
 from ..errors import ParameterError, positive_int
 
 CHECKED = ("eta_kin", "eta_pot", "eta_diss", "eta_total", "eta_energy", "rho_mean",
