@@ -14,6 +14,10 @@ reads. For a quantity q at a point (a summary, or a study, selected down to one 
 - for a viscosity, the energy balance is not shown (``energy_balance_ok`` != 1).
 
 A flag a gate needs and that the file lacks is a reason too: a missing flag never passes.
+
+The flags of a run that are known bad, as the summary's replica spread and the time-step
+check read them too: :func:`blew_up`, :func:`balance_broken`, :func:`drifts`, and
+:func:`has_plateau` for the one that must be shown good.
 """
 
 from typing import NamedTuple
@@ -22,6 +26,7 @@ import numpy as np
 import xarray as xr
 
 from ..data.variables import BLOCKED, DRIFTING, VISCOSITIES
+from .verdict import CODE, DISAGREES
 
 #: the gates that stand for a quantity with none of its own: the samples of a_x carry
 #: the PDF, the largest |a_x| and the snapshots' correlations
@@ -38,6 +43,26 @@ class Reason(NamedTuple):
 
     what: str
     decide: str
+
+
+def blew_up(runs: xr.Dataset) -> xr.DataArray:
+    """Where a run blew up (``run_failed`` of a point file)."""
+    return runs["run_failed"] != 0
+
+
+def balance_broken(runs: xr.Dataset) -> xr.DataArray:
+    """Where a run's energy balance is decided broken (``energy_balance_ok`` -1)."""
+    return runs["energy_balance_ok"] == CODE[DISAGREES]
+
+
+def drifts(runs: xr.Dataset, quantity: str) -> xr.DataArray:
+    """Where ``quantity`` is decided to drift beyond its margin (``<quantity>_stationary`` -1)."""
+    return runs[f"{quantity}_stationary"] == CODE[DISAGREES]
+
+
+def has_plateau(runs: xr.Dataset, quantity: str) -> xr.DataArray:
+    """Where blocking found a plateau for ``quantity`` (``<quantity>_plateau`` 1)."""
+    return runs[f"{quantity}_plateau"] == 1
 
 
 def _flag(point: xr.Dataset, name: str, quantity: str | None = None):
@@ -76,17 +101,17 @@ def reasons(point: xr.Dataset, quantity: str) -> list[Reason]:
     elif dt < 0:
         found.append(Reason(f"{q} changes at dt/2", "a smaller dt"))
     if q in DRIFTING:
-        stationary = _flag(point, f"{q}_stationary")
-        if stationary is None:
+        if f"{q}_stationary" not in point:
             found.append(Reason(f"no stationarity test of {q}", "a summary with "
                                 f"{q}_stationary"))
-        elif stationary < 0:
+        elif drifts(point, q):
             found.append(Reason(f"{q} drifts", "nothing, if it never becomes steady; "
                                 "else a longer run"))
-    if q in BLOCKED and _flag(point, f"{q}_plateau") != 1:
-        found.append(Reason(f"no blocking plateau for {q}", "a longer run")
-                     if _flag(point, f"{q}_plateau") == 0 else
-                     Reason(f"no plateau flag of {q}", f"a summary with {q}_plateau"))
+    if q in BLOCKED:
+        if f"{q}_plateau" not in point:
+            found.append(Reason(f"no plateau flag of {q}", f"a summary with {q}_plateau"))
+        elif not has_plateau(point, q):
+            found.append(Reason(f"no blocking plateau for {q}", "a longer run"))
     if q in VISCOSITIES:
         balance = _flag(point, "energy_balance_ok")
         if balance is None:

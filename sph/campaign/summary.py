@@ -10,6 +10,7 @@ import numpy as np
 import xarray as xr
 
 from ..analysis import statistics as analysis
+from ..analysis.gates import balance_broken, blew_up
 from ..data.contract import MODEL_ATTRS, STUDIES
 from ..data.variables import (EXTRA_DIMS, MAX, MEAN, MEAN_STDERR, POINT, POOLED,
                               PROVENANCE_VARIABLES, SUM, VISCOSITIES, WORST, WORST_AT_ANY_DT,
@@ -107,7 +108,7 @@ def _trusted_runs(ref: xr.Dataset, replicas: xr.Dataset | None) -> tuple[xr.Data
     if replicas is not None:
         others = replicas.sel(dt_factor=1.0).drop_vars("dt_factor")[numbers + flags]
         runs = xr.combine_by_coords([runs, others], join="outer", combine_attrs="drop")
-    good = (runs["run_failed"] == 0) & (runs["energy_balance_ok"] != -1) & (runs["stationary"] == 1)
+    good = ~blew_up(runs) & ~balance_broken(runs) & (runs["stationary"] == 1)
     return runs[numbers].where(good), runs["eta_total"].count("seed")
 
 

@@ -31,6 +31,7 @@ dissipation bursts (the signs of a step too large for the friction,
 import numpy as np
 import xarray as xr
 
+from ..analysis.gates import balance_broken, blew_up, drifts, has_plateau
 from ..analysis.point import BURST_RATIO
 from ..analysis.verdict import CODE, DISAGREES, MARGINS, equivalent, z_for_looks
 from ..data.contract import format_value
@@ -56,15 +57,20 @@ def _reference_and_small(points: xr.Dataset, dt_factor: float):
 
 
 def _values(run: xr.Dataset, name: str) -> np.ndarray:
-    return run[name].transpose("mach", "eta0", "seed").values
+    return _grid(run[name])
+
+
+def _grid(values: xr.DataArray) -> np.ndarray:
+    """``values`` over (mach, eta0, seed), the check's order."""
+    return values.transpose("mach", "eta0", "seed").values
 
 
 def _run_problems(ref: xr.Dataset, small: xr.Dataset, burst_ratio: float) -> np.ndarray:
     """Per (mach, eta0, seed): what is wrong with either run, '' if nothing."""
     problems = np.full(ref["eta_total"].transpose("mach", "eta0", "seed").shape, "", dtype=object)
     for label, run in (("dt", ref), ("small dt", small)):
-        found = [(_values(run, "run_failed") != 0, "blew up"),
-                 (_values(run, "energy_balance_ok") == CODE[DISAGREES], "energy balance broken")]
+        found = [(_grid(blew_up(run)), "blew up"),
+                 (_grid(balance_broken(run)), "energy balance broken")]
         if "dissipation_burst_ratio" in run:
             found.append((~(_values(run, "dissipation_burst_ratio") <= burst_ratio),
                           "dissipation bursts"))
@@ -80,9 +86,9 @@ def _own_gates(small: xr.Dataset, name: str) -> tuple[np.ndarray, np.ndarray]:
     shape = _values(small, "eta_total").shape
     stationary, plateau = np.ones(shape, bool), np.ones(shape, bool)
     if f"{name}_stationary" in small:
-        stationary = _values(small, f"{name}_stationary") != CODE[DISAGREES]
+        stationary = ~_grid(drifts(small, name))
     if f"{name}_plateau" in small:
-        plateau = _values(small, f"{name}_plateau") == 1
+        plateau = _grid(has_plateau(small, name))
     return stationary, plateau
 
 
