@@ -6,17 +6,31 @@ import os
 import sys
 
 from ..data.netcdf import read_dataset, write_dataset
-from ..engine.forces import DENSITIES, VISCOUS_FORCES
-from ..engine.kernel import KERNELS
 from . import default_of
 from ..errors import SimulationError
 from ..run.checkpoint import Checkpointer
-from ..run.params import ParameterError, Params
+from ..run.params import CHOICES, ParameterError, Params, field_type
 from ..run.relax import relax, state_params
 from ..run.shear import shear
 from ..run.wave import shear_wave
 
 _DEFAULTS = Params()
+#: the Params fields that ``sph relax`` takes as options (of their type, with their
+#: defaults), beside --mach, and what each means
+_RELAX_FIELDS = {
+    "n_side": "particles per side; N = n_side^2",
+    "kappa": "kernel support over lattice spacing, h = kappa L / n_side",
+    "kernel": f"smoothing kernel of support h: {', '.join(CHOICES['kernel'])}",
+    "viscous_force": f"dissipative pair force: {', '.join(CHOICES['viscous_force'])} (the "
+                     "paper's Eq. 5)",
+    "density": f"density: {', '.join(CHOICES['density'])} (the paper's Eq. 1)",
+    "gamma": "EOS exponent (Eq. 6)",
+    "seed": "seed of the perturbation",
+    "rho0": "reference density [mass/length^2]",
+    "box_length": "L [length]",
+    "shear_rate": "shear rate of the later production run [1/time]; sets c_s with Ma",
+    "skin": "Verlet skin [fraction of h]",
+}
 
 
 def register(sub) -> None:
@@ -26,24 +40,9 @@ def register(sub) -> None:
     r.add_argument("--mach", type=float, required=True,
                    help="Mach number Ma = shear_rate L / c_s (paper: 0.1 and 3)")
     r.add_argument("--out", required=True, help="state file to write (netCDF)")
-    r.add_argument("--n-side", type=int, default=_DEFAULTS.n_side,
-                   help="particles per side; N = n_side^2")
-    r.add_argument("--kappa", type=float, default=_DEFAULTS.kappa,
-                   help="kernel support over lattice spacing, h = kappa L / n_side")
-    r.add_argument("--kernel", default=_DEFAULTS.kernel,
-                   help=f"smoothing kernel of support h: {', '.join(KERNELS)}")
-    r.add_argument("--viscous-force", default=_DEFAULTS.viscous_force,
-                   help=f"dissipative pair force: {', '.join(VISCOUS_FORCES)} (the paper's Eq. 5)")
-    r.add_argument("--density", default=_DEFAULTS.density,
-                   help=f"density: {', '.join(DENSITIES)} (the paper's Eq. 1)")
-    r.add_argument("--gamma", type=float, default=_DEFAULTS.gamma, help="EOS exponent (Eq. 6)")
-    r.add_argument("--seed", type=int, default=_DEFAULTS.seed, help="seed of the perturbation")
-    r.add_argument("--rho0", type=float, default=_DEFAULTS.rho0,
-                   help="reference density [mass/length^2]")
-    r.add_argument("--box-length", type=float, default=_DEFAULTS.box_length, help="L [length]")
-    r.add_argument("--shear-rate", type=float, default=_DEFAULTS.shear_rate,
-                   help="shear rate of the later production run [1/time]; sets c_s with Ma")
-    r.add_argument("--skin", type=float, default=_DEFAULTS.skin, help="Verlet skin [fraction of h]")
+    for name, about in _RELAX_FIELDS.items():
+        r.add_argument(f"--{name.replace('_', '-')}", type=field_type(name),
+                       default=getattr(_DEFAULTS, name), help=about)
     _keyword_options(r, relax, (
         ("--relax-eta0", float, "viscosity of the relaxation [mass/(length time)]", "eta0"),
         ("--displacement", float, "initial random displacement of the lattice sites [spacings]"),
@@ -156,10 +155,7 @@ def _checkpointer(args) -> Checkpointer:
 
 
 def _relax(args) -> None:
-    params = Params(n_side=args.n_side, kappa=args.kappa, kernel=args.kernel,
-                    viscous_force=args.viscous_force, density=args.density, mach=args.mach, gamma=args.gamma,
-                    seed=args.seed, rho0=args.rho0, box_length=args.box_length,
-                    shear_rate=args.shear_rate, skin=args.skin)
+    params = Params(mach=args.mach, **{name: getattr(args, name) for name in _RELAX_FIELDS})
     state = relax(params, eta0=args.relax_eta0, displacement=args.displacement,
                   order_tol=args.order_tol, calm_tol=args.calm_tol, max_steps=args.max_steps,
                   progress=not args.quiet, checkpoint=(checkpoint := _checkpointer(args)))

@@ -8,14 +8,19 @@ gives c_s = 10 and Ma = 3 gives c_s = 1/3.
 
 import dataclasses
 import math
+import types
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from ..engine.forces import DENSITIES, VISCOUS_FORCES
 from ..engine.kernel import KERNELS
 from ..errors import ParameterError
 
 BOUNDARIES = ("lees-edwards", "periodic")
-
+#: the names each choice of a run allows (the engine's tables): what Params accepts, what
+#: the CLI offers and what the config schema's enums must list
+CHOICES = {"kernel": tuple(KERNELS), "viscous_force": tuple(VISCOUS_FORCES),
+           "density": tuple(DENSITIES), "boundary": BOUNDARIES}
 
 #: largest n_side: memory (about 1.5 kB a particle) of one node
 MAX_N_SIDE = 2048
@@ -23,6 +28,36 @@ MAX_N_SIDE = 2048
 MACH_RANGE = (1e-3, 100.0)
 #: largest eta0 in units of rho0 shear_rate L^2 (the paper sweeps 1e-5 ... 1)
 MAX_ETA0 = 100.0
+#: largest seed: 32 bits, as the config schema allows
+MAX_SEED = 2**32 - 1
+
+
+class Bounds(NamedTuple):
+    """The fixed range of a numeric field: ``low`` <= value (< if not ``low_allowed``) <=
+    ``high``; None: no bound on that side."""
+
+    low: float | None = None
+    low_allowed: bool = True
+    high: float | None = None
+
+    def above_low(self, value) -> bool:
+        return self.low is None or (value >= self.low if self.low_allowed else value > self.low)
+
+    def below_high(self, value) -> bool:
+        return self.high is None or value <= self.high
+
+    def holds(self, value) -> bool:
+        return self.above_low(value) and self.below_high(value)
+
+
+#: the fixed ranges of the numeric fields, which the config schema must not narrow; kappa's
+#: upper bound (h + skin below L/2) and eta0's (MAX_ETA0) depend on other fields
+BOUNDS = {"n_side": Bounds(4, high=MAX_N_SIDE), "kappa": Bounds(1, low_allowed=False),
+          "mach": Bounds(MACH_RANGE[0], high=MACH_RANGE[1]), "eta0": Bounds(0, low_allowed=False),
+          "gamma": Bounds(1), "shear_rate": Bounds(0, low_allowed=False),
+          "rho0": Bounds(0, low_allowed=False), "box_length": Bounds(0, low_allowed=False),
+          "dt": Bounds(0, low_allowed=False), "seed": Bounds(0, high=MAX_SEED),
+          "skin": Bounds(0, high=1)}
 
 
 @dataclass(frozen=True)
@@ -76,39 +111,40 @@ class Params:
             need(name, isinstance(value, (int, float)) and not isinstance(value, bool)
                  and math.isfinite(value), "a finite number is required")
         need("n_side", isinstance(self.n_side, int) and not isinstance(self.n_side, bool)
-             and self.n_side >= 4, "an integer >= 4 is required")
-        need("n_side", self.n_side <= MAX_N_SIDE,
+             and BOUNDS["n_side"].above_low(self.n_side),
+             f"an integer >= {BOUNDS['n_side'].low} is required")
+        need("n_side", BOUNDS["n_side"].below_high(self.n_side),
              f"n_side <= {MAX_N_SIDE} (N = {MAX_N_SIDE**2:.2g}: the engine needs about 1.5 kB "
              "a particle, so larger boxes do not fit in the memory of one node)")
-        need("mach", MACH_RANGE[0] <= self.mach <= MACH_RANGE[1],
+        need("mach", BOUNDS["mach"].holds(self.mach),
              f"{MACH_RANGE[0]:g} <= Ma <= {MACH_RANGE[1]:g} (the sound-limited dt grows as "
              "Ma: below, a shear time takes more than 4e5 steps at n_side = 32; above, the "
              "pressure, as 1/Ma^2, no longer keeps the particles apart)")
-        need("eta0", self.eta0 > 0, "eta0 must be > 0")
+        need("eta0", BOUNDS["eta0"].holds(self.eta0), "eta0 must be > 0")
         max_eta0 = MAX_ETA0 * self.rho0 * self.shear_rate * self.box_length**2
         need("eta0", self.eta0 <= max_eta0,
              f"eta0 <= {max_eta0:g} ({MAX_ETA0:g} rho0 shear_rate L^2; the paper's largest "
              "is 1): the viscous dt shrinks as 1/eta0, and at the bound a shear time already "
              "takes about 6e5 steps at n_side = 32")
-        need("gamma", self.gamma >= 1, "gamma must be >= 1")
-        need("shear_rate", self.shear_rate > 0, "the shear rate must be > 0 (it also sets c_s)")
-        need("rho0", self.rho0 > 0, "rho0 must be > 0")
-        need("box_length", self.box_length > 0, "L must be > 0")
-        need("skin", 0 <= self.skin <= 1, "the skin is a fraction of h in [0, 1]")
+        need("gamma", BOUNDS["gamma"].holds(self.gamma), "gamma must be >= 1")
+        need("shear_rate", BOUNDS["shear_rate"].holds(self.shear_rate),
+             "the shear rate must be > 0 (it also sets c_s)")
+        need("rho0", BOUNDS["rho0"].holds(self.rho0), "rho0 must be > 0")
+        need("box_length", BOUNDS["box_length"].holds(self.box_length), "L must be > 0")
+        need("skin", BOUNDS["skin"].holds(self.skin), "the skin is a fraction of h in [0, 1]")
         max_kappa = 0.5 * self.n_side / (1 + self.skin)
-        need("kappa", 1 < self.kappa < max_kappa,
+        need("kappa", BOUNDS["kappa"].holds(self.kappa) and self.kappa < max_kappa,
              f"1 < kappa < {max_kappa:g} (h + skin must stay below L/2 for n_side = {self.n_side})")
         need("dt", self.dt is None or (isinstance(self.dt, (int, float)) and math.isfinite(self.dt)
-                                       and self.dt > 0), "dt must be > 0, or None to choose it")
-        need("boundary", self.boundary in BOUNDARIES, f"one of {', '.join(BOUNDARIES)}")
-        need("kernel", isinstance(self.kernel, str) and self.kernel in KERNELS,
-             f"one of {', '.join(KERNELS)}")
-        need("viscous_force", isinstance(self.viscous_force, str)
-             and self.viscous_force in VISCOUS_FORCES, f"one of {', '.join(VISCOUS_FORCES)}")
-        need("density", isinstance(self.density, str) and self.density in DENSITIES,
-             f"one of {', '.join(DENSITIES)}")
-        need("seed", isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0,
-             "an integer >= 0 is required")
+                                       and BOUNDS["dt"].holds(self.dt)),
+             "dt must be > 0, or None to choose it")
+        for name in ("boundary", "kernel", "viscous_force", "density"):
+            value = getattr(self, name)
+            need(name, isinstance(value, str) and value in CHOICES[name],
+                 f"one of {', '.join(CHOICES[name])}")
+        need("seed", isinstance(self.seed, int) and not isinstance(self.seed, bool)
+             and BOUNDS["seed"].above_low(self.seed), f"an integer >= {BOUNDS['seed'].low} is required")
+        need("seed", BOUNDS["seed"].below_high(self.seed), f"seed <= {MAX_SEED} (32 bits)")
 
     def replace(self, **changes) -> "Params":
         """A copy with some fields changed (validated again)."""
@@ -164,13 +200,19 @@ class Params:
     @classmethod
     def from_attrs(cls, attrs) -> "Params":
         """Rebuild from netCDF attributes written by :meth:`as_attrs`."""
-        fields = {f.name: f.type for f in dataclasses.fields(cls)}
         kwargs = {}
-        for name in fields:
-            if name in attrs:
-                value = attrs[name]
-                value = value.item() if hasattr(value, "item") else value
-                kwargs[name] = (int(value) if name in ("n_side", "seed") else
-                                str(value) if name in ("boundary", "kernel", "viscous_force", "density")
-                                else float(value))
+        for field in dataclasses.fields(cls):
+            if field.name in attrs:
+                value = attrs[field.name]
+                kwargs[field.name] = field_type(field.name)(
+                    value.item() if hasattr(value, "item") else value)
         return cls(**kwargs)
+
+
+def field_type(name: str) -> type:
+    """The type of the values of the Params field ``name``: int, float or str (that of a
+    field that may be None, such as dt, without the None)."""
+    kind = {f.name: f.type for f in dataclasses.fields(Params)}[name]
+    if isinstance(kind, types.UnionType):
+        (kind,) = set(kind.__args__) - {type(None)}
+    return kind
