@@ -8,6 +8,8 @@ import math
 
 import numpy as np
 import pytest
+
+from sph.errors import FileContractError
 import xarray as xr
 
 from sph.analysis import statistics
@@ -362,6 +364,23 @@ def test_a_missing_flag_never_passes():
     assert found.verdict.startswith("undecided") and "no stationarity test" in found.verdict
     found = find(summary().drop_vars("timestep_verdict"), "Ma 3: eta_diss = eta0")
     assert "no time-step check of eta_diss" in found.verdict
+
+
+def test_the_energy_balance_and_stationarity_flags_missing_never_pass():
+    """The audit: a summary without stationary and energy_balance_ok was judged as if both
+    passed. Without them, the viscosity rows are undecided, naming what is missing."""
+    found = find(summary().drop_vars(["stationary", "energy_balance_ok"]),
+                 "Ma 3: eta_diss = eta0")
+    assert found.verdict.startswith("undecided") and "no energy-balance flag" in found.verdict, found
+
+
+def test_a_summary_without_the_errors_the_claims_read_is_refused():
+    """The audit: a summary without its standard errors was a traceback. It is refused in
+    one line naming what it lacks."""
+    ds = summary()
+    ds = ds.drop_vars([v for v in ds.data_vars if v.endswith("_stderr")])
+    with pytest.raises(FileContractError, match="a summary without .*eta_diss_stderr"):
+        paper_findings(ds)
 
 
 def test_dt_beyond_the_runs_limits_needs_the_timestep_check():

@@ -34,6 +34,7 @@ import xarray as xr
 from scipy.stats import chi2
 
 from ..data.contract import DRIFTING, STUDIES
+from ..errors import FileContractError
 from . import statistics
 from .gates import Reason, reasons
 from .verdict import AGREES, DISAGREES, UNDECIDED, Z, Band, Verdict, judge, place
@@ -580,8 +581,25 @@ def _density_scaled(at: At):
     return value * scale, error * scale
 
 
+def read_by_claims() -> list[str]:
+    """The variables of a summary that the claims read: each quantity and its standard
+    error, and for a quantity that may drift its drift and the drift's error (the halves
+    of the window). Not those that only some runs record (a claim's ``requires``)."""
+    optional = {getattr(claim, "requires", "") for claim in CLAIMS}
+    read = {q for claim in CLAIMS
+            for q in (*claim.reads, *(getattr(claim, "jump", None) or ((), (), ()))[2])}
+    read -= optional
+    return sorted({*read, *(f"{q}_stderr" for q in read),
+                   *(f"{q}_{v}" for q in read & set(DRIFTING) for v in ("drift", "drift_stderr"))})
+
+
 def paper_findings(summary: xr.Dataset) -> list[Finding]:
-    """Every claim of :data:`CLAIMS` and the replica check, judged on ``summary``."""
+    """Every claim of :data:`CLAIMS` and the replica check, judged on ``summary``; a
+    summary without a variable that the claims read is refused, naming it."""
+    lacking = [name for name in read_by_claims() if name not in summary]
+    if lacking:
+        raise FileContractError(f"a summary without {', '.join(lacking)}, which the findings "
+                                "read (an older version's? make it again)")
     views = halves(summary)
     return [claim.evaluate(summary, views) for claim in CLAIMS] + [replica_finding(summary)]
 
