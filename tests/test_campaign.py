@@ -118,11 +118,11 @@ def test_transient_is_cut_and_recorded():
 
 
 def test_timestep_check_and_summary():
-    """Equal viscosities at both dt are equivalent; a shift of eta_pot by 5% of itself (50
-    standard errors, beyond its 3% margin) is different and named; the summary keeps both
+    """Equal viscosities at both dt are equivalent; a shift of eta_pot by 15% of itself (150
+    standard errors, beyond its 10% margin) is different and named; the summary keeps both
     points and every component's verdict."""
     runs = []
-    for eta0, shift in ((1e-3, 0.0), (1e-2, 1e-3)):
+    for eta0, shift in ((1e-3, 0.0), (1e-2, 3e-3)):
         for factor in (1.0, 0.5):
             parts = (0.01, 0.02 + (shift if factor == 0.5 else 0.0), 0.03)
             runs.append(analyse_run(fake_series(parts, seed=int(factor * 10) + int(eta0 * 1e4),
@@ -220,18 +220,19 @@ def test_a_blown_up_run_is_marked_failed_and_the_rest_is_drawn(tmp_path):
 
 
 def test_a_drifting_run_is_not_stationary():
-    """eta_pot drifting linearly by 10% of eta_total over the run (4000 records, noise
-    se ~ 2e-5 per half) is flagged: the halves of the kept window differ by half the
-    drift over it (the transient cut may take part of the run), far beyond 3 standard
-    errors and 2%; the same series without drift passes."""
+    """eta_pot drifting linearly by 20% of eta_total (60% of itself) over the run (4000
+    records, noise se ~ 2e-5 per half) is flagged: the halves of the kept window differ by
+    half the drift over it (the transient cut may take part of the run), far beyond 3
+    standard errors and eta_pot's 10% margin; the same series without drift passes."""
     steady = analyse_run(fake_series((0.01, 0.02, 0.03)))
     assert int(steady["stationary"].squeeze()) == 1
     drifting = fake_series((0.01, 0.02, 0.03))
-    drifting["P_xy_pot"] -= 0.006 * np.linspace(-0.5, 0.5, drifting.sizes["time"])
+    drifting["P_xy_pot"] -= 0.012 * np.linspace(-0.5, 0.5, drifting.sizes["time"])
     point = analyse_run(drifting)
     assert int(point["stationary"].squeeze()) == 0
+    assert int(point["eta_pot_stationary"].squeeze()) == -1
     kept = int(point["records_kept"].squeeze()) / drifting.sizes["time"]
-    assert float(point["drift_max_rel"].squeeze()) == pytest.approx(0.05 * kept, rel=0.1)
+    assert float(point["drift_max_rel"].squeeze()) == pytest.approx(0.1 * kept, rel=0.1)
 
 
 def test_energy_balance_and_dissipation_bursts_are_flagged():
@@ -277,13 +278,13 @@ def _verdict(points, component):
 
 
 @pytest.mark.parametrize("shift, noise, expected", [
-    (3e-4, 0.0, 1),     # 1.5% of eta_pot, 15 sigma: equivalent within its 3% margin
-    (1.2e-3, 0.0, -1),  # 6%: different
-    (6e-4, 0.0, 0),     # on the margin: undecided
-    (1.2e-3, 0.1, 0),   # the audit: a large error bar no longer lets 6% pass
+    (1e-3, 0.0, 1),   # 5% of eta_pot, 50 sigma: equivalent within its 10% margin
+    (4e-3, 0.0, -1),  # 20%: different
+    (2e-3, 0.0, 0),   # on the margin: undecided
+    (4e-3, 0.4, 0),   # the audit: a large error bar no longer lets 20% pass
 ])
 def test_timestep_check_is_an_equivalence_test(shift, noise, expected):
-    """Errors here are about 2e-5 (eta_pot 0.02, margin 3% = 6e-4) unless noise is added."""
+    """Errors here are about 2e-5 (eta_pot 0.02, margin 10% = 2e-3) unless noise is added."""
     code, check = _verdict(_pair(shift, noise=noise), "eta_pot")
     assert code == expected, check["timestep_failed"].values
     assert int(check["timestep_ok"].squeeze()) == int(expected == 1)

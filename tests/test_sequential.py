@@ -8,12 +8,12 @@ import pytest
 from scipy.stats import norm
 
 from sph.analysis.point import analyse_run
-from sph.analysis.verdict import Z, equivalent, z_for_looks
+from sph.analysis.verdict import MARGINS, Z, equivalent, z_for_looks
 from sph.campaign.sequential import EquivalentTo, looks_schedule
 from sph.errors import InputError
 from .test_campaign import fake_series
 
-PARTS = (0.01, 0.02, 0.03)  # eta_kin, eta_pot, eta_diss; the margin of eta_pot is 6e-4
+PARTS = (0.01, 0.02, 0.03)  # eta_kin, eta_pot, eta_diss; the margin of eta_pot is 2e-3
 
 
 def head(series, records):
@@ -36,20 +36,20 @@ def _looks(shift, looks=10, n=4000):
 
 
 def test_equal_means_stop_at_the_first_look():
-    """Equal means, errors about 2e-5 against the margin 6e-4: decided at the first look
+    """Equal means, errors about 2e-5 against the margin 2e-3: decided at the first look
     after the minimum length (the second of ten)."""
     found = _looks(0.0)
     assert found[0] is None and found[1] == "equivalent", found
 
 
 def test_a_known_shift_stops_as_different():
-    """eta_pot moved by 5% of itself (50 standard errors, beyond its 3% margin)."""
-    assert _looks(1e-3)[1] == "different"
+    """eta_pot moved by 15% of itself (150 standard errors, beyond its 10% margin)."""
+    assert _looks(3e-3)[1] == "different"
 
 
 def test_a_shift_on_the_margin_stays_undecided_to_the_cap():
     """eta_pot moved by exactly its margin: the interval always straddles it."""
-    margin = 0.03 * PARTS[1]
+    margin = MARGINS["eta_pot"].rel * PARTS[1]
     assert all(v is None for v in _looks(margin)), _looks(margin)
 
 

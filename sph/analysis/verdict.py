@@ -132,15 +132,20 @@ class Margin:
 
 #: the equivalence margins of the time-step check and of stationarity, per quantity.
 #: A viscosity may change by 3% of its own size: under the 5% band of the tightest claim
-#: on a component's size (eta_diss = eta0). Its floor, where a component is consistent
-#: with zero, is 3e-4 eta0 for eta_kin, a third of the tightest band on it (|eta_kin| <
-#: 1e-3 eta0), and 3e-3 eta0 for the others (a third of the 1% that eta_pot must exceed at
-#: large eta0). <rho> may change by 0.005 rho0, a tenth of the 0.05 rho0 jump of the
-#: density transition. A kurtosis may change by 10% of itself, at least 0.1: near 3.3, where
-#: the claims compare it, that is the 0.3 between Gaussian (3) and stretched tails (3.3).
+#: on a component's size (eta_diss = eta0). eta_pot may change by 10% of itself: its claims
+#: are on factors (about 10% of eta0, within [5%, 20%]; a crossing within a factor 3), and
+#: 10% is under a third of the 50% to the nearest edge of the tightest; 3% is below the
+#: precision of the runs at large eta0 (sigma about 1.3% of eta_pot in a dt/2 repeat of
+#: 1.1e6 steps), where no check of it could decide. The floor, where a component is
+#: consistent with zero, is 3e-4 eta0 for eta_kin, a third of the tightest band on it
+#: (|eta_kin| < 1e-3 eta0), and 3e-3 eta0 for the others (a third of the 1% that eta_pot
+#: must exceed at large eta0). <rho> may change by 0.005 rho0, a tenth of the 0.05 rho0
+#: jump of the density transition. A kurtosis may change by 10% of itself, at least 0.1:
+#: near 3.3, where the claims compare it, that is the 0.3 between Gaussian (3) and
+#: stretched tails (3.3).
 MARGINS = {
     "eta_kin": Margin(0.03, 3e-4, "eta0"),
-    "eta_pot": Margin(0.03, 3e-3, "eta0"),
+    "eta_pot": Margin(0.1, 3e-3, "eta0"),
     "eta_diss": Margin(0.03, 3e-3, "eta0"),
     "eta_total": Margin(0.03, 3e-3, "eta0"),
     "eta_energy": Margin(0.03, 3e-3, "eta0"),

@@ -140,7 +140,7 @@ def _drift(quantity: str) -> tuple[Variable, Variable]:
     units = _units_of(quantity)
     return (Variable(f"{quantity}_drift",
                      f"{quantity} of the second half of the kept window less that of the first",
-                     units=units, stderr=True, required=True),
+                     units=units, stderr=True, required=True, across_seeds=MEAN_STDERR),
             Variable(f"{quantity}_stationary",
                      f"{quantity} stationary: its drift within its margin (1 stationary, 0 "
                      "undecided, -1 drifts)",
