@@ -50,32 +50,29 @@ DIRECT_WINDOWS = 16
 
 @njit(cache=True)
 def _rebuild(particles, lists, box_length, n_cells, offset, rc, direct):
-    """Sort by cell and build the Verlet list of the pairs closer than rc, or, ``direct``,
-    the compact list of those closer than rc = h with their geometry (where a list
-    would last one step whatever its skin); the displacements start again from zero."""
+    """Sort by cell and build the compact list: the Verlet list of the pairs closer than
+    rc (the passes compute their geometry, :func:`pair_geometry`), or, ``direct``, the
+    pairs closer than rc = h with their geometry (where a list would last one step
+    whatever its skin); the displacements start again from zero."""
     start = sort_by_cell(particles, box_length, n_cells)
     x, y = particles.x, particles.y
-    first, neighbours = lists.first, lists.neighbours
     if direct:
         compact_j, compact_geo = build_pairs(x, y, start, n_cells, box_length, offset, rc,
                                              lists.compact_first, lists.compact_j, lists.compact_geo)
         for k in range(np.uint64(lists.compact_first[-1])):  # r^2 -> r, as pair_geometry gives it
             compact_geo[2, k] = math.sqrt(compact_geo[2, k])
     else:
-        neighbours, _ = build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours)
-        compact_j, compact_geo = lists.compact_j, lists.compact_geo
-        if compact_j.shape[0] < neighbours.shape[0]:
-            compact_j = np.empty(neighbours.shape[0], dtype=compact_j.dtype)
-            compact_geo = np.empty((4, neighbours.shape[0]), dtype=compact_geo.dtype)
-        # the passes take the Verlet list's pairs as they are (pair_geometry)
-        lists.compact_first[:] = first
-        compact_j[: first[-1]] = neighbours[: first[-1]]
+        compact_j, _ = build_pairs(x, y, start, n_cells, box_length, offset, rc,
+                                   lists.compact_first, lists.compact_j)
+        compact_geo = lists.compact_geo
+        if compact_geo.shape[1] < compact_j.shape[0]:
+            compact_geo = np.empty((4, compact_j.shape[0]), dtype=compact_geo.dtype)
     pair_work = lists.pair_work
     if pair_work.shape[1] < compact_geo.shape[1]:
         pair_work = np.empty((pair_work.shape[0], compact_geo.shape[1]))
     particles.disp_x[:] = 0.0
     particles.disp_y[:] = 0.0
-    return PairLists(first, neighbours, lists.compact_first, compact_j, compact_geo, pair_work)
+    return PairLists(lists.compact_first, compact_j, compact_geo, pair_work)
 
 
 @njit(cache=True)
@@ -305,9 +302,7 @@ class Integrator:
         """Everything needed to continue this run bit for bit (copies)."""
         saved = {name: np.copy(getattr(self.particles, name)) for name in self.SAVED}
         n_compact = int(self.lists.compact_first[-1])
-        saved.update(first=self.lists.first.copy(),
-                     neighbours=self.lists.neighbours[: int(self.lists.first[-1])].copy(),
-                     compact_first=self.lists.compact_first.copy(),
+        saved.update(compact_first=self.lists.compact_first.copy(),
                      compact_j=self.lists.compact_j[:n_compact].copy(),
                      compact_geo=self.lists.compact_geo[:, :n_compact].copy(),
                      direct=int(self.direct), direct_windows=self.direct_windows,
@@ -324,16 +319,12 @@ class Integrator:
         engine._allocate(params, float(saved["time"]))
         for name in cls.SAVED:
             getattr(engine.particles, name)[...] = saved[name]
-        neighbours = np.asarray(saved["neighbours"], dtype=np.uint32)
         compact_j = np.asarray(saved["compact_j"], dtype=np.uint32)
-        capacity = max(engine.lists.neighbours.shape[0], neighbours.shape[0], compact_j.shape[0])
+        capacity = max(engine.lists.compact_j.shape[0], compact_j.shape[0])
         engine.lists = engine.lists._replace(
-            first=np.asarray(saved["first"], dtype=np.uint32).copy(),
-            neighbours=np.zeros(capacity, dtype=np.uint32),
             compact_first=np.asarray(saved["compact_first"], dtype=np.uint32).copy(),
             compact_j=np.zeros(capacity, dtype=np.uint32), compact_geo=np.zeros((4, capacity)),
             pair_work=np.zeros((PAIR_WORK, capacity)))
-        engine.lists.neighbours[: neighbours.shape[0]] = neighbours
         engine.lists.compact_j[: compact_j.shape[0]] = compact_j
         engine.lists.compact_geo[:, : compact_j.shape[0]] = saved["compact_geo"]
         engine.direct = bool(saved["direct"])

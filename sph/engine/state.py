@@ -9,13 +9,12 @@ loops read ``model.eta0`` or ``particles.vx`` instead of long positional lists.
   list rebuild; ``ids`` maps back to the particle labels). ``disp_x``, ``disp_y``
   are the peculiar displacements since the last build; ``pressure_term`` (p/rho^2)
   and ``inv_rho`` are scratch of the force pass.
-- :class:`PairLists`: the half Verlet list (pairs closer than rc at the build) and
-  the compact list, the pairs the force passes take, with their geometry (dx, dy, r,
-  image sign), both in compressed rows (:func:`sph.engine.neighbours.build_pairs`);
-  the compact list is the Verlet list's pairs (copied at each build, their geometry
-  computed at each step), or the pairs inside h built directly where a Verlet list
-  would not outlast a step; ``pair_work`` is the passes' scratch, :data:`PAIR_WORK`
-  rows a pair.
+- :class:`PairLists`: the compact list, the pairs the force passes take, with their
+  geometry (dx, dy, r, image sign), in compressed rows
+  (:func:`sph.engine.neighbours.build_pairs`): the half Verlet list (pairs closer than
+  rc at the build, their geometry computed at each step), or the pairs inside h built
+  with their geometry where a Verlet list would not outlast a step; ``pair_work`` is
+  the passes' scratch, :data:`PAIR_WORK` rows a pair.
 """
 
 from collections import namedtuple
@@ -24,8 +23,7 @@ import numpy as np
 
 Model = namedtuple("Model", "box_length shear_rate h w0 mass p0 rho0 gamma eta0")
 Particles = namedtuple("Particles", "x y vx vy disp_x disp_y ids d fx fy pressure_term inv_rho")
-PairLists = namedtuple("PairLists",
-                       "first neighbours compact_first compact_j compact_geo pair_work")
+PairLists = namedtuple("PairLists", "compact_first compact_j compact_geo pair_work")
 #: rows of ``PairLists.pair_work``: v_ij (x, y), then the pair's density term or its
 #: pressure term, 1/rho_i, 1/rho_j; the force pass writes F_ij over v_ij
 #: (:mod:`sph.engine.forces`)
@@ -43,5 +41,4 @@ def new_particles(n: int) -> Particles:
 def new_pair_lists(n: int, capacity: int) -> PairLists:
     """Empty pair lists for n particles with room for ``capacity`` pairs."""
     return PairLists(np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
-                     np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
                      np.zeros((4, capacity)), np.zeros((PAIR_WORK, capacity)))
