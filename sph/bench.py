@@ -34,9 +34,10 @@ def measure(n_side: int, regime: str, repeats: int, particle_steps: float) -> di
     """One size in one regime, in this process."""
     from .engine.box import streaming_velocity
     from .engine.integrate import Integrator
-    from .engine.timestep import choose_time_step
+    from .run.engine_setup import engine_setup
     from .run.lattice import perturbed_lattice
     from .run.params import Params
+    from .run.timestep import choose_time_step
 
     mach, eta0, thermal = REGIMES[regime]
     p = Params(n_side=n_side, mach=mach, eta0=eta0)
@@ -46,7 +47,8 @@ def measure(n_side: int, regime: str, repeats: int, particle_steps: float) -> di
     order = rng.permutation(p.n_particles)
     x, y = x[order], y[order]
     cx, cy = thermal * p.c_s * rng.standard_normal((2, p.n_particles))
-    engine = Integrator(p, x, y, streaming_velocity(y, p.shear_rate, p.box_length) + cx, cy)
+    engine = Integrator(engine_setup(p), x, y,
+                        streaming_velocity(y, p.shear_rate, p.box_length) + cx, cy)
     steps = max(10, int(particle_steps / p.n_particles))
     engine.advance(steps, dt)  # warm-up: compile, settle the start-up
     rebuilds = engine.rebuilds

@@ -3,6 +3,7 @@ import pytest
 
 import sph
 from sph.engine.integrate import Integrator
+from sph.run.engine_setup import engine_setup
 from sph.run.lattice import square_lattice
 
 
@@ -28,7 +29,8 @@ def affine_lattice(params, strain):
     x, y = square_lattice(params)
     u = params.shear_rate * (y - 0.5 * params.box_length)
     x = (x + u * strain / params.shear_rate) % params.box_length
-    return Integrator(params, x, y, u, np.zeros_like(y), time=strain / params.shear_rate)
+    return Integrator(engine_setup(params), x, y, u, np.zeros_like(y),
+                      time=strain / params.shear_rate)
 
 
 def random_configuration(params, seed):

@@ -166,22 +166,24 @@ def test_a_particle_that_lost_its_neighbours_is_no_blow_up(state_file):
     sane runs), a lower bound above it names it, and a density above 5 rho0 still stops
     the run."""
     from sph.engine.integrate import Integrator
-    from sph.engine.timestep import choose_time_step
+    from sph.run.timestep import choose_time_step
     from sph.run.health import diagnose
     state = sph.read_dataset(state_file)
     params = sph.state_params(state, eta0=1e-2)
-    engine = Integrator(params, state["x"].values, state["y"].values, state["vx"].values,
-                        state["vy"].values)
+    engine = Integrator(sph.run.engine_setup.engine_setup(params), state["x"].values,
+                        state["y"].values, state["vx"].values, state["vy"].values)
     engine.measure()
     self_density = 5.0 / (np.pi * params.kappa**2)
     engine.d[3] = self_density * params.rho0 / params.mass
     step = choose_time_step(params)
     assert self_density == pytest.approx(0.177, abs=1e-3)
-    assert diagnose(engine, step, HealthLimits(), dt_force_min=np.inf) is None
-    found = diagnose(engine, step, HealthLimits(density=(0.2, 5.0)), dt_force_min=np.inf)
+    assert diagnose(engine, params, step, HealthLimits(), dt_force_min=np.inf) is None
+    found = diagnose(engine, params, step, HealthLimits(density=(0.2, 5.0)),
+                     dt_force_min=np.inf)
     assert f"particle {engine.ids[3]} is 0.177 rho0, below the bound 0.2" in found
     engine.d[3] = 6.0 * params.rho0 / params.mass
-    assert "above the bound 5" in diagnose(engine, step, HealthLimits(), dt_force_min=np.inf)
+    assert "above the bound 5" in diagnose(engine, params, step, HealthLimits(),
+                                           dt_force_min=np.inf)
 
 
 @pytest.fixture
@@ -254,13 +256,13 @@ def test_engine_saved_mid_run_continues_bit_for_bit(density):
     rng = np.random.default_rng(7)
     x, y = sph.run.lattice.perturbed_lattice(params, 0.3, rng)
     vx, vy = params.c_s * rng.standard_normal((2, params.n_particles))
-    dt = sph.engine.timestep.choose_time_step(params).dt
-    whole = Integrator(params, x, y, vx, vy)
-    halves = Integrator(params, x, y, vx, vy)
+    dt = sph.run.timestep.choose_time_step(params).dt
+    whole = Integrator(sph.run.engine_setup.engine_setup(params), x, y, vx, vy)
+    halves = Integrator(sph.run.engine_setup.engine_setup(params), x, y, vx, vy)
     for engine in (whole, halves):
         engine.advance(200, dt)
     whole.advance(200, dt)
-    resumed = Integrator.restore(params, halves.save())
+    resumed = Integrator.restore(sph.run.engine_setup.engine_setup(params), halves.save())
     resumed.advance(200, dt)
     assert resumed.rebuilds > 1
     for name in ("x", "vx", "d", "fx", "ids"):
@@ -279,9 +281,9 @@ def test_engine_saved_while_building_the_pairs_at_every_step_continues_bit_for_b
     rng = np.random.default_rng(5)
     x, y = sph.run.lattice.perturbed_lattice(params, 0.3, rng)
     vx, vy = 3.0 * params.c_s * rng.standard_normal((2, params.n_particles))
-    dt = sph.engine.timestep.choose_time_step(params).dt
-    whole = Integrator(params, x, y, vx, vy)
-    halves = Integrator(params, x, y, vx, vy)
+    dt = sph.run.timestep.choose_time_step(params).dt
+    whole = Integrator(sph.run.engine_setup.engine_setup(params), x, y, vx, vy)
+    halves = Integrator(sph.run.engine_setup.engine_setup(params), x, y, vx, vy)
     for _ in range(blocks_before_save):
         whole.advance(200, dt)
         halves.advance(200, dt)
@@ -289,7 +291,7 @@ def test_engine_saved_while_building_the_pairs_at_every_step_continues_bit_for_b
     whole.advance(200, dt)
     checkpoint = Checkpointer(tmp_path / "run.ckpt.nc")
     checkpoint.save(halves.save(), halves.steps)
-    resumed = Integrator.restore(params, checkpoint.load())
+    resumed = Integrator.restore(sph.run.engine_setup.engine_setup(params), checkpoint.load())
     resumed.advance(200, dt)
     assert resumed.lists_direct
     for name in ("x", "vx", "d", "fx", "ids"):

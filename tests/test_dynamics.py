@@ -10,7 +10,8 @@ from sph.engine.integrate import DIRECT_WINDOWS, Integrator
 from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.kernel import KERNELS
 from sph.engine.stress import observables
-from sph.engine.timestep import choose_time_step
+from sph.run.engine_setup import engine_setup
+from sph.run.timestep import choose_time_step
 
 from . import reference
 
@@ -19,7 +20,7 @@ def sheared_engine(state, eta0, **changes):
     p = sph.state_params(state, eta0=eta0, **changes)
     y = state.y.values
     vx = state.vx.values + streaming_velocity(y, p.shear_rate, p.box_length)
-    return p, Integrator(p, state.x.values, y, vx, state.vy.values)
+    return p, Integrator(engine_setup(p), state.x.values, y, vx, state.vy.values)
 
 
 def test_momentum_conserved_in_sheared_run(relaxed_small_ma3):
@@ -51,7 +52,7 @@ def test_verlet_list_never_misses_a_pair(relaxed_small_ma3):
     x, y = state.x.values, state.y.values
     vx = streaming_velocity(y, 1.0, 1.0) + 0.3 * np.sin(7 * y)
     vy = 0.3 * np.cos(5 * x)
-    engine = Integrator(p, x, y, vx, vy)
+    engine = Integrator(engine_setup(p), x, y, vx, vy)
     reused = 0
     for _ in range(150):
         before = engine.rebuilds
@@ -103,7 +104,8 @@ def test_eta_diss_of_every_model_as_the_support_grows(relaxed_ma01, kernel, visc
     for kappa in (3.0, 6.0):
         p = sph.Params(mach=0.1, eta0=0.1, kernel=kernel, viscous_force=viscous_force,
                        kappa=kappa)
-        engine = Integrator(p, x, y, streaming_velocity(y, p.shear_rate, p.box_length), 0 * y)
+        engine = Integrator(engine_setup(p), x, y,
+                            streaming_velocity(y, p.shear_rate, p.box_length), 0 * y)
         values = observables(engine.measure(), p.mass, p.volume, p.n_particles)
         eta_diss = -values["P_xy_diss"] / (p.shear_rate * p.eta0)
         error[kappa] = eta_diss / expected - 1
@@ -124,8 +126,8 @@ def test_continuity_density_tracks_the_summation_to_first_order(relaxed_ma01):
         p, engine = sheared_engine(relaxed_ma01, 0.1, density="continuity")
         dt = choose_time_step(p, factor=factor).dt
         engine.advance(int(round(0.1 / (p.shear_rate * dt))), dt)
-        summed = Integrator(p.replace(density="summation"), engine.x, engine.y, engine.vx,
-                            engine.vy, time=engine.time)
+        summed = Integrator(engine_setup(p.replace(density="summation")), engine.x, engine.y,
+                            engine.vx, engine.vy, time=engine.time)
         departures.append(np.abs(engine.d / summed.by_id(summed.d) - 1).max())
     assert departures[0] < 1e-4
     for coarse, fine in zip(departures, departures[1:]):

@@ -8,7 +8,8 @@ from sph.engine.integrate import Integrator
 from sph.engine.forces import MAX_PRODUCT_EXPONENT, VISCOUS_FORCES, eos_pressure
 from sph.engine.kernel import KERNELS
 from sph.engine.stress import OBSERVABLES
-from sph.engine.timestep import choose_time_step
+from sph.run.engine_setup import engine_setup
+from sph.run.timestep import choose_time_step
 
 from . import reference
 from .conftest import random_configuration
@@ -61,7 +62,7 @@ def test_engine_matches_all_images_reference(n_side, time, kernel):
     in a different order)."""
     p = sph.Params(n_side=n_side, mach=3.0, eta0=0.3, kernel=kernel)
     x, y, vx, vy = random_configuration(p, seed=n_side)
-    engine = Integrator(p, x, y, vx, vy, time=time)
+    engine = Integrator(engine_setup(p), x, y, vx, vy, time=time)
     assert_all_match_the_reference(p, engine, engine.measure())
 
 
@@ -75,7 +76,7 @@ def test_pairs_built_at_every_step_match_the_reference(n_side, time):
     as above), after a step of zero length in that mode, and its pairs are exactly the
     reference's pairs inside h."""
     p = sph.Params(n_side=n_side, mach=3.0, eta0=0.3)
-    engine = Integrator(p, *random_configuration(p, seed=n_side), time=time)
+    engine = Integrator(engine_setup(p), *random_configuration(p, seed=n_side), time=time)
     engine.direct = True
     obs = engine.advance(1, 0.0)
     assert engine.lists_direct
@@ -89,7 +90,7 @@ def test_every_viscous_force_matches_the_reference(viscous_force, time):
     """The other viscous forces against their textbook forms in the all-images
     reference, on random positions and velocities in a sheared box (1e-9 relative)."""
     p = sph.Params(n_side=24, mach=3.0, eta0=0.3, viscous_force=viscous_force)
-    engine = Integrator(p, *random_configuration(p, seed=11), time=time)
+    engine = Integrator(engine_setup(p), *random_configuration(p, seed=11), time=time)
     obs = dict(zip(OBSERVABLES, engine.measure()))
     ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
                            engine.offset)
@@ -103,7 +104,7 @@ def test_any_eos_exponent_matches_the_reference(gamma):
     """The EOS exponent of Eq. (6) is any gamma >= 1: forces and virials against the
     all-images reference with p = p0 [(rho/rho0)^gamma - 1] (1e-9 relative, as above)."""
     p = sph.Params(n_side=24, mach=3.0, eta0=0.3, gamma=gamma)
-    engine = Integrator(p, *random_configuration(p, seed=13), time=0.37)
+    engine = Integrator(engine_setup(p), *random_configuration(p, seed=13), time=0.37)
     obs = dict(zip(OBSERVABLES, engine.measure()))
     ref = reference.forces(p, engine.x, engine.y, engine.vx, engine.vy, p.eta0, p.shear_rate,
                            engine.offset)
@@ -134,7 +135,7 @@ def test_continuity_density_advances_at_the_reference_rate(kernel):
     to 1e-9 of the largest (measured 1e-13); the forces are the reference's with those
     densities (1e-9, as above)."""
     p = sph.Params(n_side=24, mach=3.0, eta0=0.3, kernel=kernel, density="continuity")
-    engine = Integrator(p, *random_configuration(p, seed=3), time=0.37)
+    engine = Integrator(engine_setup(p), *random_configuration(p, seed=3), time=0.37)
     dt = choose_time_step(p).dt
     before = engine.by_id(engine.d)
     engine.advance(1, dt)
@@ -154,7 +155,7 @@ def test_continuity_density_advances_at_the_reference_rate(kernel):
 def test_pair_forces_conserve_momentum_exactly(kernel, viscous_force):
     """Each pair force is added to i and subtracted from j: sum F = 0 to round-off."""
     p = sph.Params(n_side=24, mach=0.1, eta0=0.1, kernel=kernel, viscous_force=viscous_force)
-    engine = Integrator(p, *random_configuration(p, seed=5), time=0.4)
+    engine = Integrator(engine_setup(p), *random_configuration(p, seed=5), time=0.4)
     scale = np.abs(engine.fx).sum()
     assert abs(engine.fx.sum()) < 1e-12 * scale and abs(engine.fy.sum()) < 1e-12 * scale
 
@@ -173,7 +174,7 @@ def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel, vi
     of its pairs approaches under exactly one of u and -u."""
     p = sph.Params(n_side=12, mach=3.0, eta0=0.3, kernel=kernel, viscous_force=viscous_force)
     x, y, vx, vy = random_configuration(p, seed=3)
-    engine = Integrator(p, x, y, vx, vy, time=0.37)
+    engine = Integrator(engine_setup(p), x, y, vx, vy, time=0.37)
     n = p.n_particles
     zero = np.zeros(n)
 
@@ -207,7 +208,7 @@ def test_the_viscous_limit_follows_the_friction_rate(kernel, viscous_force, kapp
     viscous force. That ratio is the ratio of the engine's friction rates on the
     square lattice (to 1e-12: the same sums in another order), so the limit keeps the
     measured margin below the friction bound of every model."""
-    from sph.engine.timestep import choose_time_step
+    from sph.run.timestep import choose_time_step
 
     from .conftest import affine_lattice
     paper = sph.Params(mach=0.1, eta0=1.0, kappa=kappa)

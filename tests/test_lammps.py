@@ -27,8 +27,9 @@ import pytest
 
 import sph
 from sph.engine.integrate import Integrator
-from sph.engine.timestep import choose_time_step
+from sph.run.engine_setup import engine_setup
 from sph.run.lattice import square_lattice
+from sph.run.timestep import choose_time_step
 
 pytestmark = pytest.mark.lammps
 
@@ -93,7 +94,7 @@ def perturbed_configuration(params, moving, displacement=0.3):
     x = (x + rng.uniform(-shift, shift, x.size)) % params.box_length
     y = (y + rng.uniform(-shift, shift, y.size)) % params.box_length
     vx, vy = rng.normal(0, 0.3, (2, x.size)) * moving
-    return Integrator(params, x, y, vx, vy)
+    return Integrator(engine_setup(params), x, y, vx, vy)
 
 
 def lammps_forces(lammps, data, params, style, name="f"):
@@ -150,7 +151,8 @@ def test_continuity_rate_agrees_with_lammps_drho(tmp_path):
     assert engine.rebuilds == 0  # the storage order is unchanged
     ours = p.mass * (engine.d - before) / dt
     # the configuration the rate saw, labelled by storage slot
-    at_rate = Integrator(p, engine.x, engine.y, engine.vx - 0.5 * dt * engine.fx / p.mass,
+    at_rate = Integrator(engine_setup(p), engine.x, engine.y,
+                         engine.vx - 0.5 * dt * engine.fx / p.mass,
                          engine.vy - 0.5 * dt * engine.fy / p.mass)
     write_data(tmp_path / "config.data", at_rate, p)
     theirs = lammps_forces(lammps, tmp_path / "config.data", p, "morris", name="drho")
@@ -203,7 +205,8 @@ def test_shear_flow_from_rest_agrees_with_lammps(tmp_path, viscous_force, eta0):
                 f"fix shear all deform 1 xy erate {p.shear_rate!r} remap v")
     x, v = run_one_step(lammps, tmp_path / "config.data", commands, "x", "v", steps=steps, dt=dt)
     theirs = slab_means(x[:, 1], v[:, 0], p.box_length)
-    ours = Integrator(p, start.by_id(start.x), start.by_id(start.y), 0 * start.x, 0 * start.y)
+    ours = Integrator(engine_setup(p), start.by_id(start.x), start.by_id(start.y), 0 * start.x,
+                      0 * start.y)
     ours.advance(steps, dt)
     gap = np.abs(slab_means(ours.y, ours.vx, p.box_length) - theirs).max()
     scale = p.shear_rate * p.box_length / 2

@@ -3,7 +3,7 @@
 import pytest
 
 import sph
-from sph.engine.timestep import choose_time_step
+from sph.run.timestep import choose_time_step
 
 
 @pytest.mark.parametrize("field, value, words", [

@@ -33,7 +33,7 @@ from .forces import (density_pass, force_pass, friction_scale, pair_friction, pa
                      pair_velocities)
 from .kernel import kernel_dw_over_r, kernel_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
-from .state import PAIR_WORK, Model, PairLists, new_pair_lists, new_particles
+from .state import PAIR_WORK, Model, PairLists, Setup, new_pair_lists, new_particles
 from .stress import N_OBSERVABLES, accumulate_kinetic
 
 #: widest Verlet skin the adaptation may choose, as a fraction of h: the passes take every
@@ -195,9 +195,9 @@ def _call(dispatcher, *args):
 class Integrator:
     """The named state and the compiled stepper of one run.
 
-    ``params`` (a :class:`sph.run.params.Params`) is the one source of the model:
-    its eta0, and its imposed shear rate (0 for a plain periodic box). Positions
-    are kept in [0, L)^2; velocities are lab-frame (streaming included).
+    ``setup`` (a :class:`~sph.engine.state.Setup`) is the one source of the model: its
+    eta0, its imposed shear rate (0 for a plain periodic box), its schemes and skin.
+    Positions are kept in [0, L)^2; velocities are lab-frame (streaming included).
     Particles are reordered by cell at every neighbour rebuild; ``ids`` maps the
     storage order back to the particle labels, and :meth:`by_id` returns any
     per-particle array in label order.
@@ -207,34 +207,30 @@ class Integrator:
     #: continuity density's state)
     SAVED = ("x", "y", "vx", "vy", "disp_x", "disp_y", "ids", "d", "fx", "fy")
 
-    def __init__(self, params, x, y, vx, vy, time=0.0):
-        n = params.n_particles
-        if not (len(x) == len(y) == len(vx) == len(vy) == n):
-            raise ValueError(f"need {n} particles for n_side = {params.n_side}, got {len(x)}")
-        self._allocate(params, time)
+    def __init__(self, setup: Setup, x, y, vx, vy, time=0.0):
+        if not (len(x) == len(y) == len(vx) == len(vy)):
+            raise ValueError(f"x, y, vx and vy differ in length: {len(x)}, {len(y)}, "
+                             f"{len(vx)}, {len(vy)}")
+        self._allocate(setup, len(x), time)
         self.x[:] = x
         self.y[:] = y
         self.vx[:] = vx
         self.vy[:] = vy
-        wrap(self.x, self.y, self.vx, params.box_length, self.offset,
-             self.model.shear_rate * params.box_length)
+        wrap(self.x, self.y, self.vx, self.model.box_length, self.offset,
+             self.model.shear_rate * self.model.box_length)
         self._rebuild()
         self._forces(np.zeros(N_OBSERVABLES), density="summation")  # the continuity density's start
         self.measure()
 
-    def _allocate(self, params, time):
-        self.params = params
-        h = params.h
-        self.model = Model(box_length=float(params.box_length),
-                           shear_rate=float(params.imposed_shear_rate), h=float(h),
-                           w0=kernel_w0(params.kernel, h), mass=float(params.mass),
-                           p0=float(params.p0), rho0=float(params.rho0),
-                           gamma=float(params.gamma), eta0=float(params.eta0))
-        n = params.n_particles
+    def _allocate(self, setup: Setup, n: int, time: float) -> None:
+        self.setup = setup
+        self.model = Model(w0=kernel_w0(setup.kernel, setup.h),
+                           **{name: float(getattr(setup, name)) for name in Model._fields
+                              if name != "w0"})
         self.particles = new_particles(n)
         self.time = float(time)
-        self._set_skin(params.skin)
-        capacity = max(64, int(1.5 * n * math.pi * self.rc**2 / params.volume * n / 2))
+        self._set_skin(setup.skin)
+        capacity = max(64, int(1.5 * n * math.pi * self.rc**2 / self.model.box_length**2 * n / 2))
         self.lists = new_pair_lists(n, capacity)
         self.rebuilds = 0
         self.steps = 0
@@ -249,24 +245,24 @@ class Integrator:
 
     def _set_skin(self, skin: float) -> None:
         self.skin = float(skin)
-        self.rc = self.params.h * (1.0 + self.skin)
-        self.n_cells = cells_per_side(self.params.box_length, self.rc)
+        self.rc = self.model.h * (1.0 + self.skin)
+        self.n_cells = cells_per_side(self.model.box_length, self.rc)
 
     @property
     def _build(self) -> tuple[float, int]:
         """(rc, cells a side) of the builds in the current mode."""
         if self.direct:
-            return self.params.h, cells_per_side(self.params.box_length, self.params.h)
+            return self.model.h, cells_per_side(self.model.box_length, self.model.h)
         return self.rc, self.n_cells
 
     def _adapt_skin(self, n_steps: int, rebuilds: int) -> None:
         """Every 64 steps or more, reconsider the skin from the steps per rebuild:
         below 8 (a build costs about two steps) widen it by 1.5, above 64 narrow
-        it back towards ``params.skin``; below 1.5 (particles move further in a
+        it back towards ``setup.skin``; below 1.5 (particles move further in a
         step than any affordable skin) build the pairs inside h at every step
         instead (no skin, and the build writes the pair geometry, so a step costs
         a build and the two passes), for :data:`DIRECT_WINDOWS` windows, and then
-        try a Verlet list of ``params.skin`` again.
+        try a Verlet list of ``setup.skin`` again.
 
         The kinetic regime moves particles fast: there a wider list that lasts
         beats rebuilding nearly every step. Deterministic (it depends only on
@@ -281,16 +277,17 @@ class Integrator:
             self.direct_windows += 1
             if self.direct_windows >= DIRECT_WINDOWS:
                 self.direct, self.direct_windows = False, 0
-                self._set_skin(self.params.skin)
+                self._set_skin(self.setup.skin)
                 self.max_disp = math.inf  # the next step builds the list
             return
         if steps < 1.5 * builds:
             self.direct = True
             return
         if steps < 8 * builds:
-            skin = min(1.5 * self.skin, MAX_SKIN, 0.999 * 0.5 * self.params.box_length / self.params.h - 1)
+            skin = min(1.5 * self.skin, MAX_SKIN,
+                       0.999 * 0.5 * self.model.box_length / self.model.h - 1)
         elif 64 * builds < steps:
-            skin = max(self.skin / 1.5, self.params.skin)
+            skin = max(self.skin / 1.5, self.setup.skin)
         else:
             return
         if skin != self.skin:
@@ -313,10 +310,10 @@ class Integrator:
         return saved
 
     @classmethod
-    def restore(cls, params, saved: dict) -> "Integrator":
+    def restore(cls, setup: Setup, saved: dict) -> "Integrator":
         """An integrator continuing exactly where the one that made ``saved`` stopped."""
         engine = cls.__new__(cls)
-        engine._allocate(params, float(saved["time"]))
+        engine._allocate(setup, len(saved["ids"]), float(saved["time"]))
         for name in cls.SAVED:
             getattr(engine.particles, name)[...] = saved[name]
         compact_j = np.asarray(saved["compact_j"], dtype=np.uint32)
@@ -364,8 +361,8 @@ class Integrator:
         """Densities and forces of the current configuration (a continuity density as it
         is, or ``density`` so named instead of the run's)."""
         _call(_forces, self.particles, self.lists, self.model, self.offset, obs, 0.0,
-              not self.lists_direct, self.params.kernel, self.params.viscous_force,
-              density or self.params.density)
+              not self.lists_direct, self.setup.kernel, self.setup.viscous_force,
+              density or self.setup.density)
 
     def advance(self, n_steps: int, dt: float) -> np.ndarray:
         """Run ``n_steps`` steps of ``dt``; mean of the raw observables over them."""
@@ -374,7 +371,7 @@ class Integrator:
         self.lists, clock, rebuilds = _call(
             _advance, self.particles, self.lists, self.model, rc, n_cells, self.direct,
             (self.time, self.time_since_build, self.max_disp), n_steps, dt, obs,
-            self.params.kernel, self.params.viscous_force, self.params.density)
+            self.setup.kernel, self.setup.viscous_force, self.setup.density)
         if n_steps > 0:
             self.lists_direct = self.direct
         self.time, self.time_since_build, self.max_disp = clock
@@ -403,14 +400,14 @@ class Integrator:
     def listed_pairs(self) -> set:
         """That list as a set of (i, j), storage order, for tests."""
         first, neighbours = self._pair_list()
-        return {(i, int(j)) for i in range(self.params.n_particles)
+        return {(i, int(j)) for i in range(len(self.x))
                 for j in neighbours[first[i]:first[i + 1]]}
 
     def pair_distances(self) -> np.ndarray:
         """Distances r_ij [length] of the pairs inside h at the last force evaluation, each
         pair once (for g(r))."""
         r = self.lists.compact_geo[2, :int(self.lists.compact_first[-1])]
-        return r[r < self.params.h]
+        return r[r < self.model.h]
 
     @property
     def n_interacting(self) -> int:
@@ -425,7 +422,7 @@ class Integrator:
         if n_compact == 0:
             return None
         k = int(np.argmin(compact_geo[2, :n_compact]))
-        if compact_geo[2, k] >= self.params.h:
+        if compact_geo[2, k] >= self.model.h:
             return None
         i = int(np.searchsorted(compact_first, k, side="right")) - 1
         return float(compact_geo[2, k]), i, int(compact_j[k])
@@ -442,7 +439,7 @@ class Integrator:
         particles in thinned regions (small d_i) raise it.
         """
         return _call(_friction_rate, self.particles, self.lists, self.model,
-                     self.params.kernel, self.params.viscous_force)
+                     self.setup.kernel, self.setup.viscous_force)
 
     def by_id(self, values: np.ndarray) -> np.ndarray:
         """``values`` (in storage order) reordered by particle label."""
@@ -452,7 +449,7 @@ class Integrator:
 
     def accelerations(self):
         """(a_x, a_y) [length/time^2] at the last force evaluation, storage order."""
-        return self.fx / self.params.mass, self.fy / self.params.mass
+        return self.fx / self.model.mass, self.fy / self.model.mass
 
     def peculiar_velocities(self):
         """(c_x, c_y): velocities less the streaming profile, storage order."""

@@ -1,8 +1,14 @@
-"""The named state that the compiled loops take: the model, the particles, the pair lists.
+"""The named state: the setup an integrator is built from, and what the compiled loops
+take (the model, the particles, the pair lists).
 
-Plain named tuples of numbers and arrays, which numba compiles to structs: the
-loops read ``model.eta0`` or ``particles.vx`` instead of long positional lists.
+Plain named tuples of numbers, names and arrays; numba compiles the loops' to structs:
+they read ``model.eta0`` or ``particles.vx`` instead of long positional lists.
 
+- :class:`Setup`: what an :class:`~sph.engine.integrate.Integrator` is built from: the
+  constants of :class:`Model` but ``w0`` (the kernel gives it), the schemes by name
+  (``kernel``, ``viscous_force``, ``density``: :data:`sph.engine.kernel.KERNELS`,
+  :data:`sph.engine.forces.VISCOUS_FORCES`, :data:`sph.engine.forces.DENSITIES`) and the
+  Verlet ``skin`` [fraction of h] that the list starts from.
 - :class:`Model`: the constants of the physics [units of L, rho0, 1/shear rate];
   ``shear_rate`` is the imposed one, 0 in a plain periodic box.
 - :class:`Particles`: per-particle arrays in storage order (sorted by cell at every
@@ -21,6 +27,8 @@ from collections import namedtuple
 
 import numpy as np
 
+Setup = namedtuple("Setup", "box_length shear_rate h mass p0 rho0 gamma eta0 "
+                             "kernel viscous_force density skin")
 Model = namedtuple("Model", "box_length shear_rate h w0 mass p0 rho0 gamma eta0")
 Particles = namedtuple("Particles", "x y vx vy disp_x disp_y ids d fx fy pressure_term inv_rho")
 PairLists = namedtuple("PairLists", "compact_first compact_j compact_geo pair_work")

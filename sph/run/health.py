@@ -10,7 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..engine.integrate import Integrator
-from ..engine.timestep import TimeStep
+from .params import Params
+from .timestep import TimeStep
 
 
 @dataclass(frozen=True)
@@ -36,10 +37,10 @@ class HealthLimits:
     min_separation: float = 0.0
 
 
-def diagnose(engine: Integrator, step: TimeStep, limits: HealthLimits,
-              dt_force_min: float) -> str | None:
-    """None if the configuration is sane, else what is wrong, where, and the likely cause."""
-    p = engine.params
+def diagnose(engine: Integrator, params: Params, step: TimeStep, limits: HealthLimits,
+             dt_force_min: float) -> str | None:
+    """None if the configuration of ``engine``, a run of ``params`` at ``step``, is sane, else
+    what is wrong, where, and the likely cause."""
     where = f"at step {engine.steps} (t = {engine.time:.6g})"
     if dt_force_min < step.dt:
         cause = (f"dt = {step.dt:.3g} is above the force limit {dt_force_min:.3g} "
@@ -56,19 +57,20 @@ def diagnose(engine: Integrator, step: TimeStep, limits: HealthLimits,
     for name, values in (("x", engine.x), ("y", engine.y)):
         # the wrap moves a particle back by one box length: one that crossed more in a
         # step is left outside
-        bad = np.flatnonzero((values < 0) | (values >= p.box_length))
+        bad = np.flatnonzero((values < 0) | (values >= params.box_length))
         if bad.size:
             return (f"{where}: particle {engine.ids[bad[0]]} moved farther than the box in one "
-                    f"step ({name} = {values[bad[0]]:.3g}, L = {p.box_length:g}); {cause}")
-    rho = p.mass * engine.d / p.rho0
+                    f"step ({name} = {values[bad[0]]:.3g}, L = {params.box_length:g}); {cause}")
+    rho = params.mass * engine.d / params.rho0
     for i, bound, word in ((int(np.argmin(rho)), limits.density[0], "below"),  # 0: never
                            (int(np.argmax(rho)), limits.density[1], "above")):
         if (rho[i] < bound) if word == "below" else (rho[i] > bound):
             return (f"{where}: density of particle {engine.ids[i]} is {rho[i]:.3g} rho0, {word} "
                     f"the bound {bound:g} rho0; {cause}")
     closest = engine.closest_pair() if limits.min_separation > 0 else None
-    if closest is not None and closest[0] < limits.min_separation * p.spacing:
+    if closest is not None and closest[0] < limits.min_separation * params.spacing:
         r, i, j = closest
-        return (f"{where}: particles {engine.ids[i]} and {engine.ids[j]} are {r / p.spacing:.3g} "
-                f"spacings apart, closer than {limits.min_separation:g}; {cause}")
+        return (f"{where}: particles {engine.ids[i]} and {engine.ids[j]} are "
+                f"{r / params.spacing:.3g} spacings apart, closer than {limits.min_separation:g}; "
+                f"{cause}")
     return None

@@ -11,14 +11,15 @@ import xarray as xr
 from ..data.contract import STATE_MODEL
 from ..data.provenance import now, provenance_attrs
 from ..engine.integrate import Integrator
-from ..engine.timestep import choose_time_step
 from ..errors import (FileContractError, ParameterError, RelaxationError, RunInterrupted,
                       SimulationError, positive_int)
 from .checkpoint import Checkpointer, deferred_signals, run_identity
+from .engine_setup import engine_setup
 from .health import HealthLimits, diagnose
 from .lattice import lattice_order, perturbed_lattice
 from .params import Params
 from .progress import Progress
+from .timestep import choose_time_step
 
 
 def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
@@ -67,12 +68,12 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
     if saved is None:
         x, y = perturbed_lattice(params, displacement, np.random.default_rng(params.seed))
         zero = np.zeros_like(x)
-        engine = Integrator(unsheared, x, y, zero, zero)
+        engine = Integrator(engine_setup(unsheared), x, y, zero, zero)
         history = {"lattice_order": [], "v_rms": []}
         earlier_wall = 0.0
     else:
         with checkpoint.reading():
-            engine = Integrator.restore(unsheared, saved)
+            engine = Integrator.restore(engine_setup(unsheared), saved)
             history = {k: list(saved[k]) for k in ("lattice_order", "v_rms")}
             started, earlier_wall = saved["time_start"], saved["wall_seconds"]
     report = Progress(max_steps, "relax", enabled=progress)
@@ -88,7 +89,7 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
             engine.vx[:] = 0.0
             engine.vy[:] = 0.0
             engine.advance(cycle, step.dt)
-            problem = diagnose(engine, step, HealthLimits(), math.inf)
+            problem = diagnose(engine, unsheared, step, HealthLimits(), math.inf)
             if problem:
                 raise SimulationError(f"relaxation failed {problem}")
             history["lattice_order"].append(lattice_order(engine.x, engine.y, params))

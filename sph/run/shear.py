@@ -19,14 +19,16 @@ from ..data.provenance import now, provenance_attrs
 from ..engine.box import streaming_velocity
 from ..engine.integrate import Integrator
 from ..engine.stress import observables
-from ..engine.timestep import choose_time_step, flow_limit, force_limit, friction_limit
+from ..engine.timestep import flow_limit, force_limit, friction_limit
 from ..errors import (FileContractError, ParameterError, RunInterrupted, SimulationError,
                       positive_int)
 from .checkpoint import Checkpointer, deferred_signals, run_identity
+from .engine_setup import engine_setup
 from .health import HealthLimits, diagnose
 from .params import Params
 from .progress import Progress
 from .relax import state_params
+from .timestep import choose_time_step
 
 
 class _Recorder:
@@ -229,11 +231,11 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
         if start == "relaxed":
             vx, vy = vx - vx.mean(), vy - vy.mean()
             vx = vx + streaming_velocity(y, params.shear_rate, params.box_length)
-        engine = Integrator(params, x, y, vx, vy, time=start_time)
+        engine = Integrator(engine_setup(params), x, y, vx, vy, time=start_time)
         earlier_wall = 0.0
     else:
         with checkpoint.reading():
-            engine = Integrator.restore(params, saved)
+            engine = Integrator.restore(engine_setup(params), saved)
             started, earlier_wall = saved["time_start"], saved["wall_seconds"]
     with checkpoint.reading():
         rec = _Recorder(n_records, params.n_particles, PROFILE_BINS, saved)
@@ -267,7 +269,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
             rec.dt_flow_min = min(rec.dt_flow_min,
                                   flow_limit(params.h, float(np.sqrt(cx**2 + cy**2).max())))
             rec.dt_friction_min = min(rec.dt_friction_min, friction_limit(engine.friction_rate()))
-            problem = diagnose(engine, step, limits, rec.dt_force_min)
+            problem = diagnose(engine, params, step, limits, rec.dt_force_min)
             if problem or not all(math.isfinite(v) for v in values.values()):
                 problem = problem or f"at step {engine.steps}: non-finite stress {values}"
                 raise SimulationError(f"shear run failed {problem}",

@@ -20,10 +20,11 @@ import xarray as xr
 
 from ..data.provenance import now, provenance_attrs
 from ..engine.integrate import Integrator
-from ..engine.timestep import choose_time_step
 from ..errors import ParameterError, SimulationError, positive_int
+from .engine_setup import engine_setup
 from .params import Params
 from .progress import Progress
+from .timestep import choose_time_step
 
 
 def shear_wave(state: xr.Dataset, params: Params, *, amplitude: float = 0.01,
@@ -50,7 +51,7 @@ def shear_wave(state: xr.Dataset, params: Params, *, amplitude: float = 0.01,
     vx = state["vx"].values - state["vx"].values.mean() + amplitude * params.c_s * np.sin(k * y)
     vx -= vx.mean()
     vy = state["vy"].values - state["vy"].values.mean()
-    engine = Integrator(params.replace(boundary="periodic"), x, y, vx, vy)
+    engine = Integrator(engine_setup(params.replace(boundary="periodic")), x, y, vx, vy)
     sin_amp, cos_amp = np.empty(n_records + 1), np.empty(n_records + 1)
 
     def project(i):
