@@ -1,2 +1,2 @@
-"""The drivers: parameters, the relaxation and shear runs, the shear wave, their health
-checks, checkpoints and progress."""
+"""The drivers: parameters and the time step they choose, the relaxation and shear runs
+and the shear wave on one run loop, their health checks, checkpoints and progress."""

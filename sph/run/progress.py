@@ -17,12 +17,13 @@ class Progress:
         self.enabled = enabled
         self.start = time.monotonic()
         self.last = -float("inf")
+        self.shown = None  # the ``done`` of the last line written
 
     def update(self, done: int, extra: str = "") -> None:
         now = time.monotonic()
         if not self.enabled or (now - self.last < self.every and done < self.total):
             return
-        self.last = now
+        self.last, self.shown = now, done
         elapsed = now - self.start
         rate = done / elapsed if elapsed > 0 else 0.0
         eta = (self.total - done) / rate if rate > 0 else float("inf")
@@ -34,9 +35,11 @@ class Progress:
             self.stream.write(line + "\n")
         self.stream.flush()
 
-
     def finish(self, done: int) -> None:
-        """Final line: ``done`` becomes the total (a run may stop before its cap)."""
+        """Final line: ``done`` becomes the total (a run may stop before its cap); none
+        when the last line already said all ``done`` of the total."""
+        if self.shown == done >= self.total:
+            return
         self.total = max(int(done), 1)
         self.last = -float("inf")
         self.update(done)

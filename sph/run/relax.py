@@ -3,23 +3,21 @@ disordered and calm *state* (positions and velocities to start a run from).
 """
 
 import math
-import time
 
 import numpy as np
 import xarray as xr
 
 from ..data.contract import STATE_MODEL
-from ..data.provenance import now, provenance_attrs
 from ..engine.integrate import Integrator
-from ..errors import (FileContractError, ParameterError, RelaxationError, RunInterrupted,
-                      SimulationError, positive_int)
-from .checkpoint import Checkpointer, deferred_signals, run_identity
+from ..errors import (FileContractError, ParameterError, RelaxationError, SimulationError,
+                      positive_int)
+from .checkpoint import Checkpointer
 from .engine_setup import engine_setup
 from .health import HealthLimits, diagnose
 from .lattice import lattice_order, perturbed_lattice
+from .loop import RunLoop
 from .params import Params
-from .progress import Progress
-from .timestep import choose_time_step
+from .timestep import TimeStep, choose_time_step
 
 
 def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
@@ -31,13 +29,14 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
     Every lattice site is moved uniformly within +-displacement/2 spacings;
     then cycles of ``cycle_sound_times`` sound crossings of one spacing are run
     at viscosity ``eta0``, each starting with the velocities set to zero. After
-    each cycle the lattice order S (:func:`sph.lattice.lattice_order`) and the
+    each cycle the lattice order S (:func:`sph.run.lattice.lattice_order`) and the
     velocity level v_rms are measured; the run stops when S < order_tol / N
     (disordered: S is about 1/N without lattice memory) and v_rms < calm_tol c_s
     (calm: the configuration no longer releases energy). Measured on the default
     model: a displacement of one spacing relaxes part of the way back to the
     lattice (S N grows to about 50), three spacings stay disordered (S N < 2).
-    Raises :class:`RelaxationError` if ``max_steps`` pass first.
+    Raises :class:`RelaxationError` if ``max_steps`` pass first. With a
+    ``checkpoint``, the run saves itself and resumes as :func:`sph.run.shear.shear` does.
     """
     if not (math.isfinite(eta0) and eta0 > 0):
         raise ParameterError(f"relaxation eta0 = {eta0!r} is not allowed: eta0 must be > 0")
@@ -48,80 +47,99 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
         if not (math.isfinite(value) and value > 0):
             raise ParameterError(f"{name} = {value!r} is not allowed: must be > 0")
     max_steps = positive_int("max_steps", max_steps)
-    started, wall = now(), time.perf_counter()
     step = choose_time_step(params, eta0=eta0)
     cycle = max(10, math.ceil(cycle_sound_times * params.spacing / (params.c_s * step.dt)))
     if max_steps < cycle:
         raise ParameterError(f"max_steps = {max_steps} is not allowed: the relaxation is judged "
                              f"after each cycle of {cycle} steps, so at least {cycle} are needed")
-    # the state records the model, not how it was relaxed (eta0, dt, boundary)
-    model = {k: v for k, v in params.as_attrs().items() if k not in ("eta0", "dt", "boundary")}
-    unsheared = params.replace(eta0=eta0, boundary="periodic")
     settings = {"relax_eta0": eta0, "relax_displacement": displacement,
                 "relax_order_tol": order_tol, "relax_calm_tol": calm_tol,
                 "relax_cycle_steps": cycle, "relax_max_steps": max_steps,
                 "relax_dt": step.dt, "relax_dt_source": step.source}
-    checkpoint = checkpoint or Checkpointer()
-    checkpoint.identity = run_identity({**model, **settings})
-    saved = checkpoint.load()
-    n = params.n_particles
-    if saved is None:
-        x, y = perturbed_lattice(params, displacement, np.random.default_rng(params.seed))
+    return _Relaxation(params, step, settings, checkpoint=checkpoint, progress=progress).run()
+
+
+class _Relaxation(RunLoop):
+    """Cycles of ``relax_cycle_steps`` steps from zero velocities in a periodic box,
+    until the lattice order and the velocity level are low (``settings``: those of
+    :func:`relax`)."""
+
+    def __init__(self, params: Params, step: TimeStep, settings: dict, **loop):
+        self.params, self.step, self.settings = params, step, settings
+        self.unsheared = params.replace(eta0=settings["relax_eta0"], boundary="periodic")
+        self.history = {"lattice_order": [], "v_rms": []}
+        # the state records the model, not how it was relaxed (eta0, dt, boundary)
+        self.model = {k: v for k, v in params.as_attrs().items()
+                      if k not in ("eta0", "dt", "boundary")}
+        super().__init__(engine_setup(self.unsheared), {**self.model, **settings},
+                         max_steps=settings["relax_max_steps"], label="relax",
+                         title="Relaxed SPH state (no shear)", **loop)
+
+    def start(self) -> Integrator:
+        x, y = perturbed_lattice(self.params, self.settings["relax_displacement"],
+                                 np.random.default_rng(self.params.seed))
         zero = np.zeros_like(x)
-        engine = Integrator(engine_setup(unsheared), x, y, zero, zero)
-        history = {"lattice_order": [], "v_rms": []}
-        earlier_wall = 0.0
-    else:
-        with checkpoint.reading():
-            engine = Integrator.restore(engine_setup(unsheared), saved)
-            history = {k: list(saved[k]) for k in ("lattice_order", "v_rms")}
-            started, earlier_wall = saved["time_start"], saved["wall_seconds"]
-    report = Progress(max_steps, "relax", enabled=progress)
-    with deferred_signals() as stop:
-        while not (history["v_rms"] and history["lattice_order"][-1] * n < order_tol
-                   and history["v_rms"][-1] < calm_tol * params.c_s):
-            if engine.steps + cycle > max_steps:
-                raise RelaxationError(
-                    f"relaxation not reached in max_steps = {max_steps}: lattice order S N = "
-                    f"{history['lattice_order'][-1] * n:.3g} (need < {order_tol:g}), v_rms / "
-                    f"c_s = {history['v_rms'][-1] / params.c_s:.3g} (need < {calm_tol:g}); "
-                    "raise max_steps or eta0")
-            engine.vx[:] = 0.0
-            engine.vy[:] = 0.0
-            engine.advance(cycle, step.dt)
-            problem = diagnose(engine, unsheared, step, HealthLimits(), math.inf)
-            if problem:
-                raise SimulationError(f"relaxation failed {problem}")
-            history["lattice_order"].append(lattice_order(engine.x, engine.y, params))
-            history["v_rms"].append(float(np.sqrt(np.mean(engine.vx**2 + engine.vy**2))))
-            report.update(engine.steps, f"S N = {history['lattice_order'][-1] * n:.2f}, "
-                          f"v_rms/c_s = {history['v_rms'][-1] / params.c_s:.2e}")
-            if stop.requested or checkpoint.due(engine.steps):
-                checkpoint.save({**engine.save(), **{k: np.array(v) for k, v in history.items()},
-                                 "time_start": started,
-                                 "wall_seconds": earlier_wall + time.perf_counter() - wall},
-                                engine.steps)
-                if stop.requested:
-                    raise RunInterrupted(stop.requested, checkpoint.path)
-    report.finish(engine.steps)
-    settings.update(relax_steps=engine.steps,
-                    relax_lattice_order_final=history["lattice_order"][-1],
-                    relax_v_rms_final=history["v_rms"][-1])
-    ds = xr.Dataset(
-        {name: ("particle", engine.by_id(values), {"units": units})
-         for name, values, units in (("x", engine.x, "length"), ("y", engine.y, "length"),
-                                     ("vx", engine.vx, "length time-1"),
-                                     ("vy", engine.vy, "length time-1"))},
-        coords={"particle": np.arange(n), "cycle": np.arange(len(history["v_rms"]))})
-    ds["relax_lattice_order"] = ("cycle", np.array(history["lattice_order"]),
-                                 {"long_name": "lattice structure factor S after each cycle"})
-    ds["relax_v_rms"] = ("cycle", np.array(history["v_rms"]),
-                         {"long_name": "rms velocity after each cycle", "units": "length time-1"})
-    ds.attrs = {"sph_kind": "state", **model, **settings,
-                **provenance_attrs({**model, **settings}, started=started,
-                                   wall_seconds=earlier_wall + time.perf_counter() - wall,
-                                   what="Relaxed SPH state (no shear)")}
-    return ds
+        return Integrator(self.setup, x, y, zero, zero)
+
+    def load(self, saved: dict) -> None:
+        self.history = {name: list(saved[name]) for name in self.history}
+
+    def records(self) -> dict:
+        return {name: np.array(values) for name, values in self.history.items()}
+
+    def _order_times_n(self) -> float:
+        """The last cycle's lattice order S times N (about 1 without lattice memory)."""
+        return self.history["lattice_order"][-1] * self.params.n_particles
+
+    def _v_rms_over_c_s(self) -> float:
+        return self.history["v_rms"][-1] / self.params.c_s
+
+    def advance(self) -> None:
+        engine, cycle = self.engine, self.settings["relax_cycle_steps"]
+        max_steps = self.settings["relax_max_steps"]
+        if engine.steps + cycle > max_steps:
+            raise RelaxationError(
+                f"relaxation not reached in max_steps = {max_steps}: lattice order S N = "
+                f"{self._order_times_n():.3g} (need < {self.settings['relax_order_tol']:g}), "
+                f"v_rms / c_s = {self._v_rms_over_c_s():.3g} (need < "
+                f"{self.settings['relax_calm_tol']:g}); raise max_steps or eta0")
+        engine.vx[:] = 0.0
+        engine.vy[:] = 0.0
+        engine.advance(cycle, self.step.dt)
+        problem = diagnose(engine, self.unsheared, self.step, HealthLimits(), math.inf)
+        if problem:
+            raise SimulationError(f"relaxation failed {problem}")
+        self.history["lattice_order"].append(lattice_order(engine.x, engine.y, self.params))
+        self.history["v_rms"].append(float(np.sqrt(np.mean(engine.vx**2 + engine.vy**2))))
+
+    def note(self) -> str:
+        return f"S N = {self._order_times_n():.2f}, v_rms/c_s = {self._v_rms_over_c_s():.2e}"
+
+    def stop_reason(self) -> str | None:
+        calm = (self._order_times_n() < self.settings["relax_order_tol"] and
+                self.history["v_rms"][-1] < self.settings["relax_calm_tol"] * self.params.c_s)
+        return "disordered and calm" if calm else None
+
+    def provenance_config(self) -> dict:
+        return {**self.config, "relax_steps": self.engine.steps,
+                "relax_lattice_order_final": self.history["lattice_order"][-1],
+                "relax_v_rms_final": self.history["v_rms"][-1]}
+
+    def output(self, stop_reason: str) -> xr.Dataset:
+        engine = self.engine
+        ds = xr.Dataset(
+            {name: ("particle", engine.by_id(values), {"units": units})
+             for name, values, units in (("x", engine.x, "length"), ("y", engine.y, "length"),
+                                         ("vx", engine.vx, "length time-1"),
+                                         ("vy", engine.vy, "length time-1"))},
+            coords={"particle": np.arange(self.params.n_particles),
+                    "cycle": np.arange(len(self.history["v_rms"]))})
+        ds["relax_lattice_order"] = ("cycle", np.array(self.history["lattice_order"]),
+                                     {"long_name": "lattice structure factor S after each cycle"})
+        ds["relax_v_rms"] = ("cycle", np.array(self.history["v_rms"]), {
+            "long_name": "rms velocity after each cycle", "units": "length time-1"})
+        ds.attrs = {"sph_kind": "state", **self.provenance_config()}
+        return ds
 
 
 def state_params(state: xr.Dataset, **changes) -> Params:

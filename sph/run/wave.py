@@ -13,70 +13,106 @@ modulus) the amplitude oscillates instead of decaying;
 """
 
 import math
-import time
 
 import numpy as np
 import xarray as xr
 
-from ..data.provenance import now, provenance_attrs
 from ..engine.integrate import Integrator
 from ..errors import ParameterError, SimulationError, positive_int
+from .checkpoint import Checkpointer
 from .engine_setup import engine_setup
+from .loop import RunLoop
 from .params import Params
-from .progress import Progress
-from .timestep import choose_time_step
+from .timestep import TimeStep, choose_time_step
 
 
 def shear_wave(state: xr.Dataset, params: Params, *, amplitude: float = 0.01,
                decay_times: float = 1.5, sample_every: int = 10, max_steps: int = 40_000,
-               progress: bool = True, inputs=()) -> xr.Dataset:
+               progress: bool = True, inputs=(),
+               checkpoint: Checkpointer | None = None) -> xr.Dataset:
     """Let a transverse wave of amplitude ``amplitude`` c_s decay in a periodic box.
 
     The run lasts ``decay_times`` decay times rho0 / (eta0 k^2) of the input
     viscosity, at most ``max_steps`` steps; every ``sample_every`` steps it
-    records the amplitudes of sin(k y) and cos(k y) in v_x.
+    records the amplitudes of sin(k y) and cos(k y) in v_x. With a ``checkpoint``,
+    the run saves itself and resumes as :func:`sph.run.shear.shear` does.
     """
     if not (math.isfinite(amplitude) and 0 < amplitude < 1):
-        raise ParameterError(f"amplitude = {amplitude!r} is not allowed: 0 < amplitude < 1 (units of c_s)")
+        raise ParameterError(f"amplitude = {amplitude!r} is not allowed: "
+                             "0 < amplitude < 1 (units of c_s)")
     if not (math.isfinite(decay_times) and decay_times > 0):
         raise ParameterError(f"decay_times = {decay_times!r} is not allowed: must be > 0")
     sample_every = positive_int("sample_every", sample_every)
     max_steps = positive_int("max_steps", max_steps, minimum=2 * sample_every)
-    started, wall = now(), time.perf_counter()
     step = choose_time_step(params)
     k = 2 * math.pi / params.box_length
     decay_time = params.rho0 / (params.eta0 * k * k)
-    n_records = max(2, min(max_steps, math.ceil(decay_times * decay_time / step.dt)) // sample_every)
-    x, y = state["x"].values, state["y"].values
-    vx = state["vx"].values - state["vx"].values.mean() + amplitude * params.c_s * np.sin(k * y)
-    vx -= vx.mean()
-    vy = state["vy"].values - state["vy"].values.mean()
-    engine = Integrator(engine_setup(params.replace(boundary="periodic")), x, y, vx, vy)
-    sin_amp, cos_amp = np.empty(n_records + 1), np.empty(n_records + 1)
-
-    def project(i):
-        sin_amp[i] = 2 * np.mean(engine.vx * np.sin(k * engine.y))
-        cos_amp[i] = 2 * np.mean(engine.vx * np.cos(k * engine.y))
-
-    project(0)
-    report = Progress(n_records * sample_every, f"wave eta0={params.eta0:g}", enabled=progress)
-    for i in range(1, n_records + 1):
-        engine.advance(sample_every, step.dt)
-        project(i)
-        if not math.isfinite(sin_amp[i]):
-            raise SimulationError(f"shear wave blew up at step {engine.steps} (dt = {step.dt:.3g})")
-        report.update(engine.steps)
-    times = np.arange(n_records + 1) * sample_every * step.dt
-    ds = xr.Dataset({"amplitude_sin": ("time", sin_amp, {"units": "length time-1", "long_name":
-                                                         "(2/N) sum v_x sin(k y)"}),
-                     "amplitude_cos": ("time", cos_amp, {"units": "length time-1", "long_name":
-                                                         "(2/N) sum v_x cos(k y)"})},
-                    coords={"time": ("time", times, {"units": "time"})})
+    n_records = max(2, min(max_steps, math.ceil(decay_times * decay_time / step.dt))
+                    // sample_every)
     config = {**params.as_attrs(), **step.as_attrs(), "amplitude": amplitude,
               "decay_times": decay_times, "sample_every": sample_every, "wave_number": k,
               "decay_time_input": decay_time}
-    ds.attrs = {"sph_kind": "wave", **config,
-                **provenance_attrs(config, inputs=inputs, started=started,
-                                   wall_seconds=time.perf_counter() - wall,
-                                   what="SPH shear-wave decay (periodic box)")}
-    return ds
+    return _WaveRun(state, params, step, config, n_records, inputs=inputs,
+                    checkpoint=checkpoint, progress=progress).run()
+
+
+class _WaveRun(RunLoop):
+    """``n_records`` blocks of ``sample_every`` steps in a periodic box from the state with
+    the wave added, each recording the wave's amplitudes (``config``: :func:`shear_wave`'s)."""
+
+    def __init__(self, state: xr.Dataset, params: Params, step: TimeStep, config: dict,
+                 n_records: int, **loop):
+        self.step, self.k, self.n_records = step, config["wave_number"], n_records
+        self.sample_every = config["sample_every"]
+        y = state["y"].values
+        vx = (state["vx"].values - state["vx"].values.mean()
+              + config["amplitude"] * params.c_s * np.sin(self.k * y))
+        vx -= vx.mean()
+        self.initial = (state["x"].values, y, vx, state["vy"].values - state["vy"].values.mean())
+        self.amplitudes = {"sin": np.full(n_records + 1, np.nan),
+                           "cos": np.full(n_records + 1, np.nan)}
+        self.done = 0
+        super().__init__(engine_setup(params.replace(boundary="periodic")), config,
+                         max_steps=n_records * self.sample_every,
+                         label=f"wave eta0={params.eta0:g}",
+                         title="SPH shear-wave decay (periodic box)",
+                         identity_arrays=self.initial, **loop)
+
+    def _project(self, engine: Integrator) -> None:
+        """The amplitudes (2/N) sum v_x sin(k y) and (2/N) sum v_x cos(k y) now."""
+        self.amplitudes["sin"][self.done] = 2 * np.mean(engine.vx * np.sin(self.k * engine.y))
+        self.amplitudes["cos"][self.done] = 2 * np.mean(engine.vx * np.cos(self.k * engine.y))
+
+    def start(self) -> Integrator:
+        engine = Integrator(self.setup, *self.initial)
+        self._project(engine)
+        return engine
+
+    def load(self, saved: dict) -> None:
+        for name, values in self.amplitudes.items():
+            values[:] = saved[f"amplitude_{name}"]
+        self.done = int(saved["records_done"])
+
+    def records(self) -> dict:
+        return {**{f"amplitude_{name}": values for name, values in self.amplitudes.items()},
+                "records_done": self.done}
+
+    def advance(self) -> None:
+        self.engine.advance(self.sample_every, self.step.dt)
+        self.done += 1
+        self._project(self.engine)
+        if not math.isfinite(self.amplitudes["sin"][self.done]):
+            raise SimulationError(f"shear wave blew up at step {self.engine.steps} "
+                                  f"(dt = {self.step.dt:.3g})")
+
+    def stop_reason(self) -> str | None:
+        return "steps" if self.done == self.n_records else None
+
+    def output(self, stop_reason: str) -> xr.Dataset:
+        times = np.arange(self.n_records + 1) * self.sample_every * self.step.dt
+        ds = xr.Dataset({f"amplitude_{name}": ("time", values, {
+            "units": "length time-1", "long_name": f"(2/N) sum v_x {name}(k y)"})
+            for name, values in self.amplitudes.items()},
+            coords={"time": ("time", times, {"units": "time"})})
+        ds.attrs = {"sph_kind": "wave", **self.config}
+        return ds
