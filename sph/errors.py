@@ -4,6 +4,8 @@
 naming it). :class:`RunFailed`: a run did not reach its goal (exit 1, with the
 diagnosis; ``partial`` keeps what it had recorded). :class:`RunInterrupted`:
 SIGTERM or SIGINT arrived and the run saved a checkpoint (exit 128 + signal).
+:class:`WriteFailed`: an output could not be written, a full disk say (exit 1; nothing
+half-written is left under its name).
 """
 
 import signal
@@ -55,5 +57,13 @@ class RunInterrupted(RuntimeError):
 
     def __init__(self, signum: int, path):
         self.signum = signum
-        super().__init__(f"stopped by {signal.Signals(signum).name}; checkpoint saved to {path}: "
-                         "run the same command again to resume")
+        name = signal.Signals(signum).name
+        super().__init__(f"stopped by {name}; checkpoint saved to {path}: run the same command "
+                         "again to resume" if path is not None else
+                         f"stopped by {name}; no checkpoint was kept (checkpoints are off): the "
+                         "same command again starts afresh")
+
+
+class WriteFailed(OSError):
+    """An output could not be written (a full disk, say); the message names the path and
+    the free space there. The file under that name, if any, is as it was before."""

@@ -100,6 +100,9 @@ def test_info_prints_parameters_and_provenance(files, capsys):
       "{tmp}/x.nc"], "needs 144"),
     (["shear", "{nomach}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10", "--out",
       "{tmp}/x.nc"], "the state has no attribute mach"),
+    (["shear", "{outside}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10", "--out",
+      "{tmp}/x.nc"], "outside the box [0, 1]"),
+    (["analyse", "{series}", "--span", "1e-300", "--out", "{tmp}/x.nc"], "span = 1e-300"),
     (["shear", "{state}", "--eta0", "1e300", "--steps", "20", "--out", "{tmp}/x.nc"],
      "eta0 = 1e+300"),
     (["relax", "--mach", "1e-300", "--out", "{tmp}/x.nc"], "mach = 1e-300"),
@@ -153,9 +156,12 @@ def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
     ds.isel(particle=slice(0, 100)).to_netcdf(few)
     ds.drop_attrs(deep=False).assign_attrs({k: v for k, v in ds.attrs.items()
                                             if k != "mach"}).to_netcdf(nomach)
+    outside = tmp_path / "outside.nc"
+    ds.assign(x=ds["x"] * 1e6).to_netcdf(outside)
     capsys.readouterr()
     argv = [a.format(state=state, series=series, tmp=tmp_path, point=point, point2=point2,
-                     edited=edited, few=few, nomach=nomach, old=old, other=other) for a in argv]
+                     edited=edited, few=few, nomach=nomach, old=old, other=other,
+                     outside=outside) for a in argv]
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err and err.count("\n") == 1, err
@@ -174,22 +180,40 @@ NEVER_LOST = [
       "--continue-from", "{copy}", "--out", "{copy}"], "is also the input --continue-from"),
     (["relax", "--mach", "3", "--n-side", "8", "--out", "{copy}/x.nc"], "is a file, not a folder"),
     (["relax", "--mach", "3", "--n-side", "8", "--out", "{tmp}"], "is a folder"),
+    (["relax", "--mach", "3", "--n-side", "8", "--out", "{tmp}/link.nc"],
+     "is a symbolic link (to "),
+    (["relax", "--mach", "3", "--n-side", "8", "--out", "{tmp}/pipe"],
+     "is a named pipe, not a regular file"),
+    (["analyse", "{series}", "--out", "{tmp}/c3.nc.lock"], "another output's lock or checkpoint"),
+    (["analyse", "{series}", "--out", "{tmp}/c3.nc.checkpoint"],
+     "another output's lock or checkpoint"),
+    (["relax", "--mach", "3", "--n-side", "8", "--out", "{tmp}/" + "a" * 240 + ".nc"],
+     "the file name is 243 bytes, too long: at most 231"),
+    (["relax", "--mach", "3", "--n-side", "8", "--out", "{tmp}/bad\udcff.nc"],
+     "the file name is not valid UTF-8 text"),
 ]
 
 
 @pytest.mark.parametrize("argv, words", NEVER_LOST)
 def test_no_output_overwrites_an_input_or_goes_nowhere(files, tmp_path, capsys, argv, words):
     """Each is refused before any work with exit 2 and one line that names the option,
-    no traceback, and the input byte for byte unchanged."""
+    no traceback, the input byte for byte unchanged, and a link or a pipe under the
+    output's name left as it was (an atomic write would have replaced it)."""
+    import os
+
     state, series = files
     copy = tmp_path / "copy.nc"
     copy.write_bytes(state.read_bytes())
+    (tmp_path / "link.nc").symlink_to(copy)
+    os.mkfifo(tmp_path / "pipe")
     argv = [a.format(state=state, series=series, tmp=tmp_path, copy=copy) for a in argv]
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err and err.count("\n") == 1, err
     assert copy.read_bytes() == state.read_bytes()
+    assert (tmp_path / "link.nc").is_symlink() and (tmp_path / "pipe").is_fifo()
     assert not (tmp_path / "c1.nc").exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith((".lock", ".checkpoint"))]
 
 
 def test_a_second_run_on_the_same_output_is_refused_naming_the_first(files, tmp_path):
@@ -232,6 +256,34 @@ def test_sigterm_while_a_run_loads_leaves_no_lock_and_no_output(files, tmp_path)
     assert run.returncode == 128 + signal.SIGTERM, err
     assert "SIGTERM" in err and "Traceback" not in err, err
     assert not lock.exists() and not out.exists()
+
+
+@pytest.mark.slow
+def test_sigterm_while_numba_compiles_stops_the_command_at_once(files, tmp_path):
+    """SIGTERM while numba compiles the engine (an empty cache): the command exits 128 + 15
+    within seconds, with one line and no lock or output left. An exception raised in the
+    handler used to be swallowed inside the compiler, and the process went on."""
+    import os
+    import time
+
+    state, _ = files
+    out = tmp_path / "compiling.nc"
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cold-cache")}
+    run = subprocess.Popen([sys.executable, "-m", "sph", "shear", str(state), "--eta0", "1e-2",
+                            "--steps", "200", "--sample-every", "20", "--quiet", "--out",
+                            str(out)], stderr=subprocess.PIPE, text=True, env=env)
+    cache = tmp_path / "cold-cache"
+    while run.poll() is None and not cache.exists():  # numba has begun to compile
+        time.sleep(0.01)
+    time.sleep(0.5)
+    sent = time.monotonic()
+    run.terminate()
+    err = run.communicate(timeout=60)[1]
+    assert run.returncode == 128 + signal.SIGTERM, err
+    assert time.monotonic() - sent < 5, "the command went on after SIGTERM"
+    assert "SIGTERM" in err and "Traceback" not in err and "Exception ignored" not in err, err
+    assert not (tmp_path / "compiling.nc.lock").exists() and not out.exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".compiling")]
 
 
 def test_a_bad_checkpoint_interval_in_the_environment_is_refused_by_runs_only(

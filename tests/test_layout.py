@@ -99,7 +99,10 @@ def test_the_schema_bounds_are_the_engines_bounds():
     accepts is not refused later in a job."""
     import yaml
 
-    from sph.analysis.point import MIN_PDF_BINS
+    from sph.analysis.point import MAX_PDF_BINS, MIN_PDF_BINS, MIN_PDF_SPAN
 
     schema = yaml.safe_load((PACKAGE_DIR.parent / "workflow/schemas/config.schema.yaml").read_text())
-    assert schema["properties"]["analysis"]["properties"]["pdf_bins"]["minimum"] == MIN_PDF_BINS
+    analysis = schema["properties"]["analysis"]["properties"]
+    assert analysis["pdf_bins"]["minimum"] == MIN_PDF_BINS
+    assert analysis["pdf_bins"]["maximum"] == MAX_PDF_BINS
+    assert analysis["pdf_span"]["minimum"] == MIN_PDF_SPAN

@@ -110,8 +110,11 @@ def _rdf(series: xr.Dataset, cut_time: float) -> tuple[np.ndarray, np.ndarray]:
                                         int(a["n_particles"]), float(a["box_length"]) ** 2)
 
 
-#: fewest bins of the a_x PDF (also the config schema's minimum of analysis.pdf_bins)
-MIN_PDF_BINS = 5
+#: fewest and most bins of the a_x PDF (also the config schema's bounds of
+#: analysis.pdf_bins: 2**31 bins took all of a machine's memory), and the narrowest span
+#: in standard deviations (a span of 1e-300 leaves every sample outside: an all-zero PDF)
+MIN_PDF_BINS, MAX_PDF_BINS = 5, 10_000
+MIN_PDF_SPAN = 1.0
 
 
 class KeptWindow(NamedTuple):
@@ -161,8 +164,12 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     figures and the findings then mark the point failed instead of using it.
     """
     bins = positive_int("bins", bins, minimum=MIN_PDF_BINS)
-    if not (isinstance(span, int | float | np.floating) and math.isfinite(span) and span > 0):
-        raise ParameterError(f"span = {span!r} is not allowed: a number of standard deviations > 0")
+    if bins > MAX_PDF_BINS:
+        raise ParameterError(f"bins = {bins} is not allowed: at most {MAX_PDF_BINS}")
+    if not (isinstance(span, int | float | np.floating) and math.isfinite(span)
+            and span >= MIN_PDF_SPAN):
+        raise ParameterError(f"span = {span!r} is not allowed: a number of standard deviations "
+                             f">= {MIN_PDF_SPAN:g}")
     point = point_dataset(measurements(series, bins, span), _coordinates(series, bins, span))
     attrs = series.attrs
     model = {k: attrs[k].item() if hasattr(attrs[k], "item") else attrs[k] for k in MODEL_ATTRS}

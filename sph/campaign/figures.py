@@ -23,6 +23,8 @@ window drifts are boxed in orange, both listed under the plot; points whose run 
 and are listed under the plot in grey, with a grey line at their eta0.
 """
 
+from pathlib import Path
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -33,6 +35,7 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from ..analysis import statistics as analysis  # noqa: E402
+from ..data.netcdf import atomic  # noqa: E402
 
 MARKERS = {"eta_kin": ("o", "C0", r"$\eta_{\rm kin}$"), "eta_pot": ("s", "C1", r"$\eta_{\rm pot}$"),
            "eta_diss": ("^", "C2", r"$\eta_{\rm diss}$"), "eta_total": ("D", "k", r"$\eta$"),
@@ -419,7 +422,10 @@ FORMATS = frozenset(FigureCanvasBase.get_supported_filetypes())
 
 
 def save(fig, paths) -> None:
-    """Write ``fig`` to every path (format from the suffix) and close it."""
-    for path in paths:
-        fig.savefig(path, dpi=150)
-    plt.close(fig)
+    """Write ``fig`` to every path (format from the suffix; atomically) and close it."""
+    try:
+        for path in map(Path, paths):
+            with atomic(path) as tmp:
+                fig.savefig(tmp, dpi=150, format=path.suffix.lstrip("."))
+    finally:
+        plt.close(fig)

@@ -16,11 +16,13 @@ fingerprints (:mod:`sph.data.fingerprint`) and a run does not load the plotting 
 import argparse
 import importlib
 import inspect
+import os
 import signal
 import sys
 
-from ..data.outputs import claimed
-from ..errors import InputError, RunFailed, RunInterrupted
+from ..data.netcdf import abandon_writes
+from ..data.outputs import claimed, release_claims
+from ..errors import InputError, ParameterError, RunFailed, RunInterrupted, WriteFailed
 
 #: command-line arguments that name files a command reads, and files it writes
 INPUTS = ("state", "series", "points", "summary", "timestep", "resolution", "sizes", "replicas", "waves",
@@ -74,26 +76,43 @@ def parser(argv) -> argparse.ArgumentParser:
 
 
 def _unwind(signum, frame):
-    """SIGTERM outside a run's own handling (while a command loads, say): exit through the
-    ``with`` blocks, so that the output locks are released and their files removed (outputs
-    are written atomically, so none is left half-written)."""
-    print(f"sph: stopped by {signal.Signals(signum).name} outside a run's steps; no partial "
-          "output is left", file=sys.stderr)
-    raise SystemExit(128 + signum)
+    """SIGTERM or SIGINT outside a run's own handling (while a command loads, or numba
+    compiles): remove the output locks and the temporary files of the writes under way,
+    say so, and exit at once with 128 + signal. It never raises: an exception raised where
+    the signal lands (inside a compile callback, say) can be swallowed, and the process
+    would go on."""
+    release_claims()
+    abandon_writes()
+    os.write(2, f"sph: stopped by {signal.Signals(signum).name} outside a run's steps; no "
+                "partial output is left\n".encode())
+    os._exit(128 + signum)
+
+
+def _numba_threads_checked() -> None:
+    """NUMBA_NUM_THREADS, if set, must be a whole number >= 1 (numba fails at import)."""
+    value = os.environ.get("NUMBA_NUM_THREADS")
+    if value is not None and not (value.strip().isdigit() and int(value) >= 1):
+        raise ParameterError(f"NUMBA_NUM_THREADS = {value!r} is not allowed: a whole number "
+                             ">= 1, or unset")
 
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
-    args = parser(argv).parse_args(argv)
     try:
-        previous = signal.signal(signal.SIGTERM, _unwind)
+        previous = {s: signal.signal(s, _unwind) for s in (signal.SIGTERM, signal.SIGINT)}
     except ValueError:  # not the main thread: signals are not ours to handle
-        previous = None
+        previous = {}
     try:
+        try:
+            _numba_threads_checked()
+        except InputError as err:
+            print(f"sph: error: {err}", file=sys.stderr)
+            return 2
+        args = parser(argv).parse_args(argv)
         return _run(args)
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
 
 
 def _run(args) -> int:
@@ -102,10 +121,11 @@ def _run(args) -> int:
         with claimed(_files(args, OUTPUTS), _files(args, INPUTS)):
             args.handler(args)
     except BrokenPipeError:  # the reader went away (sph info F | head): not an error
-        import os
-
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        _silence_stdout()
         return 0
+    except WriteFailed as err:
+        print(f"sph {args.command}: failed: {err}", file=sys.stderr)
+        return 1
     except InputError as err:
         print(f"sph {args.command}: error: {err}", file=sys.stderr)
         return 2
@@ -122,3 +142,23 @@ def _run(args) -> int:
                   file=sys.stderr)
         return 1
     return 0
+
+
+
+def write_stdout(text: str) -> None:
+    """Write ``text`` to standard output and flush it, so that a full device (sph info F >
+    /dev/full) is a :class:`WriteFailed` in one line, not a traceback at exit."""
+    try:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        raise
+    except OSError as err:
+        _silence_stdout()
+        raise WriteFailed(f"cannot write to standard output ({err.strerror})") from None
+
+
+def _silence_stdout() -> None:
+    """Point standard output at /dev/null, so that the interpreter's last flush at exit
+    does not fail again on what is left in its buffer."""
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

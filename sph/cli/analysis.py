@@ -12,9 +12,9 @@ from ..campaign.cost import campaign_cost, cost_csv, cost_summary
 from ..campaign.summary import open_points, study_summary, summarize, wave_summary
 from ..campaign.timestep_check import timestep_check, timestep_table
 from ..data.contract import STUDIES
-from ..data.netcdf import read_dataset, write_dataset
+from ..data.netcdf import atomic, read_dataset, write_dataset, write_text
 from ..data.provenance import provenance_attrs
-from ..errors import ParameterError
+from ..errors import FileContractError, ParameterError
 from . import default_of
 
 
@@ -105,8 +105,9 @@ def _analyse(args) -> None:
 def _timestep_check(args) -> None:
     points = open_points(args.points)
     check = timestep_check(points, args.dt_factor, args.looks)
-    write_dataset(check, args.out)
-    Path(args.csv).write_text(timestep_table(points, check))
+    with atomic(args.out) as out:  # both files or neither
+        write_dataset(check, out)
+        write_text(args.csv, timestep_table(points, check))
 
 
 def _summarize(args) -> None:
@@ -128,13 +129,16 @@ def _study_summary(args) -> None:
 
 
 def _findings(args) -> None:
-    findings = paper_findings(read_dataset(args.summary, kind="summary"))
+    try:
+        findings = paper_findings(read_dataset(args.summary, kind="summary"))
+    except FileContractError as err:
+        raise FileContractError(f"{args.summary}: {err}") from None
     for path, over in ((args.resolution, "kappa"), (args.sizes, "n_side")):
         findings += (study_findings(read_dataset(path, kind=STUDIES[over].kind), over) if path
                      else absent_study(over))
     footer = cost_summary(campaign_cost(_folder(args.benchmarks))) if args.benchmarks else ""
     page = findings_markdown if args.out.endswith(".md") else findings_html
-    Path(args.out).write_text(page(findings, args.title, footer))
+    write_text(args.out, page(findings, args.title, footer))
 
 
 def _folder(path: str) -> Path:
@@ -145,4 +149,4 @@ def _folder(path: str) -> Path:
 
 
 def _cost(args) -> None:
-    Path(args.out).write_text(cost_csv(campaign_cost(_folder(args.benchmarks))))
+    write_text(args.out, cost_csv(campaign_cost(_folder(args.benchmarks))))

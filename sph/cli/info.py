@@ -3,6 +3,7 @@
 import json
 
 from ..data.netcdf import read_dataset
+from . import write_stdout
 
 
 def register(sub) -> None:
@@ -17,12 +18,11 @@ def _info(args) -> None:
     ds = read_dataset(args.file)
     attrs = {k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items()}
     if args.json:
-        print(json.dumps(attrs, indent=1, sort_keys=True, default=str))
+        write_stdout(json.dumps(attrs, indent=1, sort_keys=True, default=str) + "\n")
         return
-    print(f"{args.file}: {attrs.get('sph_kind', 'unknown kind')}")
-    for key, value in attrs.items():
-        if key != "config_json":
-            print(f"  {key} = {value}")
-    print("variables:")
-    for name, var in ds.data_vars.items():
-        print(f"  {name}{tuple(var.dims)} [{var.attrs.get('units', '')}]")
+    lines = [f"{args.file}: {attrs.get('sph_kind', 'unknown kind')}",
+             *(f"  {key} = {value}" for key, value in attrs.items() if key != "config_json"),
+             "variables:",
+             *(f"  {name}{tuple(var.dims)} [{var.attrs.get('units', '')}]"
+               for name, var in ds.data_vars.items())]
+    write_stdout("\n".join(lines) + "\n")

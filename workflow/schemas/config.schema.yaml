@@ -317,11 +317,12 @@ properties:
         description: number of bins of the PDF of a_x / sigma
         type: integer
         minimum: 5
+        maximum: 10000
         default: 81
       pdf_span:
         description: the PDF covers -span..span standard deviations
         type: number
-        exclusiveMinimum: 0
+        minimum: 1
         default: 10.0
   figures:
     description: what the figures show (the PDF's bins and range are analysis.pdf_bins and analysis.pdf_span)
