@@ -77,10 +77,11 @@ class Params:
     shear_rate  imposed shear rate [1/time]
     rho0        reference density [mass/length^2]
     box_length  L [length]
-    dt          time step [time]; None chooses it (see :mod:`sph.engine.timestep`)
+    dt          time step [time]; None chooses it (see :mod:`sph.run.timestep`)
     seed        seed of the initial perturbation
     skin        Verlet skin as a fraction of h (the engine widens it where the list lasts
-                under 8 steps; 0.05: a calm step at N = 1024 costs 0.9 of one with 0.1)
+                under 8 steps; 0.05: fewer listed pairs for more frequent rebuilds, the
+                faster calm step, docs/performance.md)
     boundary    "lees-edwards" (sheared at shear_rate) or "periodic" (no shear: the
                 relaxation and the shear wave); c_s is set by shear_rate either way
     """
