@@ -1,11 +1,9 @@
 """Runs that survive: checkpoints with bit-for-bit resume, blow-up diagnosis, bad files."""
 
 import os
-import random
 import signal
 import subprocess
 import sys
-import threading
 import time
 
 import numpy as np
@@ -58,15 +56,31 @@ def start_and_wait_for_checkpoint(cmd, checkpoint, timeout=120):
     return proc
 
 
+def saved_steps(checkpoint) -> int:
+    """The steps a checkpoint holds (0 while there is none; it is replaced atomically)."""
+    try:
+        return int(sph.read_dataset(checkpoint, kind="checkpoint").attrs["value_steps"])
+    except (sph.FileContractError, KeyError):
+        return 0
+
+
 @pytest.mark.slow
-def test_sigkill_at_a_random_point_then_resume_is_bit_for_bit(state_file, uninterrupted, tmp_path):
-    """Killed with SIGKILL (no chance to save) somewhere after its first periodic
-    checkpoint, the same command resumes from the last checkpoint; the final
-    series equals the uninterrupted run's to the bit."""
+def test_sigkill_after_a_known_checkpoint_then_resume_is_bit_for_bit(state_file, uninterrupted,
+                                                                     tmp_path):
+    """Killed with SIGKILL (no chance to save) once its checkpoint holds 10000 of the 30000
+    steps: frozen there (SIGSTOP) and killed, so the kill never races the run's end. The
+    same command resumes from the last checkpoint; the final series equals the
+    uninterrupted run's to the bit."""
     out = tmp_path / "series.nc"
+    checkpoint = tmp_path / "series.nc.checkpoint"
     cmd = shear_command(state_file, out, "--checkpoint-every", "500")
-    proc = start_and_wait_for_checkpoint(cmd, tmp_path / "series.nc.checkpoint")
-    time.sleep(random.Random().uniform(0.0, 0.8))
+    proc = start_and_wait_for_checkpoint(cmd, checkpoint)
+    deadline = time.monotonic() + 120
+    while saved_steps(checkpoint) < 10000:
+        assert proc.poll() is None and time.monotonic() < deadline
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGSTOP)
+    assert saved_steps(checkpoint) < 30000
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert not out.exists()
@@ -123,15 +137,21 @@ def test_relaxation_interrupted_and_resumed_equals_uninterrupted(tmp_path):
     checkpoint, gives the same state to the bit."""
     params = sph.Params(n_side=16, mach=0.1)
     reference = sph.relax(params, progress=False)
-    ckpt = Checkpointer(tmp_path / "relax.ckpt", every_steps=10**9)
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGTERM))
-    timer.start()
+
+    class SignalAtFirstSave(Checkpointer):
+        """Sends SIGTERM to this process right after its first periodic save: the run
+        stops at the end of the next cycle, a known point."""
+
+        def save(self, payload, steps):
+            super().save(payload, steps)
+            if not hasattr(self, "signalled"):
+                self.signalled = steps
+                os.kill(os.getpid(), signal.SIGTERM)
+
+    ckpt = SignalAtFirstSave(tmp_path / "relax.ckpt", every_steps=1, every_seconds=0)
     with pytest.raises(RunInterrupted):
-        # slow the cycles down just enough for the signal to land mid-run
-        sph.relax(params, progress=False, checkpoint=ckpt, cycle_sound_times=10.0,
-                  calm_tol=1e-12, max_steps=10**7)
-    timer.join()
-    assert ckpt.path.exists()
+        sph.relax(params, progress=False, checkpoint=ckpt, calm_tol=1e-12, max_steps=10**7)
+    assert ckpt.path.exists() and ckpt.signalled > 0
     with pytest.raises(sph.FileContractError, match="another run"):
         sph.relax(params, progress=False, checkpoint=ckpt)  # other calm_tol: other run
     resumed = sph.relax(params, progress=False, checkpoint=Checkpointer(tmp_path / "none"))
