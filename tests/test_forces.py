@@ -127,6 +127,7 @@ def test_eos_by_products_is_pow_to_round_off(gamma):
     assert np.all(np.abs(got - 2.0 * (power - 1.0)) <= gamma * ulp)
 
 
+@pytest.mark.slow  # a compile and a run per scheme
 @pytest.mark.parametrize("kernel", ["lucy", "cubic"])
 def test_continuity_density_advances_at_the_reference_rate(kernel):
     """One step with the continuity density, random positions and velocities in a sheared
@@ -160,6 +161,7 @@ def test_pair_forces_conserve_momentum_exactly(kernel, viscous_force):
     assert abs(engine.fx.sum()) < 1e-12 * scale and abs(engine.fy.sum()) < 1e-12 * scale
 
 
+@pytest.mark.slow  # a compile and a run per scheme
 @pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS]
                          + [("lucy", v) for v in list(VISCOUS_FORCES)[1:]])
 def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel, viscous_force):
@@ -198,6 +200,7 @@ def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel, vi
     np.testing.assert_allclose(matrix, matrix.T, atol=1e-9 * np.abs(matrix).max())
 
 
+@pytest.mark.slow  # a compile and a run per scheme
 @pytest.mark.parametrize("kernel, viscous_force", [(k, "espanol-revenga") for k in KERNELS][1:]
                          + [("quintic", v) for v in list(VISCOUS_FORCES)[1:]])
 @pytest.mark.parametrize("kappa", [3.0, 4.5])

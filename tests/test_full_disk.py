@@ -52,7 +52,8 @@ def disk(tmp_path):
         pytest.skip("mounting a small tmpfs needs root")
     _mount(where)
     yield where
-    subprocess.run(["umount", "--lazy", str(where)], check=True)
+    if subprocess.run(["umount", str(where)]).returncode != 0:  # busy: a test failed mid-write
+        subprocess.run(["umount", "--lazy", str(where)], check=True)
 
 
 @pytest.fixture(scope="module")

@@ -42,11 +42,13 @@ def test_equal_means_stop_at_the_first_look():
     assert found[0] is None and found[1] == "equivalent", found
 
 
+@pytest.mark.slow
 def test_a_known_shift_stops_as_different():
     """eta_pot moved by 15% of itself (150 standard errors, beyond its 10% margin)."""
     assert _looks(3e-3)[1] == "different"
 
 
+@pytest.mark.slow
 def test_a_shift_on_the_margin_stays_undecided_to_the_cap():
     """eta_pot moved by exactly its margin: the interval always straddles it."""
     margin = MARGINS["eta_pot"].rel * PARTS[1]
