@@ -34,6 +34,30 @@ def files(tmp_path_factory):
     return state, series
 
 
+@pytest.fixture(scope="module")
+def inputs(files, tmp_path_factory):
+    """The inputs of the bad-input rows, made once (the rows only read them): the state and
+    series, two points of the series, and states and series edited to be wrong."""
+    state, series = files
+    tmp = tmp_path_factory.mktemp("inputs")
+    paths = {name: tmp / f"{name}.nc" for name in ("point", "point2", "edited", "few",
+                                                   "nomach", "old", "other", "outside")}
+    assert main(["analyse", str(series), "--out", str(paths["point"])]) == 0
+    assert main(["analyse", str(series), "--bins", "41", "--out", str(paths["point2"])]) == 0
+    ds = sph.read_dataset(state)
+    # a series without a final state; a state of another model; edited, cut, without its
+    # Mach number; positions outside the box
+    sph.read_dataset(series).drop_vars(["final_x", "final_y", "final_vx", "final_vy"]).to_netcdf(
+        paths["old"])
+    ds.assign_attrs(gamma=3.0).to_netcdf(paths["other"])
+    ds.assign_attrs(n_side="abc").to_netcdf(paths["edited"])
+    ds.isel(particle=slice(0, 100)).to_netcdf(paths["few"])
+    ds.drop_attrs(deep=False).assign_attrs({k: v for k, v in ds.attrs.items()
+                                            if k != "mach"}).to_netcdf(paths["nomach"])
+    ds.assign(x=ds["x"] * 1e6).to_netcdf(paths["outside"])
+    return {"state": state, "series": series, **paths}
+
+
 def test_series_follows_the_contract(files):
     state, series = files
     ds = sph.read_dataset(series, kind="series")
@@ -141,27 +165,10 @@ def test_info_prints_parameters_and_provenance(files, capsys):
     (["timestep-check", "{point}", "{point2}", "--dt-factor", "0.5", "--out", "{tmp}/x.nc",
       "--csv", "{tmp}/x.csv"], "do not combine into one grid"),
 ])
-def test_bad_input_gets_a_clear_error(files, tmp_path, capsys, argv, words):
+def test_bad_input_gets_a_clear_error(files, inputs, tmp_path, capsys, argv, words):
     """Exit 2, one line naming what is wrong, no traceback, no output."""
-    state, series = files
-    point, point2 = tmp_path / "point.nc", tmp_path / "point2.nc"
-    assert main(["analyse", str(series), "--out", str(point)]) == 0
-    assert main(["analyse", str(series), "--bins", "41", "--out", str(point2)]) == 0
-    ds = sph.read_dataset(state)
-    edited, few, nomach = tmp_path / "edited.nc", tmp_path / "few.nc", tmp_path / "nomach.nc"
-    old, other = tmp_path / "old.nc", tmp_path / "other.nc"  # a series without a final state
-    sph.read_dataset(series).drop_vars(["final_x", "final_y", "final_vx", "final_vy"]).to_netcdf(old)
-    ds.assign_attrs(gamma=3.0).to_netcdf(other)  # a state of another model
-    ds.assign_attrs(n_side="abc").to_netcdf(edited)
-    ds.isel(particle=slice(0, 100)).to_netcdf(few)
-    ds.drop_attrs(deep=False).assign_attrs({k: v for k, v in ds.attrs.items()
-                                            if k != "mach"}).to_netcdf(nomach)
-    outside = tmp_path / "outside.nc"
-    ds.assign(x=ds["x"] * 1e6).to_netcdf(outside)
     capsys.readouterr()
-    argv = [a.format(state=state, series=series, tmp=tmp_path, point=point, point2=point2,
-                     edited=edited, few=few, nomach=nomach, old=old, other=other,
-                     outside=outside) for a in argv]
+    argv = [a.format(tmp=tmp_path, **inputs) for a in argv]
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err and err.count("\n") == 1, err
