@@ -72,6 +72,7 @@ BAD_CONFIGS = {
     "campaign name too long": (f"campaign: {'c' * 300}\n", "campaign = 'ccc"),
     "title with a NUL": ('title: "a\\0b"\n', "title = 'a\\x00b'"),
     "seed beyond 32 bits": ("seeds: [100000000000000000000]\n", "seeds[0]"),
+    "relaxation shorter than its cycle": ("relax: {max_steps: 1}\n", "max_steps = 1"),
     "PDF bins beyond memory": ("analysis: {pdf_bins: 2147483648}\n", "analysis.pdf_bins"),
     "PDF span below a standard deviation": ("analysis: {pdf_span: 1.0e-300}\n",
                                             "analysis.pdf_span"),

@@ -141,6 +141,8 @@ def test_info_prints_parameters_and_provenance(files, capsys):
     (["shear", "{state}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",
       "--checkpoint-minutes", "nan", "--out", "{tmp}/x.nc"], "--checkpoint-minutes = nan"),
     (["shear", "{state}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",
+      "--checkpoint-minutes", "1e-300", "--out", "{tmp}/x.nc"], "--checkpoint-minutes = 1e-300"),
+    (["shear", "{state}", "--eta0", "1e-3", "--steps", "20", "--sample-every", "10",
       "--checkpoint-every", "-1", "--out", "{tmp}/x.nc"], "--checkpoint-every = -1"),
     (["analyse", "{series}", "--bins", "0", "--out", "{tmp}/x.nc"], "bins = 0"),
     (["analyse", "{series}", "--span", "-1", "--out", "{tmp}/x.nc"], "span = -1.0"),

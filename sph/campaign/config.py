@@ -14,6 +14,7 @@ import yaml
 from ..data.contract import format_value
 from ..errors import ConfigError, ParameterError
 from ..run.params import Params
+from ..run.relax import relaxation_settings
 
 
 def _key_path(path) -> str:
@@ -228,10 +229,16 @@ def check_config(config: dict) -> None:
              config["schemes"]["models"])):
         for n_side, kappa, mach, scheme in itertools.product(n_sides, kappas, machs, schemes):
             try:
-                Params(n_side=int(n_side), kappa=float(kappa), **scheme,
-                       gamma=float(model["gamma"]), mach=float(mach))
+                params = Params(n_side=int(n_side), kappa=float(kappa), **scheme,
+                                gamma=float(model["gamma"]), mach=float(mach))
             except ParameterError as err:
                 raise ConfigError(f"config error: {key}: {err}") from None
+            try:  # the relaxation this model runs, checked as sph relax checks it
+                relaxation_settings(params, eta0=float(config["relax"]["eta0"]),
+                                    max_steps=config["relax"]["max_steps"])
+            except ParameterError as err:
+                raise ConfigError(f"config error: relax (for {key} at n_side {n_side}, kappa "
+                                  f"{kappa:g}, Ma {mach:g}): {err}") from None
     for i, mach in enumerate(config["wave"]["mach"]):
         if not _in_grid(mach, config["mach"]):
             raise ConfigError(f"config error: wave.mach[{i}] = {mach!r} is not allowed: it must "

@@ -127,6 +127,10 @@ def _checkpoint_options(parser) -> None:
     group.add_argument("--no-checkpoint", action="store_true", help="no checkpoints, no resume")
 
 
+#: the shortest time between checkpoints [minutes] (0.06 s; the tests use 0.005)
+MIN_CHECKPOINT_MINUTES = 0.001
+
+
 def _checkpoint_minutes(args) -> float:
     """--checkpoint-minutes, else SPH_CHECKPOINT_MINUTES, else 10: a finite number >= 0."""
     if args.checkpoint_minutes is not None:
@@ -137,9 +141,10 @@ def _checkpoint_minutes(args) -> float:
         minutes = float(value)
     except ValueError:
         minutes = math.nan
-    if not (math.isfinite(minutes) and minutes >= 0):
-        raise ParameterError(f"{where} = {value!r} is not allowed: a number of minutes >= 0 "
-                             "(0: checkpoints by steps only)")
+    if not (math.isfinite(minutes) and (minutes == 0 or minutes >= MIN_CHECKPOINT_MINUTES)):
+        raise ParameterError(f"{where} = {value!r} is not allowed: a number of minutes, 0 "
+                             f"(checkpoints by steps only) or at least {MIN_CHECKPOINT_MINUTES:g} "
+                             "(a checkpoint at every block would slow the run tenfold)")
     return minutes
 
 

@@ -20,6 +20,33 @@ from .params import Params
 from .timestep import TimeStep, choose_time_step
 
 
+def relaxation_settings(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
+                        order_tol: float = 10.0, calm_tol: float = 1e-3,
+                        cycle_sound_times: float = 10.0,
+                        max_steps: int = 200_000) -> tuple[TimeStep, dict]:
+    """The relaxation's time step and settings, each option checked: the one place that
+    :func:`relax` and the campaign's config check (``relax.eta0``, ``relax.max_steps``)
+    refuse a relaxation that cannot run, naming the option (at least one cycle of steps)."""
+    if not (math.isfinite(eta0) and eta0 > 0):
+        raise ParameterError(f"relaxation eta0 = {eta0!r} is not allowed: eta0 must be > 0")
+    if not (math.isfinite(displacement) and displacement > 0):
+        raise ParameterError(f"displacement = {displacement!r} is not allowed: > 0 spacings")
+    for name, value in (("order_tol", order_tol), ("calm_tol", calm_tol),
+                        ("cycle_sound_times", cycle_sound_times)):
+        if not (math.isfinite(value) and value > 0):
+            raise ParameterError(f"{name} = {value!r} is not allowed: must be > 0")
+    max_steps = positive_int("max_steps", max_steps)
+    step = choose_time_step(params, eta0=eta0)
+    cycle = max(10, math.ceil(cycle_sound_times * params.spacing / (params.c_s * step.dt)))
+    if max_steps < cycle:
+        raise ParameterError(f"max_steps = {max_steps} is not allowed: the relaxation is judged "
+                             f"after each cycle of {cycle} steps, so at least {cycle} are needed")
+    return step, {"relax_eta0": eta0, "relax_displacement": displacement,
+                  "relax_order_tol": order_tol, "relax_calm_tol": calm_tol,
+                  "relax_cycle_steps": cycle, "relax_max_steps": max_steps,
+                  "relax_dt": step.dt, "relax_dt_source": step.source}
+
+
 def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
           order_tol: float = 10.0, calm_tol: float = 1e-3, cycle_sound_times: float = 10.0,
           max_steps: int = 200_000, progress: bool = True,
@@ -38,24 +65,9 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
     Raises :class:`RelaxationError` if ``max_steps`` pass first. With a
     ``checkpoint``, the run saves itself and resumes as :func:`sph.run.shear.shear` does.
     """
-    if not (math.isfinite(eta0) and eta0 > 0):
-        raise ParameterError(f"relaxation eta0 = {eta0!r} is not allowed: eta0 must be > 0")
-    if not (math.isfinite(displacement) and displacement > 0):
-        raise ParameterError(f"displacement = {displacement!r} is not allowed: > 0 spacings")
-    for name, value in (("order_tol", order_tol), ("calm_tol", calm_tol),
-                        ("cycle_sound_times", cycle_sound_times)):
-        if not (math.isfinite(value) and value > 0):
-            raise ParameterError(f"{name} = {value!r} is not allowed: must be > 0")
-    max_steps = positive_int("max_steps", max_steps)
-    step = choose_time_step(params, eta0=eta0)
-    cycle = max(10, math.ceil(cycle_sound_times * params.spacing / (params.c_s * step.dt)))
-    if max_steps < cycle:
-        raise ParameterError(f"max_steps = {max_steps} is not allowed: the relaxation is judged "
-                             f"after each cycle of {cycle} steps, so at least {cycle} are needed")
-    settings = {"relax_eta0": eta0, "relax_displacement": displacement,
-                "relax_order_tol": order_tol, "relax_calm_tol": calm_tol,
-                "relax_cycle_steps": cycle, "relax_max_steps": max_steps,
-                "relax_dt": step.dt, "relax_dt_source": step.source}
+    step, settings = relaxation_settings(
+        params, eta0=eta0, displacement=displacement, order_tol=order_tol, calm_tol=calm_tol,
+        cycle_sound_times=cycle_sound_times, max_steps=max_steps)
     return _Relaxation(params, step, settings, checkpoint=checkpoint, progress=progress).run()
 
 
