@@ -144,7 +144,6 @@ def _run(args) -> int:
     return 0
 
 
-
 def write_stdout(text: str) -> None:
     """Write ``text`` to standard output and flush it, so that a full device (sph info F >
     /dev/full) is a :class:`WriteFailed` in one line, not a traceback at exit."""
