@@ -1,7 +1,8 @@
 """The time-step check's repeat as a sequential equivalence test (sph.campaign.sequential):
 on synthetic series it stops early on equal means, stops on a known shift, and stays
-undecided to its cap on a shift equal to the margin; its false-pass rate, simulated, stays
-within that of one test at z = 2."""
+undecided to its cap on a shift equal to the margin, or, with its futility rule, stops
+there as undecidable; its false-pass rate, simulated, stays within that of one test at
+z = 2, and the futility rule never adds to it."""
 
 import numpy as np
 import pytest
@@ -9,30 +10,26 @@ from scipy.stats import norm
 
 from sph.analysis.point import analyse_run
 from sph.analysis.verdict import MARGINS, Z, equivalent, z_for_looks
-from sph.campaign.sequential import EquivalentTo, looks_schedule
+from sph.campaign.sequential import (NEEDED, EquivalentTo, decidable_by_cap, head,
+                                     looks_schedule)
 from sph.errors import InputError
 from .test_campaign import fake_series
 
 PARTS = (0.01, 0.02, 0.03)  # eta_kin, eta_pot, eta_diss; the margin of eta_pot is 2e-3
 
 
-def head(series, records):
-    """The series as a run writes it after ``records`` records: the samples up to then."""
-    end = float(series["time"][records - 1])
-    return series.isel(time=slice(0, records), sample=series["sample_time"].values <= end,
-                       rdf_time=series["rdf_time"].values <= end)
-
-
-def _looks(shift, looks=10, n=4000):
+def _looks(shift, looks=10, n=4000, futility=0.0):
     """The reference point at dt and what each look of a repeat (eta_pot moved by
     ``shift``) returns, n / looks records apart (no look before a fifth); 1000 particles'
-    samples a time, so that the kurtoses are decided too."""
+    samples a time, so that the kurtoses are decided too. ``futility`` 0: no quantity is
+    given up before the cap."""
     reference = analyse_run(fake_series(PARTS, seed=1, particles=1000))
     repeat = fake_series((PARTS[0], PARTS[1] + shift, PARTS[2]), seed=2, dt_factor=0.5,
                          particles=1000)
-    rule = EquivalentTo(reference, looks=looks, min_steps=int(repeat["step"][n // 5 - 1]))
+    rule = EquivalentTo(reference, looks=looks, min_steps=int(repeat["step"][n // 5 - 1]),
+                        cap=int(repeat["step"][-1]), futility=futility)
     every = n // looks
-    return [rule(head(repeat, k * every)) for k in range(1, looks)]
+    return [rule(head(repeat, int(repeat["step"][k * every - 1]))) for k in range(1, looks)]
 
 
 def test_equal_means_stop_at_the_first_look():
@@ -50,9 +47,40 @@ def test_a_known_shift_stops_as_different():
 
 @pytest.mark.slow
 def test_a_shift_on_the_margin_stays_undecided_to_the_cap():
-    """eta_pot moved by exactly its margin: the interval always straddles it."""
+    """eta_pot moved by exactly its margin: the interval always straddles it. Without the
+    futility rule the repeat runs to its cap; with it, it stops at its second look (the
+    first two both find it out of reach) as undecidable, naming eta_pot: at the margin,
+    neither verdict is within reach."""
     margin = MARGINS["eta_pot"].rel * PARTS[1]
     assert all(v is None for v in _looks(margin)), _looks(margin)
+    found = _looks(margin, futility=0.1)
+    assert found[:2] == [None, None] and found[2] == "undecidable by the cap: eta_pot", found
+
+
+def test_the_chance_of_a_decision_at_the_cap():
+    """decidable_by_cap, against cases whose answer is known: an error at the cap wider
+    than the margin leaves only "different" (out of reach at no difference, certain far
+    beyond the margin); a repeat already at its cap (shrink 1) is decided or not; with
+    errors far below the margin, no difference is all but certain to pass, and a
+    difference on the margin may yet be decided early (its true value may lie either
+    side) but is out of reach near the cap; the sign of the difference does not matter."""
+    z = z_for_looks(10)
+    assert decidable_by_cap(0.0, 0.5, 1.0, 0.5, 1.0, z) < 1e-3
+    assert decidable_by_cap(10.0, 0.5, 1.0, 0.5, 1.0, z) > 1 - 1e-6
+    assert decidable_by_cap(0.0, 0.01, 0.01, 1.0, 1.0, z) == 1.0
+    assert decidable_by_cap(1.0, 0.01, 0.01, 1.0, 1.0, z) == 0.0
+    early, late = (decidable_by_cap(1.0, 0.001, 0.01, shrink, 1.0, z) for shrink in (0.3, 0.8))
+    assert early > 0.1 > 0.01 > late, (early, late)
+    assert decidable_by_cap(0.0, 0.01, 0.1, 0.3, 1.0, z) > 0.999
+    assert decidable_by_cap(-0.7, 0.1, 0.2, 0.5, 1.0, z) == pytest.approx(
+        decidable_by_cap(0.7, 0.1, 0.2, 0.5, 1.0, z))
+
+
+def test_the_rule_waits_for_the_quantities_the_findings_read():
+    """The repeat waits for every checked quantity a claim reads, not for the sums that
+    no claim reads (eta_total, eta_energy)."""
+    assert set(NEEDED) == {"eta_kin", "eta_pot", "eta_diss", "rho_mean", "accel_kurtosis",
+                           "velocity_kurtosis"}
 
 
 def test_the_false_pass_rate_is_that_of_one_test():
@@ -77,6 +105,20 @@ def test_the_false_pass_rate_is_that_of_one_test():
         naive |= np.abs(diff[:, j]) + Z * sigma[j] <= margin
     assert passed.mean() <= norm.sf(Z) + 3 * np.sqrt(norm.sf(Z) / n)
     assert naive.mean() > 1.5 * norm.sf(Z)  # the inflation the correction avoids
+    # with the futility rule (0.1 at two looks in a row), on the first 4000: a repeat given
+    # up never passes later, and at the margin most are given up (neither verdict is
+    # within reach there)
+    m = 4000
+    given_up, passed_futile, out_of_reach = (np.zeros(m, bool) for _ in range(3))
+    for j in range(k.size):
+        alive = ~given_up & ~passed_futile
+        passed_futile |= alive & (np.abs(diff[:m, j]) + z * sigma[j] <= margin)
+        chance = np.vectorize(decidable_by_cap)(diff[:m, j], 0.0, sigma[j],
+                                                np.sqrt(k[j] / looks), margin, z)
+        given_up |= alive & ~passed_futile & (chance < 0.1) & out_of_reach
+        out_of_reach = chance < 0.1
+    assert passed_futile.mean() <= norm.sf(Z) + 3 * np.sqrt(norm.sf(Z) / m)
+    assert given_up.mean() > 0.5, given_up.mean()
     assert equivalent(0.0, 0.1, 1.0, z).word == "agrees"
 
 
@@ -86,10 +128,13 @@ def test_the_schedule_and_the_reference_are_checked():
     assert looks_schedule(1100000, 100, 10) == 110000
     assert looks_schedule(2000, 20, 10) == 200
     reference = analyse_run(fake_series(PARTS, seed=1))
-    rule = EquivalentTo(reference, looks=10, min_steps=0)
+    rule = EquivalentTo(reference, looks=10, min_steps=0, cap=4000)
     rule.check_against({"mach": 3.0, "eta0": 1e-3, "seed": 1})
     with pytest.raises(InputError, match="eta0"):
         rule.check_against({"mach": 3.0, "eta0": 1e-2, "seed": 1})
     with pytest.raises(InputError, match="point of the run at dt"):
-        EquivalentTo(analyse_run(fake_series(PARTS, dt_factor=0.5)), looks=10, min_steps=0)
+        EquivalentTo(analyse_run(fake_series(PARTS, dt_factor=0.5)), looks=10, min_steps=0,
+                     cap=4000)
+    with pytest.raises(InputError, match="futility"):
+        EquivalentTo(reference, looks=10, min_steps=0, cap=4000, futility=1.0)
     assert z_for_looks(1) == pytest.approx(Z) and z_for_looks(10) == pytest.approx(2.84, abs=0.01)

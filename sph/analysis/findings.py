@@ -581,14 +581,20 @@ def _density_scaled(at: At):
     return value * scale, error * scale
 
 
-def read_by_claims() -> list[str]:
-    """The variables of a summary that the claims read: each quantity and its standard
-    error, and for a quantity that may drift its drift and the drift's error (the halves
-    of the window). Not those that only some runs record (a claim's ``requires``)."""
+def claimed_quantities() -> set[str]:
+    """The quantities the claims read, those that only some runs record (a claim's
+    ``requires``) aside."""
     optional = {getattr(claim, "requires", "") for claim in CLAIMS}
     read = {q for claim in CLAIMS
             for q in (*claim.reads, *(getattr(claim, "jump", None) or ((), (), ()))[2])}
-    read -= optional
+    return read - optional
+
+
+def read_by_claims() -> list[str]:
+    """The variables of a summary that the claims read: each quantity and its standard
+    error, and for a quantity that may drift its drift and the drift's error (the halves
+    of the window)."""
+    read = claimed_quantities()
     return sorted({*read, *(f"{q}_stderr" for q in read),
                    *(f"{q}_{v}" for q in read & set(DRIFTING) for v in ("drift", "drift_stderr"))})
 

@@ -177,7 +177,7 @@ def timestep_table(points: xr.Dataset, check: xr.Dataset) -> str:
                 where = {"mach": m, "eta0": e, "seed": s}
                 runs = str(check["timestep_run_problems"].sel(**where).values)
                 stopped = (str(int(check["timestep_steps_run"].sel(**where))),
-                           str(check["timestep_stop_reason"].sel(**where).values))
+                           f'"{check["timestep_stop_reason"].sel(**where).values}"')
                 for c in CHECKED:
                     at = {"component": c, **where}
                     rows.append(",".join([

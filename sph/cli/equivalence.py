@@ -6,7 +6,7 @@ the analysis and the check that decide where such a run stops, while that of ``s
 shear`` (every run of fixed length) does not.
 """
 
-from ..campaign.sequential import EquivalentTo, looks_schedule
+from ..campaign.sequential import FUTILITY, EquivalentTo, looks_schedule
 from ..data.netcdf import read_dataset
 from ..errors import positive_int
 from .runs import run_shear, shear_parser
@@ -29,13 +29,18 @@ def register(sub) -> None:
     s.add_argument("--min-steps", type=int, default=None,
                    help="no test before this many steps (the repeat's own transient and "
                    "plateau); default: a fifth of --steps")
+    s.add_argument("--futility", type=float, default=FUTILITY,
+                   help="stop waiting for a quantity whose chance of being decided by the cap, "
+                   "if its difference stays as it is, is below this (default %(default)s; 0 "
+                   "waits to the cap)")
     s.set_defaults(handler=_shear_to_equivalence)
 
 
 def _shear_to_equivalence(args) -> None:
     steps = positive_int("steps", args.steps)
     rule = EquivalentTo(read_dataset(args.reference, kind="point"), args.looks,
-                        steps // 5 if args.min_steps is None else args.min_steps)
+                        steps // 5 if args.min_steps is None else args.min_steps, steps,
+                        args.futility)
     state = read_dataset(args.state, kind="state")
     rule.check_against({**state.attrs, "eta0": args.eta0})
     run_shear(args, stop_when=rule, check_every=looks_schedule(steps, args.sample_every,

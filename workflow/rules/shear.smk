@@ -76,7 +76,8 @@ rule repeat:
         check=config["timestep_check"],
         command=lambda wildcards, input: (
             f"shear-to-equivalence --reference {input.reference_point} --looks "
-            f"{config['timestep_check']['looks']}"
+            f"{config['timestep_check']['looks']} --futility "
+            f"{config['timestep_check']['futility']}"
             + ("" if config["timestep_check"]["min_steps"] is None else
                f" --min-steps {config['timestep_check']['min_steps']}")
             if SEQUENTIAL else PRECISION if TO_PRECISION else "shear"),

@@ -144,7 +144,7 @@ properties:
         minimum: 1
         default: null
       sequential:
-        description: the repeat stops once every checked quantity is decided against the run at dt, equivalent or different (sph shear-to-equivalence, a sequential equivalence test with the z of its looks); false runs every step
+        description: the repeat stops once every checked quantity that the findings read is decided against the run at dt, equivalent or different, or cannot be decided by the cap (sph shear-to-equivalence, a sequential equivalence test with the z of its looks); false runs every step
         type: boolean
         default: true
       looks:
@@ -157,6 +157,12 @@ properties:
         type: [integer, "null"]
         minimum: 0
         default: null
+      futility:
+        description: a sequential repeat stops waiting for a quantity whose chance of being decided by the cap, if its difference stays what it is (the conditional power), is below this; 0 waits to the cap
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.1
   replicas:
     description: independent replicas (other seeds, each its own relaxation) of some points at the reference dt; the summary compares their spread with the blocking errors of the runs (the seeds of the main grid count too); an empty list runs none
     type: object
