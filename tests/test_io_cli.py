@@ -225,14 +225,17 @@ def test_no_output_overwrites_an_input_or_goes_nowhere(files, tmp_path, capsys, 
     assert not [p for p in tmp_path.iterdir() if p.name.endswith((".lock", ".checkpoint"))]
 
 
-def test_a_second_run_on_the_same_output_is_refused_naming_the_first(files, tmp_path):
+@pytest.mark.parametrize("checkpoint", [[], ["--no-checkpoint"]], ids=["checkpoint", "none"])
+def test_a_second_run_on_the_same_output_is_refused_naming_the_first(files, tmp_path,
+                                                                     checkpoint):
     """While one run writes OUT, another with the same OUT is refused with the holder's
-    process named. SIGTERM stops the first with 128 + 15 whether it comes while the run
+    process named, with or without checkpoints (the lock is the output's, not the
+    checkpoint's). SIGTERM stops the first with 128 + 15 whether it comes while the run
     loads or while it steps, and OUT is free again: no lock file is left."""
     state, _ = files
     out = tmp_path / "same.nc"
     command = [sys.executable, "-m", "sph", "shear", str(state), "--eta0", "1e-2",
-               "--sample-every", "20", "--quiet", "--out", str(out), "--steps"]
+               "--sample-every", "20", "--quiet", *checkpoint, "--out", str(out), "--steps"]
     first = subprocess.Popen(command + ["40000"])
     try:
         for _ in range(600):  # the lock is taken before the run starts

@@ -15,6 +15,10 @@ from ..data.contract import format_value
 from ..errors import ConfigError, ParameterError
 from ..run.params import Params
 from ..run.relax import relaxation_settings
+from ..run.shear import schedule
+
+#: the keys of shear: that set a run's schedule besides its steps
+SCHEDULE_KEYS = ("sample_every", "accel_every", "check_every")
 
 
 def _key_path(path) -> str:
@@ -178,17 +182,15 @@ def check_config(config: dict) -> None:
     """Rules a schema cannot state; raises :class:`ConfigError` naming the key."""
     _check_grids(config)
     shear = config["shear"]
-    for key in ("accel_every", "check_every"):
-        if shear[key] % shear["sample_every"]:
-            raise ConfigError(f"config error: shear.{key} = {shear[key]} is not allowed: it "
-                              f"must be a multiple of shear.sample_every = {shear['sample_every']}")
     for key, steps in (("shear.steps", shear["steps"]),
                        ("timestep_check.steps", config["timestep_check"].get("steps"))):
         if steps is None:
             continue
-        if steps % shear["sample_every"]:
-            raise ConfigError(f"config error: {key} = {steps} is not allowed: it must be a "
-                              f"multiple of shear.sample_every = {shear['sample_every']}")
+        try:  # the schedule as sph shear checks it
+            schedule(steps, shear["sample_every"], shear["accel_every"], 0, shear["check_every"],
+                     None, names={"steps": key, **{k: f"shear.{k}" for k in SCHEDULE_KEYS}})
+        except ParameterError as err:
+            raise ConfigError(f"config error: {err}") from None
         if steps // shear["sample_every"] < 20:
             raise ConfigError(f"config error: {key} = {steps} is not allowed: it must give at "
                               f"least 20 records of shear.sample_every = {shear['sample_every']}"

@@ -96,7 +96,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     from it bit for bit. A run that leaves ``limits`` (or produces NaN) raises
     :class:`SimulationError` with a diagnosis and the partial series.
     """
-    steps, sample_every, accel_every, snapshot_every, check_every = _schedule(
+    steps, sample_every, accel_every, snapshot_every, check_every = schedule(
         steps, sample_every, accel_every, snapshot_every, check_every, stop_when)
     own = state_params(state)
     params = own if params is None else params
@@ -116,22 +116,25 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
                      checkpoint=checkpoint, progress=progress).run()
 
 
-def _schedule(steps, sample_every, accel_every, snapshot_every, check_every, stop_when):
+def schedule(steps, sample_every, accel_every, snapshot_every, check_every, stop_when,
+             names: dict | None = None):
     """(steps, sample_every, accel_every, snapshot_every, check_every) as ints, each a
     multiple of sample_every; check_every 0 with a ``stop_when`` becomes a tenth of
-    ``steps``."""
-    steps = positive_int("steps", steps)
-    sample_every = positive_int("sample_every", sample_every)
-    accel_every = positive_int("accel_every", accel_every, minimum=0)
-    snapshot_every = positive_int("snapshot_every", snapshot_every, minimum=0)
-    check_every = positive_int("check_every", check_every, minimum=0)
+    ``steps``. A refusal names each value as ``names`` does (the config check's keys),
+    else by its option's name."""
+    label = lambda name: (names or {}).get(name, name)
+    steps = positive_int(label("steps"), steps)
+    sample_every = positive_int(label("sample_every"), sample_every)
+    accel_every = positive_int(label("accel_every"), accel_every, minimum=0)
+    snapshot_every = positive_int(label("snapshot_every"), snapshot_every, minimum=0)
+    check_every = positive_int(label("check_every"), check_every, minimum=0)
     if stop_when is not None and not check_every:
         check_every = max(sample_every, steps // 10 // sample_every * sample_every)
     for name, every in (("steps", steps), ("accel_every", accel_every),
                         ("snapshot_every", snapshot_every), ("check_every", check_every)):
         if every % sample_every:
-            raise ParameterError(f"{name} = {every} is not allowed: it must be a multiple of "
-                                 f"sample_every = {sample_every}")
+            raise ParameterError(f"{label(name)} = {every} is not allowed: it must be a "
+                                 f"multiple of {label('sample_every')} = {sample_every}")
     return steps, sample_every, accel_every, snapshot_every, check_every
 
 
