@@ -29,8 +29,9 @@ timestep_check:
   dt_factor: 0.5        # every point again at dt / 2 ("repeated with reduced time steps"),
   steps: null           # continuing from the end of its run at dt for up to shear.steps
   sequential: true      # steps: it stops once its check is decided (docs/findings.md),
-  looks: 10             # testing itself every tenth of its steps from a fifth on
-  min_steps: null
+  looks: 10             # testing itself every tenth of its steps from a fifth on; it does
+  min_steps: null       # not wait for a quantity that two looks in a row give a chance
+  futility: 0.1         # below futility of being decided by the cap (0: wait to the cap)
 replicas:               # independent relaxations of some points, whose spread checks the
   seeds: [2, 3]         # blocking errors: config/replicas.yaml (make studies)
   points: []
