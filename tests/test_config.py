@@ -74,6 +74,8 @@ BAD_CONFIGS = {
     "seed beyond 32 bits": ("seeds: [100000000000000000000]\n", "seeds[0]"),
     "relaxation shorter than its cycle": ("relax: {max_steps: 1}\n", "max_steps = 1"),
     "PDF bins beyond memory": ("analysis: {pdf_bins: 2147483648}\n", "analysis.pdf_bins"),
+    "a futility that never waits": ("timestep_check: {futility: 1.0}\n",
+                                    "timestep_check.futility"),
     "PDF span below a standard deviation": ("analysis: {pdf_span: 1.0e-300}\n",
                                             "analysis.pdf_span"),
 }
@@ -118,3 +120,23 @@ def test_a_default_that_does_not_fit_the_grid_is_named_as_the_default(tmp_path):
         load_campaign([DEFAULT, tmp_path / "mine.yaml"], SCHEMA)
     assert str(refused.value).startswith("config error: snapshots.points[0].mach = 3")
     assert "default" not in str(refused.value)
+
+
+def test_the_schema_states_the_commands_own_bounds():
+    """Where the schema states a bound that a command checks too, it is the command's
+    number: the PDF's bins and span (sph analyse), the wave's cap (two records of sph
+    wave's default 10 steps), the repeat's futility in [0, 1) (sph
+    shear-to-equivalence)."""
+    import inspect
+    import yaml
+    from sph.analysis.point import MAX_PDF_BINS, MIN_PDF_BINS, MIN_PDF_SPAN
+    from sph.run.wave import shear_wave
+    keys = yaml.safe_load(SCHEMA.read_text())["properties"]
+    pdf = keys["analysis"]["properties"]
+    assert (pdf["pdf_bins"]["minimum"], pdf["pdf_bins"]["maximum"]) == (MIN_PDF_BINS,
+                                                                        MAX_PDF_BINS)
+    assert pdf["pdf_span"]["minimum"] == MIN_PDF_SPAN
+    every = inspect.signature(shear_wave).parameters["sample_every"].default
+    assert keys["wave"]["properties"]["max_steps"]["minimum"] == 2 * every
+    futility = keys["timestep_check"]["properties"]["futility"]
+    assert (futility["minimum"], futility["exclusiveMaximum"]) == (0, 1)

@@ -117,6 +117,20 @@ MIN_PDF_BINS, MAX_PDF_BINS = 5, 10_000
 MIN_PDF_SPAN = 1.0
 
 
+def pdf_settings(bins, span, names: dict | None = None) -> tuple[int, float]:
+    """The a_x PDF's ``bins`` and ``span`` (standard deviations), checked; a refusal names
+    each as ``names`` does (the config check's keys), else as the argument."""
+    label = lambda name: (names or {}).get(name, name)
+    bins = positive_int(label("bins"), bins, minimum=MIN_PDF_BINS)
+    if bins > MAX_PDF_BINS:
+        raise ParameterError(f"{label('bins')} = {bins} is not allowed: at most {MAX_PDF_BINS}")
+    if not (isinstance(span, int | float | np.floating) and math.isfinite(span)
+            and span >= MIN_PDF_SPAN):
+        raise ParameterError(f"{label('span')} = {span!r} is not allowed: a number of standard "
+                             f"deviations >= {MIN_PDF_SPAN:g}")
+    return bins, float(span)
+
+
 class KeptWindow(NamedTuple):
     """The viscosities of a series after its transient: the total P_xy, the records cut,
     eta_kin, eta_pot, eta_diss and eta_total (blocking averages), each one's drift
@@ -163,13 +177,7 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     ``run_failed`` = 1 with its diagnosis in ``failure``; the summary, the
     figures and the findings then mark the point failed instead of using it.
     """
-    bins = positive_int("bins", bins, minimum=MIN_PDF_BINS)
-    if bins > MAX_PDF_BINS:
-        raise ParameterError(f"bins = {bins} is not allowed: at most {MAX_PDF_BINS}")
-    if not (isinstance(span, int | float | np.floating) and math.isfinite(span)
-            and span >= MIN_PDF_SPAN):
-        raise ParameterError(f"span = {span!r} is not allowed: a number of standard deviations "
-                             f">= {MIN_PDF_SPAN:g}")
+    bins, span = pdf_settings(bins, span)
     point = point_dataset(measurements(series, bins, span), _coordinates(series, bins, span))
     attrs = series.attrs
     model = {k: attrs[k].item() if hasattr(attrs[k], "item") else attrs[k] for k in MODEL_ATTRS}

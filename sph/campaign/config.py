@@ -11,6 +11,7 @@ import re
 
 import yaml
 
+from ..analysis.point import pdf_settings
 from ..data.contract import format_value
 from ..errors import ConfigError, ParameterError
 from ..run.params import Params
@@ -241,6 +242,11 @@ def check_config(config: dict) -> None:
             except ParameterError as err:
                 raise ConfigError(f"config error: relax (for {key} at n_side {n_side}, kappa "
                                   f"{kappa:g}, Ma {mach:g}): {err}") from None
+    try:  # the PDF as sph analyse checks it
+        pdf_settings(config["analysis"]["pdf_bins"], config["analysis"]["pdf_span"],
+                     names={"bins": "analysis.pdf_bins", "span": "analysis.pdf_span"})
+    except ParameterError as err:
+        raise ConfigError(f"config error: {err}") from None
     for i, mach in enumerate(config["wave"]["mach"]):
         if not _in_grid(mach, config["mach"]):
             raise ConfigError(f"config error: wave.mach[{i}] = {mach!r} is not allowed: it must "
