@@ -11,7 +11,6 @@ import math
 
 import numpy as np
 from numba import literally, njit
-from scipy.stats import spearmanr
 
 from ..engine.box import image_offset, separation
 from ..engine.kernel import kernel_dw_over_r, kernel_w0
@@ -61,6 +60,7 @@ def accel_correlations(series, after: float) -> dict[str, tuple[float, float]]:
     names = ("accel_rho_correlation", "accel_vorticity_correlation")
     if "snapshot_time" not in series.coords:
         return {n: (math.nan, math.nan) for n in names}
+    from scipy.stats import spearmanr  # 0.7 s to import: only for runs with snapshots
     a = series.attrs
     mass = float(a["rho0"]) * float(a["box_length"]) ** 2 / int(a["n_particles"])
     found = {n: [] for n in names}

@@ -31,7 +31,7 @@ from functools import cache
 
 import numpy as np
 import xarray as xr
-from scipy.stats import chi2
+from scipy.special import chdtri
 
 from ..data.contract import DRIFTING, STUDIES
 from ..errors import FileContractError
@@ -620,8 +620,8 @@ ALPHA = math.erfc(Z / math.sqrt(2))
 def _ratio_interval(ratio: float, dof: int) -> tuple[float, float]:
     """Interval of the true sd / se given the observed ``ratio`` on ``dof`` degrees of
     freedom: dof r^2 / rho^2 is chi-square with dof degrees of freedom."""
-    return (ratio * math.sqrt(dof / chi2.ppf(1 - ALPHA / 2, dof)),
-            ratio * math.sqrt(dof / chi2.ppf(ALPHA / 2, dof)))
+    return (ratio * math.sqrt(dof / chdtri(dof, ALPHA / 2)),
+            ratio * math.sqrt(dof / chdtri(dof, 1 - ALPHA / 2)))
 
 
 def replica_finding(summary: xr.Dataset) -> Finding:

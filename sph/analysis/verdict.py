@@ -19,7 +19,7 @@ quantity are :data:`MARGINS`.
 import math
 from dataclasses import dataclass
 
-from scipy.stats import norm
+from statistics import NormalDist
 
 #: half-width of a confidence interval in standard errors (two-sided 95.4%; each
 #: one-sided edge 97.7%, so an equivalence test at Z is at the 2.3% level)
@@ -112,7 +112,8 @@ def z_for_looks(looks: int) -> float:
     Z (Bonferroni over the looks: valid whatever the correlation between them)."""
     if not (isinstance(looks, int) and looks >= 1):
         raise ValueError(f"looks = {looks!r}: a whole number >= 1")
-    return float(norm.isf(norm.sf(Z) / looks))
+    normal = NormalDist()
+    return normal.inv_cdf(1.0 - normal.cdf(-Z) / looks)
 
 
 @dataclass(frozen=True)

@@ -31,9 +31,9 @@ would have made (:func:`decidable_by_cap`).
 """
 
 import math
+from statistics import NormalDist
 
 import xarray as xr
-from scipy.stats import norm
 
 from ..analysis.findings import claimed_quantities
 from ..analysis.gates import STANDS_FOR
@@ -74,7 +74,7 @@ def decidable_by_cap(difference: float, sigma_reference: float, sigma_now: float
     if spread == 0.0:
         d = abs(difference)
         return float(d + z * sigma_cap <= margin or d - z * sigma_cap > margin)
-    cdf = lambda x: norm.cdf((x - difference) / spread)
+    cdf = NormalDist(difference, spread).cdf
     inner = margin - z * sigma_cap
     equivalent = cdf(inner) - cdf(-inner) if inner > 0 else 0.0
     outer = margin + z * sigma_cap
