@@ -1,6 +1,8 @@
 """netCDF contract, provenance, atomic writes, and the command line."""
 
+import os
 import signal
+import stat
 import subprocess
 import sys
 
@@ -208,7 +210,6 @@ def test_no_output_overwrites_an_input_or_goes_nowhere(files, tmp_path, capsys, 
     """Each is refused before any work with exit 2 and one line that names the option,
     no traceback, the input byte for byte unchanged, and a link or a pipe under the
     output's name left as it was (an atomic write would have replaced it)."""
-    import os
 
     state, series = files
     copy = tmp_path / "copy.nc"
@@ -223,6 +224,18 @@ def test_no_output_overwrites_an_input_or_goes_nowhere(files, tmp_path, capsys, 
     assert (tmp_path / "link.nc").is_symlink() and (tmp_path / "pipe").is_fifo()
     assert not (tmp_path / "c1.nc").exists()
     assert not [p for p in tmp_path.iterdir() if p.name.endswith((".lock", ".checkpoint"))]
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="making a character device (mknod) needs root")
+def test_a_device_under_the_output_name_is_left_alone(files, tmp_path, capsys):
+    """--out naming a character device (a copy of /dev/full) is refused in one line, and
+    the device stays a device: an atomic write would have replaced it with a file."""
+    device = tmp_path / "full"
+    os.mknod(device, stat.S_IFCHR | 0o600, os.makedev(1, 7))
+    assert main(["relax", "--mach", "3", "--n-side", "8", "--out", str(device)]) == 2
+    err = capsys.readouterr().err
+    assert "is a character device" in err and err.count("\n") == 1, err
+    assert stat.S_ISCHR(device.lstat().st_mode)
 
 
 @pytest.mark.parametrize("checkpoint", [[], ["--no-checkpoint"]], ids=["checkpoint", "none"])
@@ -252,9 +265,10 @@ def test_a_second_run_on_the_same_output_is_refused_naming_the_first(files, tmp_
     assert not (tmp_path / "same.nc.lock").exists()
 
 
-def test_sigterm_while_a_run_loads_leaves_no_lock_and_no_output(files, tmp_path):
-    """SIGTERM as soon as the lock is taken (the run is still loading): exit 128 + 15, one
-    line saying so, no lock file and no output."""
+@pytest.mark.parametrize("sent", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "Ctrl-C"])
+def test_a_signal_while_a_run_loads_leaves_no_lock_and_no_output(files, tmp_path, sent):
+    """SIGTERM or Ctrl-C (SIGINT) as soon as the lock is taken (the run is still loading):
+    exit 128 + the signal, one line naming it, no traceback, no lock file and no output."""
     state, _ = files
     out = tmp_path / "early.nc"
     run = subprocess.Popen([sys.executable, "-m", "sph", "shear", str(state), "--eta0", "1e-2",
@@ -263,11 +277,39 @@ def test_sigterm_while_a_run_loads_leaves_no_lock_and_no_output(files, tmp_path)
     lock = tmp_path / "early.nc.lock"
     while run.poll() is None and not (lock.exists() and lock.read_text()):
         subprocess.run(["sleep", "0.01"])
+    run.send_signal(sent)
+    err = run.communicate(timeout=60)[1]
+    assert run.returncode == 128 + sent, err
+    assert sent.name in err and "Traceback" not in err and err.count("\n") == 1, err
+    assert not lock.exists() and not out.exists()
+
+
+def test_a_stopped_run_without_checkpoints_says_nothing_was_kept(files, tmp_path):
+    """SIGTERM while a --no-checkpoint run steps: exit 128 + 15, and the one line says that
+    no checkpoint was kept (not that one was saved to None), with no output left."""
+    state, _ = files
+    out = tmp_path / "gone.nc"
+    run = subprocess.Popen([sys.executable, "-m", "sph", "shear", str(state), "--eta0", "1e-2",
+                            "--steps", "400000", "--sample-every", "20", "--no-checkpoint",
+                            "--out", str(out)], stderr=subprocess.PIPE, text=True)
+    for line in run.stderr:  # the progress lines: the run is stepping
+        if "step" in line:
+            break
     run.terminate()
     err = run.communicate(timeout=60)[1]
     assert run.returncode == 128 + signal.SIGTERM, err
-    assert "SIGTERM" in err and "Traceback" not in err, err
-    assert not lock.exists() and not out.exists()
+    assert "None" not in err and "no checkpoint" in err.lower() and "Traceback" not in err, err
+    assert not out.exists() and not (tmp_path / "gone.nc.lock").exists()
+
+
+def test_numba_threads_that_numba_cannot_take_are_refused(files):
+    """NUMBA_NUM_THREADS=0 (numba fails at import) is refused in one line naming it."""
+    state, _ = files
+    run = subprocess.run([sys.executable, "-m", "sph", "info", str(state)], capture_output=True,
+                         text=True, env={**os.environ, "NUMBA_NUM_THREADS": "0"})
+    assert run.returncode == 2, run.stderr
+    assert "NUMBA_NUM_THREADS = '0'" in run.stderr and run.stderr.count("\n") == 1, run.stderr
+    assert "Traceback" not in run.stderr
 
 
 @pytest.mark.slow
@@ -275,7 +317,6 @@ def test_sigterm_while_numba_compiles_stops_the_command_at_once(files, tmp_path)
     """SIGTERM while numba compiles the engine (an empty cache): the command exits 128 + 15
     within seconds, with one line and no lock or output left. An exception raised in the
     handler used to be swallowed inside the compiler, and the process went on."""
-    import os
     import time
 
     state, _ = files
