@@ -1,8 +1,9 @@
 """The time-step check's repeat as a sequential equivalence test (sph.campaign.sequential):
 on synthetic series it stops early on equal means, stops on a known shift, and stays
-undecided to its cap on a shift equal to the margin, or, with its futility rule, stops
-there as undecidable; its false-pass rate, simulated, stays within that of one test at
-z = 2, and the futility rule never adds to it."""
+undecided to its cap on a shift equal to the margin; with its futility rule it gives up a
+quantity out of reach by the cap, and not one within reach; its false-pass rate,
+simulated, stays within that of one test at z = 2, and the futility rule never adds to
+it."""
 
 import numpy as np
 import pytest
@@ -18,13 +19,14 @@ from .test_campaign import fake_series
 PARTS = (0.01, 0.02, 0.03)  # eta_kin, eta_pot, eta_diss; the margin of eta_pot is 2e-3
 
 
-def _looks(shift, looks=10, n=4000, futility=0.0):
+def _looks(shift, looks=10, n=4000, futility=0.0, parts=PARTS, repeat_seed=2):
     """The reference point at dt and what each look of a repeat (eta_pot moved by
     ``shift``) returns, n / looks records apart (no look before a fifth); 1000 particles'
     samples a time, so that the kurtoses are decided too. ``futility`` 0: no quantity is
-    given up before the cap."""
-    reference = analyse_run(fake_series(PARTS, seed=1, particles=1000))
-    repeat = fake_series((PARTS[0], PARTS[1] + shift, PARTS[2]), seed=2, dt_factor=0.5,
+    given up before the cap. ``repeat_seed`` 1 gives the repeat the reference's noise, so
+    that its difference is ``shift`` at every look."""
+    reference = analyse_run(fake_series(parts, seed=1, particles=1000))
+    repeat = fake_series((parts[0], parts[1] + shift, parts[2]), seed=repeat_seed, dt_factor=0.5,
                          particles=1000)
     rule = EquivalentTo(reference, looks=looks, min_steps=int(repeat["step"][n // 5 - 1]),
                         cap=int(repeat["step"][-1]), futility=futility)
@@ -47,14 +49,37 @@ def test_a_known_shift_stops_as_different():
 
 @pytest.mark.slow
 def test_a_shift_on_the_margin_stays_undecided_to_the_cap():
-    """eta_pot moved by exactly its margin: the interval always straddles it. Without the
-    futility rule the repeat runs to its cap; with it, it stops at its second look (the
-    first two both find it out of reach) as undecidable, naming eta_pot: at the margin,
-    neither verdict is within reach."""
+    """eta_pot moved by exactly its margin: the interval always straddles it, and without
+    the futility rule the repeat runs to its cap."""
     margin = MARGINS["eta_pot"].rel * PARTS[1]
     assert all(v is None for v in _looks(margin)), _looks(margin)
-    found = _looks(margin, futility=0.1)
+
+
+def test_a_quantity_out_of_reach_is_given_up():
+    """eta_pot of 2e-4, its margin 2e-5, and the repeat with the reference's noise (no
+    difference at any look): its error at the cap (2.84 x 2.2e-5) is wider than the
+    margin, so neither verdict is within reach. The futility rule gives it up at the
+    second look in a row that finds so (the third look), naming it; without the rule the
+    repeat runs to its cap."""
+    parts = (PARTS[0], 2e-4, PARTS[2])
+    assert all(v is None for v in _looks(0.0, parts=parts, repeat_seed=1))
+    found = _looks(0.0, futility=0.1, parts=parts, repeat_seed=1)
     assert found[:2] == [None, None] and found[2] == "undecidable by the cap: eta_pot", found
+
+
+def test_a_quantity_the_cap_can_decide_is_not_given_up():
+    """eta_pot of 2e-3 (margin 2e-4) moved by 0.6 of its margin, with the reference's noise:
+    undecided at the first looks (2.84 sigma of the difference is half the margin at the
+    second look), equivalent once that falls below 0.4 of it, and within reach all along,
+    since the repeat's error falls as sqrt(records now / at the cap). So the futility
+    rule, which must see that fall (a look's series carries the cap as its steps, not the
+    steps so far), changes no look."""
+    parts = (PARTS[0], 2e-3, PARTS[2])
+    shift = 0.6 * MARGINS["eta_pot"].rel * parts[1]
+    waiting = _looks(shift, parts=parts, repeat_seed=1)
+    curtailed = _looks(shift, futility=0.1, parts=parts, repeat_seed=1)
+    assert waiting[:3] == [None] * 3 and "equivalent" in waiting, waiting
+    assert curtailed == waiting, curtailed
 
 
 def test_the_chance_of_a_decision_at_the_cap():

@@ -130,20 +130,21 @@ class EquivalentTo:
         point = analyse_run(series, bins=self.bins, span=self.span)
         return self._check(point, float(series.attrs["dt_factor"]))
 
-    def _shrink(self, point: xr.Dataset) -> float:
-        """By how much the repeat's errors fall by the cap: sqrt(records kept now / at the
-        cap), its transient cut where it is now."""
-        one = lambda name: float(point[name].values.ravel()[0])
-        cut, steps = one("transient_cut_step"), one("steps_run")
+    def _shrink(self, point: xr.Dataset, steps: int) -> float:
+        """By how much the repeat's errors fall by the cap: sqrt(steps kept now / at the
+        cap), its transient cut where it is now. ``steps``: the repeat's steps so far (the
+        series' last step; its ``steps`` attribute is the cap)."""
+        cut = float(point["transient_cut_step"].values.ravel()[0])
         return math.sqrt(max(steps - cut, 1.0) / max(self.cap - cut, steps - cut, 1.0))
 
-    def _futile(self, point: xr.Dataset, check: xr.Dataset, name: str) -> bool:
+    def _futile(self, point: xr.Dataset, check: xr.Dataset, name: str,
+                steps: int) -> bool:
         one = lambda ds, var: float(ds[var].values.ravel()[0])
         difference = one(point, name) - one(self.reference, name)
         margin = float(check["timestep_margin"].sel(component=name).values.ravel()[0])
         chance = decidable_by_cap(difference, one(self.reference, f"{name}_stderr"),
-                                  one(point, f"{name}_stderr"), self._shrink(point), margin,
-                                  float(check.attrs["z"]))
+                                  one(point, f"{name}_stderr"), self._shrink(point, steps),
+                                  margin, float(check.attrs["z"]))
         return not chance >= self.futility
 
     def _open(self, series: xr.Dataset) -> tuple[dict, list, list]:
@@ -153,7 +154,8 @@ class EquivalentTo:
         check = self._check(point, float(series.attrs["dt_factor"]))
         codes = {q: int(check["timestep_verdict"].sel(component=q).values.min()) for q in NEEDED}
         open_ = [q for q, code in codes.items() if code == 0]
-        return codes, open_, [q for q in open_ if self._futile(point, check, q)]
+        steps = int(series["step"].values[-1])
+        return codes, open_, [q for q in open_ if self._futile(point, check, q, steps)]
 
     def __call__(self, series: xr.Dataset) -> str | None:
         steps = int(series["step"].values[-1])
