@@ -22,9 +22,9 @@ The repeat waits only for the quantities the findings read (:data:`NEEDED`; the 
 still reports every one), and not for a quantity that cannot be decided by the cap: one
 whose chance of being decided there, either way, is below ``futility`` (by default
 :data:`FUTILITY`; 0 waits to the cap) at two looks in a row, averaged over what its true
-difference may be given the repeat so far. This is the predictive power of stochastic curtailment; the
-conditional power at today's difference would give up on a quantity for an early
-excursion of its difference. The repeat's error at the cap is projected from the records
+difference may be given the repeat so far. This is the predictive power of stochastic
+curtailment; the conditional power at today's difference would give up on a quantity for
+an early excursion of its difference. The repeat's error at the cap is projected from the records
 it keeps now, as 1/sqrt(records). Stopping for futility never says "equivalent", so it
 cannot add to the false "equivalent" rate; it gives up, at worst, a decision the cap
 would have made (:func:`decidable_by_cap`).
@@ -45,7 +45,8 @@ from .timestep_check import CHECKED, timestep_check
 #: the checked quantities that a finding reads (a_x's PDF, largest value and correlations
 #: by its kurtosis): a repeat stops once these are decided
 NEEDED = tuple(q for q in CHECKED if q in {STANDS_FOR.get(r, r) for r in claimed_quantities()})
-#: by default, a quantity whose conditional power at the cap is below this is not waited for
+#: by default, a quantity whose predictive chance of a decision at the cap is below this
+#: (at two looks in a row) is not waited for
 FUTILITY = 0.1
 
 #: attributes in which a repeat and the point it is checked against must agree
