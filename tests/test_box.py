@@ -31,7 +31,7 @@ def test_crossing_the_top_reenters_shifted():
     """Leaving through the top: y - L, x - offset (mod L), v_x - shear_rate L; and back."""
     L, offset, image_vx = 1.0, 0.3, 2.0
     x, y, vx = np.array([0.1, 0.5]), np.array([1.02, -0.01]), np.array([0.7, -0.2])
-    wrap(x, y, vx, L, offset, image_vx)
+    wrap(x, y, None, vx, L, offset, image_vx)
     assert x == pytest.approx([0.8, 0.8])
     assert y == pytest.approx([0.02, 0.99])
     assert vx == pytest.approx([-1.3, 1.8])

@@ -185,7 +185,7 @@ def test_friction_rate_is_the_gershgorin_bound_of_the_friction_matrix(kernel, vi
         return np.concatenate([f["fx"], f["fy"]]) / p.mass
 
     still = acceleration(zero, zero)
-    switched = viscous_force not in reference.VISCOUS
+    switched = viscous_force not in reference.VISCOUS[2]
     matrix = np.empty((2 * n, 2 * n))
     for k in range(2 * n):
         v = np.zeros(2 * n)

@@ -1,8 +1,9 @@
-"""Lees-Edwards geometry of the square periodic box [0, L)^2 under shear.
+"""Lees-Edwards geometry of the square (2D) or cubic (3D) periodic box [0, L)^D under shear.
 
 The image of the box above (y + L) is shifted in x by the offset
 ``shear_rate * L * t mod L`` and moves with +shear_rate * L in x; the image
-below is shifted and moves the opposite way (Allen & Tildesley, Sec. 8.2).
+below is shifted and moves the opposite way (Allen & Tildesley, Sec. 8.2). In 3D
+the z axis is plainly periodic (:mod:`sph.engine.zaxis`).
 Every pair law is written against :func:`separation`, so a force never knows
 whether the box is sheared: with shear_rate = 0 it is an ordinary periodic box.
 """
@@ -10,6 +11,8 @@ whether the box is sheared: with shear_rate = 0 it is an ordinary periodic box.
 import math
 
 from numba import njit
+
+from .zaxis import periodic_wrap
 
 
 @njit(cache=True, inline="always")
@@ -46,12 +49,13 @@ def separation(xi, yi, xj, yj, box_length, offset):
 
 
 @njit(cache=True)
-def wrap(x, y, vx, box_length, offset, image_vx):
+def wrap(x, y, z, vx, box_length, offset, image_vx):
     """Put particles back into the box; Lees-Edwards shift on crossing y.
 
     A particle leaving through the top re-enters at the bottom with x shifted
     by -offset and v_x reduced by ``image_vx`` = shear_rate * L (and the
-    reverse through the bottom). Arrays are modified in place.
+    reverse through the bottom); z (None in 2D) is periodic. Arrays are modified
+    in place.
     """
     for i in range(x.shape[0]):
         if y[i] >= box_length:
@@ -69,6 +73,7 @@ def wrap(x, y, vx, box_length, offset, image_vx):
                 x[i] -= box_length
         if y[i] >= box_length:
             y[i] -= box_length
+    periodic_wrap(z, box_length)
 
 
 @njit(cache=True, inline="always")

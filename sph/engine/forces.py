@@ -1,7 +1,7 @@
 """SPH density, equation of state and pair forces, Eqs. (1) and (4)-(6).
 
 A force evaluation takes the compact list: pairs in compressed rows with their
-geometry (dx, dy, r, image). It is the Verlet list's pairs, whose geometry
+geometry (dx, dy, r, image; dz in 3D, :mod:`sph.engine.zaxis`). It is the Verlet list's pairs, whose geometry
 :func:`pair_geometry` computes at each step (those beyond the support h add exactly
 nothing), or, where a list would last one step, the pairs inside h, which the list
 build writes with their geometry (:mod:`sph.engine.neighbours`). Then two passes
@@ -15,6 +15,8 @@ over it, which do no geometry:
    F_ij^cons = -m^2 (p_i/rho_i^2 + p_j/rho_j^2) w'_ij e_ij              (Eq. 4)
    F_ij^diss = (eta0 m^2 / 3) w'_ij / (rho_i rho_j r_ij)
                [4 (e_ij . v_ij) e_ij + 5 v_ij]                          (Eq. 5)
+
+   (in 3D 5 (e_ij . v_ij) e_ij: :data:`VISCOUS_FORCES`)
 
    added to i and subtracted from j (momentum is conserved pair by pair).
    v_ij includes the image velocity across the Lees-Edwards edge. Eq. (5) is
@@ -43,32 +45,47 @@ from numba.extending import overload
 
 from .box import minimum_image
 from .kernel import FASTMATH, kernel_dw_over_r, kernel_w, literal_choice
-from .stress import WC_XX, WC_XY, WC_YY, WD_XX, WD_XY, WD_YX, WD_YY, D
+from .stress import WC_XX, WC_XY, WC_YY, WC_ZZ, WD_XX, WD_XY, WD_YX, WD_YY, D
+from .zaxis import (add_to, at, difference, dimension_of, in_3d, periodic_image, plus,
+                    plus_product, product, put, scaled_plus, subtract_from, zero, zero_like)
 
 
 class ViscousForce(NamedTuple):
-    """F^diss = (eta0 m^2 / c) w' / (rho_i rho_j r) [b (e . v) e + a v]: its a, b, c.
+    """F^diss = (eta0 m^2 / c) w' / (rho_i rho_j r) [b (e . v) e + a v]: its a, c, and b
+    in 2D and in 3D.
 
     On the affine shear v_ij = shear_rate y_ij e_x of a uniform fluid, the
-    continuum limit of the (A5) stress gives eta_diss / eta0 = (a + b/4) / (2c)
-    for any normalised 2D kernel (the angles give pi a + pi b / 4, and
-    int_0^h w' r^2 dr = -1/pi). The pair's friction rate is (a + b) / c times
+    continuum limit of the (A5) stress gives eta_diss / eta0 = (a + b/(D + 2)) / (2c)
+    for any kernel normalised in D dimensions: with u = r/|r|, the angular means are
+    <u_y^2> = 1/D and <u_x^2 u_y^2> = 1/(D (D + 2)), and int w' r d^Dr = -D. So the
+    paper's 2D coefficients (a, b, c) = (5, 4, 3) give eta0, and in 3D b = 5 does: the
+    form of Espanol & Revenga (PRE 67, 026705, 2003) in 3D with zero bulk viscosity,
+    5/3 [v + (e . v) e]. The pair's friction rate is (a + b) / c times
     eta0 |w'| / (r m d_i d_j) (the largest eigenvalue of a I + b e e).
     """
 
     a: float
-    b: float
+    b_2d: float
+    b_3d: float
     c: float
 
-    def attrs(self, eta0: float, rho0: float, c_s: float, h: float) -> dict:
+    def b(self, dimension: int) -> float:
+        """The coefficient of (e . v) e in ``dimension`` 2 or 3."""
+        return self.b_2d if dimension == 2 else self.b_3d
+
+    def continuum(self, dimension: int) -> float:
+        """eta_diss / eta0 on the affine shear of a uniform fluid, continuum limit."""
+        return (self.a + self.b(dimension) / (dimension + 2)) / (2 * self.c)
+
+    def attrs(self, eta0: float, rho0: float, c_s: float, h: float, dimension: int = 2) -> dict:
         """What a run records of this force beyond its name: nothing."""
         return {}
 
-    def lattice_rate(self, dw_over_r, q, d: float) -> float:
+    def lattice_rate(self, dw_over_r, q, d: float, dimension: int = 2) -> float:
         """The friction rate of a particle of a uniform lattice over eta0 / m, in lattice
         units (spacing 1, so that rho / rho0 = d): (a + b) / c sum_j |w'/r| / d^2, from
         the |w'/r| and q = r/h of its neighbours and its number density d."""
-        return (self.a + self.b) / self.c * sum(dw_over_r) / (d * d)
+        return (self.a + self.b(dimension)) / self.c * sum(dw_over_r) / (d * d)
 
 
 class ArtificialViscosity(NamedTuple):
@@ -83,7 +100,9 @@ class ArtificialViscosity(NamedTuple):
     rho0 on half of the directions: on the affine shear (r . v = shear_rate x y) the
     switch keeps the quadrants x y < 0, half of the angular weight e_x^2 e_y^2, so
     eta_diss = b eta0 / (16 c) = alpha rho0 c_s h / 16 (up to the regularisation, which
-    lowers it by 4.4% with the Lucy kernel). In a sheared run it is lower: the switch
+    lowers it by 4.4% with the Lucy kernel). In D dimensions the angular weight is
+    1/(D (D + 2)), so ``scale`` is 4 (D + 2): 16 in 2D, 20 in 3D. In a sheared run it is
+    lower: the switch
     makes eta_diss depend at first order on the anisotropy of the pair distribution and
     on the non-affine relative velocities (0.88 eta0 at Ma 0.1, eta0 = 0.1 with Lucy,
     tests/test_dynamics.py). ``scale`` = alpha rho0 c_s h / eta0 = 16
@@ -94,32 +113,37 @@ class ArtificialViscosity(NamedTuple):
     (5)'s 3.
     """
 
-    scale: float
     epsilon: float
 
-    def attrs(self, eta0: float, rho0: float, c_s: float, h: float) -> dict:
-        """alpha = scale eta0 / (rho0 c_s h), the coefficient as the literature gives it."""
-        return {"alpha": self.scale * eta0 / (rho0 * c_s * h)}
+    @staticmethod
+    def scale(dimension: int) -> float:
+        """alpha rho0 c_s h / eta0 = 4 (D + 2)."""
+        return 4.0 * (dimension + 2)
 
-    def lattice_rate(self, dw_over_r, q, d: float) -> float:
+    def attrs(self, eta0: float, rho0: float, c_s: float, h: float, dimension: int = 2) -> dict:
+        """alpha = scale eta0 / (rho0 c_s h), the coefficient as the literature gives it."""
+        return {"alpha": self.scale(dimension) * eta0 / (rho0 * c_s * h)}
+
+    def lattice_rate(self, dw_over_r, q, d: float, dimension: int = 2) -> float:
         """As :meth:`ViscousForce.lattice_rate`, every pair approaching: scale sum_j
         |w'/r| q^2 / (q^2 + epsilon) / d (1/rho_bar: one power of the density)."""
-        return self.scale * sum(w * qj * qj / (qj * qj + self.epsilon)
-                                for w, qj in zip(dw_over_r, q)) / d
+        return self.scale(dimension) * sum(w * qj * qj / (qj * qj + self.epsilon)
+                                           for w, qj in zip(dw_over_r, q)) / d
 
 
 #: the dissipative pair forces by the name a config or a file gives; the first is the default
 VISCOUS_FORCES = {
-    # the paper's Eq. (5): Espanol & Revenga's form with the 2D coefficients -> eta0
-    "espanol-revenga": ViscousForce(5.0, 4.0, 3.0),
+    # the paper's Eq. (5): Espanol & Revenga's form with the 2D coefficients -> eta0; in 3D
+    # their 3D coefficients -> eta0
+    "espanol-revenga": ViscousForce(5.0, 4.0, 5.0, 3.0),
     # the 3D coefficients used in 2D, 5/3 [v + (e . v) e] (LAMMPS sdpd/taitwater/isothermal,
-    # zeta = 0) -> 25/24 eta0
-    "espanol-revenga-3d": ViscousForce(5.0, 5.0, 3.0),
+    # zeta = 0) -> 25/24 eta0; in 3D the same as espanol-revenga
+    "espanol-revenga-3d": ViscousForce(5.0, 5.0, 5.0, 3.0),
     # Morris, Fox & Zhu (1997), 2 eta0 m^2 w' v / (rho_i rho_j r) -> eta0
-    "morris": ViscousForce(2.0, 0.0, 1.0),
-    # Monaghan (1992), alpha = 16 eta0 / (rho0 c_s h) -> eta0 (less 4.4%, Lucy); LAMMPS
-    # sph/taitwater
-    "monaghan": ArtificialViscosity(16.0, 0.01),
+    "morris": ViscousForce(2.0, 0.0, 0.0, 1.0),
+    # Monaghan (1992), alpha = 16 eta0 / (rho0 c_s h) (20 in 3D) -> eta0 (less 4.4%, Lucy
+    # in 2D); LAMMPS sph/taitwater
+    "monaghan": ArtificialViscosity(0.01),
 }
 
 
@@ -169,21 +193,25 @@ def _pair_density(density, kernel, q, w0, h, dt_r_dot_v):
         kernel_dw_over_r(kernel, q, w0, h) * dt_r_dot_v)
 
 
-def viscous_constants(viscous_force, eta0, m2, rho0, h):
+def viscous_constants(viscous_force, eta0, m2, rho0, h, z):
     """The loop constants of the viscous force named ``viscous_force``: its prefactor
     (eta0 m^2 / c, or 2 scale eta0 m^2 / rho0 for the artificial viscosity) and epsilon
-    h^2 [length^2] (0 for the others); compiled code only."""
+    h^2 [length^2] (0 for the others); ``z`` is any z array of the state (None in 2D),
+    whose type gives the dimension; compiled code only."""
     raise NotImplementedError("viscous_constants is resolved at compile time in numba code")
 
 
-def viscous_pair(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, r, dvx, dvy):
-    """F_ij^diss (x, y) [mass length/time^2] of the viscous force named ``viscous_force``
-    on a pair (``wr`` = w'/r, r_ij = (dx, dy), v_ij = (dvx, dvy)); compiled code only."""
+def viscous_pair(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, dz, r, dvx, dvy,
+                 dvz):
+    """F_ij^diss (x, y, z) [mass length/time^2] of the viscous force named ``viscous_force``
+    on a pair (``wr`` = w'/r, r_ij = (dx, dy, dz), v_ij = (dvx, dvy, dvz); the z parts None
+    in 2D); compiled code only."""
     raise NotImplementedError("viscous_pair is resolved at compile time in numba code")
 
 
-def friction_scale(viscous_force, eta0, mass, rho0):
-    """The friction rate's prefactor [length^4/time]; compiled code only."""
+def friction_scale(viscous_force, eta0, mass, rho0, z):
+    """The friction rate's prefactor [length^(D+2)/time] (``z`` as for
+    :func:`viscous_constants`); compiled code only."""
     raise NotImplementedError("friction_scale is resolved at compile time in numba code")
 
 
@@ -200,44 +228,50 @@ def _chosen(viscous_force):
 # the closure, so LLVM folds them into the loop (read from the model at run time, the
 # paper's results differed in the last bit).
 @overload(viscous_constants, inline="always")
-def _viscous_constants(viscous_force, eta0, m2, rho0, h):
+def _viscous_constants(viscous_force, eta0, m2, rho0, h, z):
     chosen = _chosen(viscous_force)
     if isinstance(chosen, ViscousForce):
         c = chosen.c
-        return lambda viscous_force, eta0, m2, rho0, h: (eta0 * m2 / c, 0.0)
-    scale, epsilon = 2.0 * chosen.scale, chosen.epsilon  # 1/rho_bar = 2/(rho_i + rho_j)
-    return lambda viscous_force, eta0, m2, rho0, h: (scale * eta0 * m2 / rho0, epsilon * h * h)
+        return lambda viscous_force, eta0, m2, rho0, h, z: (eta0 * m2 / c, 0.0)
+    # 1/rho_bar = 2/(rho_i + rho_j)
+    scale, epsilon = 2.0 * chosen.scale(dimension_of(z)), chosen.epsilon
+    return lambda viscous_force, eta0, m2, rho0, h, z: (scale * eta0 * m2 / rho0,
+                                                        epsilon * h * h)
 
 
 @overload(viscous_pair, inline="always")
-def _viscous_pair(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, r, dvx, dvy):
+def _viscous_pair(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, dz, r, dvx, dvy,
+                  dvz):
     chosen = _chosen(viscous_force)
     if isinstance(chosen, ViscousForce):
-        a, b = chosen.a, chosen.b
+        a, b = chosen.a, chosen.b(dimension_of(dz))
 
-        def linear(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, r, dvx, dvy):
+        def linear(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, dz, r, dvx, dvy,
+                   dvz):
             fd = constants[0] * wr * inv_rho_i * inv_rho_j
-            along = b * (dx * dvx + dy * dvy) / (r * r)
-            return fd * (along * dx + a * dvx), fd * (along * dy + a * dvy)
+            along = b * plus_product(dx * dvx + dy * dvy, dz, dvz) / (r * r)
+            return (fd * (along * dx + a * dvx), fd * (along * dy + a * dvy),
+                    product(fd, scaled_plus(along, dz, product(a, dvz))))
         return linear
 
-    def artificial(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, r, dvx, dvy):
+    def artificial(viscous_force, constants, wr, inv_rho_i, inv_rho_j, dx, dy, dz, r, dvx, dvy,
+                   dvz):
         prefactor, epsilon_h2 = constants
-        approach = min(dx * dvx + dy * dvy, 0.0)
+        approach = min(plus_product(dx * dvx + dy * dvy, dz, dvz), 0.0)
         fd = (prefactor * wr * approach * inv_rho_i * inv_rho_j
               / ((inv_rho_i + inv_rho_j) * (r * r + epsilon_h2)))
-        return fd * dx, fd * dy
+        return fd * dx, fd * dy, product(fd, dz)
     return artificial
 
 
 @overload(friction_scale, inline="always")
-def _friction_scale(viscous_force, eta0, mass, rho0):
+def _friction_scale(viscous_force, eta0, mass, rho0, z):
     chosen = _chosen(viscous_force)
     if isinstance(chosen, ViscousForce):
-        friction = (chosen.a + chosen.b) / chosen.c
-        return lambda viscous_force, eta0, mass, rho0: friction * eta0 / mass
-    scale = 2.0 * chosen.scale
-    return lambda viscous_force, eta0, mass, rho0: scale * eta0 / rho0
+        friction = (chosen.a + chosen.b(dimension_of(z))) / chosen.c
+        return lambda viscous_force, eta0, mass, rho0, z: friction * eta0 / mass
+    scale = 2.0 * chosen.scale(dimension_of(z))
+    return lambda viscous_force, eta0, mass, rho0, z: scale * eta0 / rho0
 
 
 @overload(pair_friction, inline="always")
@@ -279,8 +313,9 @@ def eos_pressure(rho, p0, rho0, gamma):
 def pair_geometry(particles, lists, model, offset):
     """The geometry of every pair of the pair list, a Verlet list here (its rows copied
     at each build): dx, dy, r [length] and the image sign s of
-    :func:`sph.engine.box.separation`, and v_ij [length/time] with the image velocity
-    into rows 0 and 1 of ``lists.pair_work`` (as :func:`pair_velocities`).
+    :func:`sph.engine.box.separation` (dz into ``lists.compact_dz`` in 3D), and v_ij
+    [length/time] with the image velocity into rows 0 and 1 of ``lists.pair_work`` (v_ij^z
+    into ``lists.pair_z``), as :func:`pair_velocities`.
 
     The pairs beyond h stay in the list: every kernel vanishes at q = 1, so they add
     exactly nothing, which costs less than taking them out. Two loops: the differences
@@ -288,28 +323,36 @@ def pair_geometry(particles, lists, model, offset):
     (:func:`sph.engine.box.minimum_image`) over contiguous columns, in vector registers.
     """
     x, y, vx, vy = particles.x, particles.y, particles.vx, particles.vy
+    z, vz = particles.z, particles.vz
     compact_first, compact_j, geometry = lists.compact_first, lists.compact_j, lists.compact_geo
     work = lists.pair_work
+    geometry_dz, work_z = lists.compact_dz, lists.pair_z
     box_length = model.box_length
     image_vx = model.shear_rate * box_length
     n = x.shape[0]
     for i in range(np.uint64(n)):
         xi = x[i]
         yi = y[i]
+        zi = at(z, i)
         vxi = vx[i]
         vyi = vy[i]
+        vzi = at(vz, i)
         for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
             j = compact_j[k]
             geometry[0, k] = xi - x[j]
             geometry[1, k] = yi - y[j]
+            put(geometry_dz, k, difference(zi, z, j))
             work[0, k] = vxi - vx[j]
             work[1, k] = vyi - vy[j]
+            put(work_z, k, difference(vzi, vz, j))
     # unsigned indices: numba tests a signed index for a negative value (from the end)
     for k in range(np.uint64(compact_first[n])):
         dx, dy, s = minimum_image(geometry[0, k], geometry[1, k], box_length, offset)
+        dz = periodic_image(at(geometry_dz, k), box_length)
         geometry[0, k] = dx
         geometry[1, k] = dy
-        geometry[2, k] = math.sqrt(dx * dx + dy * dy)
+        put(geometry_dz, k, dz)
+        geometry[2, k] = math.sqrt(plus_product(dx * dx + dy * dy, dz, dz))
         geometry[3, k] = s
         work[0, k] -= s * image_vx
 
@@ -318,18 +361,21 @@ def pair_geometry(particles, lists, model, offset):
 def pair_velocities(particles, lists, model):
     """v_ij [length/time] of each pair of a pair list built with its geometry (in the
     kinetic regime), with the image velocity, into rows 0 and 1 of ``lists.pair_work``
-    (:data:`sph.engine.state.PAIR_WORK`), for the density and force passes."""
-    vx, vy = particles.vx, particles.vy
+    (:data:`sph.engine.state.PAIR_WORK`), and v_ij^z into ``lists.pair_z`` in 3D, for the
+    density and force passes."""
+    vx, vy, vz = particles.vx, particles.vy, particles.vz
     compact_first, compact_j, compact_geo = lists.compact_first, lists.compact_j, lists.compact_geo
-    work = lists.pair_work
+    work, work_z = lists.pair_work, lists.pair_z
     image_vx = model.shear_rate * model.box_length
     for i in range(np.uint64(vx.shape[0])):
         vxi = vx[i]
         vyi = vy[i]
+        vzi = at(vz, i)
         for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
             j = compact_j[k]
             work[0, k] = vxi - vx[j] - compact_geo[3, k] * image_vx
             work[1, k] = vyi - vy[j]
+            put(work_z, k, difference(vzi, vz, j))
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -350,8 +396,10 @@ def density_pass(particles, lists, model, dt, kernel, density):
     n = d.shape[0]
     inv_h = 1.0 / h
     # unsigned indices: numba tests a signed index for a negative value (from the end)
+    geometry_dz, work_z = lists.compact_dz, lists.pair_z
     for k in range(np.uint64(compact_first[n])):
-        r_dot_v = geometry[0, k] * work[0, k] + geometry[1, k] * work[1, k]
+        r_dot_v = plus_product(geometry[0, k] * work[0, k] + geometry[1, k] * work[1, k],
+                               at(geometry_dz, k), at(work_z, k))
         work[2, k] = pair_density(density, kernel, min(geometry[2, k] * inv_h, 1.0), w0, h,
                                   dt * r_dot_v)
     w_self = kernel_w(kernel, 0.0, w0)
@@ -393,7 +441,7 @@ def _pair_inputs(particles, lists, model):
 
 
 #: the sums of the pair loop: the virials (conservative xx, xy, yy; dissipative xx, xy,
-#: yx, yy) and D
+#: yx, yy) and D; in 3D two more, the virials' zz (conservative, dissipative)
 N_SUMS = 8
 #: the sums are kept in this many lanes (16 KiB, in the L1 cache), lane l summing the pairs
 #: k with k mod SUM_LANES = l in order, and the lanes are added in order at the end: a
@@ -403,9 +451,11 @@ SUM_LANES = 256
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def _pair_forces(geometry, work, n_pairs, model, obs, kernel, viscous_force):
+def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, kernel,
+                 viscous_force):
     """F_ij (Eqs. 4 and 5) of the first ``n_pairs`` pairs into rows 0 and 1 of ``work``
-    (over their v_ij), and the virials and the dissipation rate into ``obs``.
+    (over their v_ij; F_ij^z over v_ij^z in ``work_z`` in 3D, where ``geometry_dz`` holds
+    the pairs' dz; both None in 2D), and the virials and the dissipation rate into ``obs``.
 
     Every access is to the pair's own column or lane, so LLVM runs the loop in vector
     registers (see :data:`SUM_LANES`). ``error_model="numpy"``: a division by r^2 = 0
@@ -414,9 +464,9 @@ def _pair_forces(geometry, work, n_pairs, model, obs, kernel, viscous_force):
     """
     mass, h, w0 = model.mass, model.h, model.w0
     m2 = mass * mass
-    viscous = viscous_constants(viscous_force, model.eta0, m2, model.rho0, h)
+    viscous = viscous_constants(viscous_force, model.eta0, m2, model.rho0, h, geometry_dz)
     inv_h = 1.0 / h
-    lanes = np.zeros((N_SUMS, SUM_LANES))
+    lanes = np.zeros((N_SUMS + in_3d(geometry_dz, 2), SUM_LANES))
     # unsigned indices: numba tests a signed index for a negative value (from the end)
     for start in range(np.uint64(0), np.uint64(n_pairs), np.uint64(SUM_LANES)):
         for lane in range(min(np.uint64(SUM_LANES), np.uint64(n_pairs) - start)):
@@ -424,16 +474,19 @@ def _pair_forces(geometry, work, n_pairs, model, obs, kernel, viscous_force):
             dx = geometry[0, k]
             dy = geometry[1, k]
             r = geometry[2, k]
+            dz = at(geometry_dz, k)
             dvx = work[0, k]
             dvy = work[1, k]
+            dvz = at(work_z, k)
             # 0 beyond h (a pair of the Verlet list): a select, not min(q, 1), which
             # would round r / h before 1 - r / h
             wr = kernel_dw_over_r(kernel, r * inv_h, w0, h) if r < h else 0.0
             fc = -m2 * work[2, k] * wr
-            fdx, fdy = viscous_pair(viscous_force, viscous, wr, work[3, k], work[4, k],
-                                    dx, dy, r, dvx, dvy)
+            fdx, fdy, fdz = viscous_pair(viscous_force, viscous, wr, work[3, k], work[4, k],
+                                         dx, dy, dz, r, dvx, dvy, dvz)
             work[0, k] = fc * dx + fdx
             work[1, k] = fc * dy + fdy
+            put(work_z, k, scaled_plus(fc, dz, fdz))
             lanes[0, lane] += fc * dx * dx
             lanes[1, lane] += fc * dx * dy
             lanes[2, lane] += fc * dy * dy
@@ -441,36 +494,48 @@ def _pair_forces(geometry, work, n_pairs, model, obs, kernel, viscous_force):
             lanes[4, lane] += dx * fdy
             lanes[5, lane] += dy * fdx
             lanes[6, lane] += dy * fdy
-            lanes[7, lane] -= dvx * fdx + dvy * fdy
+            lanes[7, lane] -= plus_product(dvx * fdx + dvy * fdy, dvz, fdz)
+            add_to(lanes, (8, lane), product(product(fc, dz), dz))
+            add_to(lanes, (9, lane), product(dz, fdz))
     for slot, row in ((WC_XX, 0), (WC_XY, 1), (WC_YY, 2), (WD_XX, 3), (WD_XY, 4), (WD_YX, 5),
                       (WD_YY, 6), (D, 7)):
         total = 0.0
         for lane in range(SUM_LANES):
             total += lanes[row, lane]
         obs[slot] += total
+    for row in range(N_SUMS, lanes.shape[0]):  # 3D: the zz of both virials (WD_ZZ follows)
+        total = 0.0
+        for lane in range(SUM_LANES):
+            total += lanes[row, lane]
+        obs[WC_ZZ + row - N_SUMS] += total
 
 
 @njit(cache=True, fastmath=FASTMATH)
 def _add_pair_forces(particles, lists):
-    """Each pair's F_ij (rows 0 and 1 of ``lists.pair_work``) added to i and subtracted
-    from j: the forces [mass length/time^2] of the particles."""
-    fx, fy = particles.fx, particles.fy
+    """Each pair's F_ij (rows 0 and 1 of ``lists.pair_work``, ``lists.pair_z`` in 3D) added
+    to i and subtracted from j: the forces [mass length/time^2] of the particles."""
+    fx, fy, fz = particles.fx, particles.fy, particles.fz
     compact_first, compact_j = lists.compact_first, lists.compact_j
-    pair_fx, pair_fy = lists.pair_work[0], lists.pair_work[1]
+    pair_fx, pair_fy, pair_fz = lists.pair_work[0], lists.pair_work[1], lists.pair_z
     n = fx.shape[0]
     fx[:] = 0.0
     fy[:] = 0.0
+    zero(fz)
     for i in range(np.uint64(n)):
         fxi = 0.0
         fyi = 0.0
+        fzi = zero_like(fz)
         for k in range(np.uint64(compact_first[i]), np.uint64(compact_first[i + 1])):
             j = compact_j[k]
             fxi += pair_fx[k]
             fyi += pair_fy[k]
+            fzi = plus(fzi, at(pair_fz, k))
             fx[j] -= pair_fx[k]
             fy[j] -= pair_fy[k]
+            subtract_from(fz, j, at(pair_fz, k))
         fx[i] += fxi
         fy[i] += fyi
+        add_to(fz, i, fzi)
 
 
 @njit(cache=True)
@@ -491,5 +556,6 @@ def force_pass(particles, lists, model, obs, kernel, viscous_force):
     """
     _pair_inputs(particles, lists, model)
     n_pairs = np.int64(lists.compact_first[particles.d.shape[0]])
-    _pair_forces(lists.compact_geo, lists.pair_work, n_pairs, model, obs, kernel, viscous_force)
+    _pair_forces(lists.compact_geo, lists.pair_work, lists.compact_dz, lists.pair_z, n_pairs,
+                 model, obs, kernel, viscous_force)
     _add_pair_forces(particles, lists)

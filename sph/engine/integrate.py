@@ -35,6 +35,7 @@ from .kernel import kernel_dw_over_r, kernel_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
 from .state import PAIR_WORK, Model, PairLists, Setup, new_pair_lists, new_particles
 from .stress import N_OBSERVABLES, accumulate_kinetic
+from .zaxis import add_to, at, plus_product, product, with_room, zero
 
 #: widest Verlet skin the adaptation may choose, as a fraction of h: the passes take every
 #: listed pair, and at N = 1024 those beyond h make them cost 0.96 of picking out the
@@ -55,24 +56,28 @@ def _rebuild(particles, lists, box_length, n_cells, offset, rc, direct):
     pairs closer than rc = h with their geometry (where a list would last one step
     whatever its skin); the displacements start again from zero."""
     start = sort_by_cell(particles, box_length, n_cells)
-    x, y = particles.x, particles.y
+    x, y, z = particles.x, particles.y, particles.z
     if direct:
-        compact_j, compact_geo = build_pairs(x, y, start, n_cells, box_length, offset, rc,
-                                             lists.compact_first, lists.compact_j, lists.compact_geo)
+        compact_j, compact_geo, compact_dz = build_pairs(
+            x, y, z, start, n_cells, box_length, offset, rc, lists.compact_first, lists.compact_j,
+            lists.compact_geo, lists.compact_dz)
         for k in range(np.uint64(lists.compact_first[-1])):  # r^2 -> r, as pair_geometry gives it
             compact_geo[2, k] = math.sqrt(compact_geo[2, k])
     else:
-        compact_j, _ = build_pairs(x, y, start, n_cells, box_length, offset, rc,
-                                   lists.compact_first, lists.compact_j)
+        compact_j, _, _ = build_pairs(x, y, z, start, n_cells, box_length, offset, rc,
+                                      lists.compact_first, lists.compact_j)
         compact_geo = lists.compact_geo
         if compact_geo.shape[1] < compact_j.shape[0]:
             compact_geo = np.empty((4, compact_j.shape[0]), dtype=compact_geo.dtype)
+        compact_dz = with_room(lists.compact_dz, compact_geo.shape[1])
     pair_work = lists.pair_work
     if pair_work.shape[1] < compact_geo.shape[1]:
         pair_work = np.empty((pair_work.shape[0], compact_geo.shape[1]))
     particles.disp_x[:] = 0.0
     particles.disp_y[:] = 0.0
-    return PairLists(lists.compact_first, compact_j, compact_geo, pair_work)
+    zero(particles.disp_z)
+    return PairLists(lists.compact_first, compact_j, compact_geo, pair_work, compact_dz,
+                     with_room(lists.pair_z, compact_geo.shape[1]))
 
 
 @njit(cache=True)
@@ -104,6 +109,7 @@ def _advance(particles, lists, model, rc, n_cells, direct, clock, n_steps, dt, o
     time, time_since_build, max_disp = clock
     x, y, vx, vy = particles.x, particles.y, particles.vx, particles.vy
     disp_x, disp_y, fx, fy = particles.disp_x, particles.disp_y, particles.fx, particles.fy
+    z, vz, disp_z, fz = particles.z, particles.vz, particles.disp_z, particles.fz
     box_length, shear_rate = model.box_length, model.shear_rate
     n = x.shape[0]
     image_vx = shear_rate * box_length
@@ -115,19 +121,24 @@ def _advance(particles, lists, model, rc, n_cells, direct, clock, n_steps, dt, o
         for i in range(n):
             vx[i] += 0.5 * dt * fx[i] * inv_m
             vy[i] += 0.5 * dt * fy[i] * inv_m
+            add_to(vz, i, product(product(0.5 * dt, at(fz, i)), inv_m))
             # peculiar displacement over the step, streaming taken at mid-step y
             y_mid = y[i] + 0.5 * dt * vy[i]
             disp_x[i] += dt * (vx[i] - streaming_velocity(y_mid, shear_rate, box_length))
             disp_y[i] += dt * vy[i]
             x[i] += dt * vx[i]
             y[i] += dt * vy[i]
-            dd = disp_x[i] ** 2 + disp_y[i] ** 2
+            step_z = product(dt, at(vz, i))
+            add_to(disp_z, i, step_z)
+            add_to(z, i, step_z)
+            disp_zi = at(disp_z, i)
+            dd = plus_product(disp_x[i] ** 2 + disp_y[i] ** 2, disp_zi, disp_zi)
             if dd > step_max:
                 step_max = dd
         time += dt
         time_since_build += dt
         max_disp = max(max_disp, math.sqrt(step_max))
-        wrap(x, y, vx, box_length, offset_now, image_vx)
+        wrap(x, y, z, vx, box_length, offset_now, image_vx)
         if direct or not list_still_valid(rc, model.h, shear_rate, max_disp, time_since_build):
             lists = _rebuild(particles, lists, box_length, n_cells, offset_now, rc, direct)
             time_since_build = 0.0
@@ -138,6 +149,7 @@ def _advance(particles, lists, model, rc, n_cells, direct, clock, n_steps, dt, o
         for i in range(n):
             vx[i] += 0.5 * dt * fx[i] * inv_m
             vy[i] += 0.5 * dt * fy[i] * inv_m
+            add_to(vz, i, product(product(0.5 * dt, at(fz, i)), inv_m))
         accumulate_kinetic(particles, model, obs)
     return lists, (time, time_since_build, max_disp), rebuilds
 
@@ -151,7 +163,7 @@ def _friction_rate(particles, lists, model, kernel, viscous_force):
     d = particles.d
     n = d.shape[0]
     rate = np.zeros(n)
-    scale = friction_scale(viscous_force, model.eta0, model.mass, model.rho0)
+    scale = friction_scale(viscous_force, model.eta0, model.mass, model.rho0, particles.z)
     for i in range(n):
         for k in range(first[i], first[i + 1]):
             j = neighbours[k]
@@ -196,27 +208,34 @@ class Integrator:
     """The named state and the compiled stepper of one run.
 
     ``setup`` (a :class:`~sph.engine.state.Setup`) is the one source of the model: its
-    eta0, its imposed shear rate (0 for a plain periodic box), its schemes and skin.
-    Positions are kept in [0, L)^2; velocities are lab-frame (streaming included).
+    eta0, its imposed shear rate (0 for a plain periodic box), its schemes, skin and
+    dimension (in 3D the positions and velocities take ``z`` and ``vz``; the flow is along
+    x, the gradient along y, and z is plainly periodic).
+    Positions are kept in [0, L)^D; velocities are lab-frame (streaming included).
     Particles are reordered by cell at every neighbour rebuild; ``ids`` maps the
     storage order back to the particle labels, and :meth:`by_id` returns any
     per-particle array in label order.
     """
 
     #: particle arrays a checkpoint holds (the scratch arrays are recomputed; d is the
-    #: continuity density's state)
+    #: continuity density's state), and those it holds too in 3D
     SAVED = ("x", "y", "vx", "vy", "disp_x", "disp_y", "ids", "d", "fx", "fy")
+    SAVED_3D = ("z", "vz", "disp_z", "fz")
 
-    def __init__(self, setup: Setup, x, y, vx, vy, time=0.0):
-        if not (len(x) == len(y) == len(vx) == len(vy)):
-            raise ValueError(f"x, y, vx and vy differ in length: {len(x)}, {len(y)}, "
-                             f"{len(vx)}, {len(vy)}")
+    def __init__(self, setup: Setup, x, y, vx, vy, time=0.0, *, z=None, vz=None):
+        given = {"x": x, "y": y, "vx": vx, "vy": vy, "z": z, "vz": vz}
+        wanted = ("x", "y", "vx", "vy") + (("z", "vz") if setup.dimension == 3 else ())
+        extra = [name for name, values in given.items() if values is not None and name not in wanted]
+        if extra or any(given[name] is None for name in wanted):
+            raise ValueError(f"a {setup.dimension}D run takes {', '.join(wanted)}"
+                             + (f", not {', '.join(extra)}" if extra else ""))
+        if len({len(given[name]) for name in wanted}) > 1:
+            raise ValueError(f"{', '.join(wanted)} differ in length: "
+                             f"{', '.join(str(len(given[name])) for name in wanted)}")
         self._allocate(setup, len(x), time)
-        self.x[:] = x
-        self.y[:] = y
-        self.vx[:] = vx
-        self.vy[:] = vy
-        wrap(self.x, self.y, self.vx, self.model.box_length, self.offset,
+        for name in wanted:
+            getattr(self.particles, name)[:] = given[name]
+        wrap(self.x, self.y, self.particles.z, self.vx, self.model.box_length, self.offset,
              self.model.shear_rate * self.model.box_length)
         self._rebuild()
         self._forces(np.zeros(N_OBSERVABLES), density="summation")  # the continuity density's start
@@ -224,14 +243,18 @@ class Integrator:
 
     def _allocate(self, setup: Setup, n: int, time: float) -> None:
         self.setup = setup
-        self.model = Model(w0=kernel_w0(setup.kernel, setup.h),
+        self.model = Model(w0=kernel_w0(setup.kernel, setup.h, setup.dimension),
                            **{name: float(getattr(setup, name)) for name in Model._fields
                               if name != "w0"})
-        self.particles = new_particles(n)
+        self.particles = new_particles(n, setup.dimension)
         self.time = float(time)
         self._set_skin(setup.skin)
-        capacity = max(64, int(1.5 * n * math.pi * self.rc**2 / self.model.box_length**2 * n / 2))
-        self.lists = new_pair_lists(n, capacity)
+        if setup.dimension == 2:
+            reach = math.pi * self.rc**2 / self.model.box_length**2
+        else:
+            reach = 4.0 / 3.0 * math.pi * self.rc**3 / self.model.box_length**3
+        capacity = max(64, int(1.5 * n * reach * n / 2))
+        self.lists = new_pair_lists(n, capacity, setup.dimension)
         self.rebuilds = 0
         self.steps = 0
         self.time_since_build = 0.0
@@ -295,10 +318,16 @@ class Integrator:
             self._set_skin(skin)
             self.max_disp = math.inf
 
+    @property
+    def _saved_names(self) -> tuple:
+        return self.SAVED + (self.SAVED_3D if self.setup.dimension == 3 else ())
+
     def save(self) -> dict:
         """Everything needed to continue this run bit for bit (copies)."""
-        saved = {name: np.copy(getattr(self.particles, name)) for name in self.SAVED}
+        saved = {name: np.copy(getattr(self.particles, name)) for name in self._saved_names}
         n_compact = int(self.lists.compact_first[-1])
+        if self.setup.dimension == 3:
+            saved["compact_dz"] = self.lists.compact_dz[:n_compact].copy()
         saved.update(compact_first=self.lists.compact_first.copy(),
                      compact_j=self.lists.compact_j[:n_compact].copy(),
                      compact_geo=self.lists.compact_geo[:, :n_compact].copy(),
@@ -314,16 +343,21 @@ class Integrator:
         """An integrator continuing exactly where the one that made ``saved`` stopped."""
         engine = cls.__new__(cls)
         engine._allocate(setup, len(saved["ids"]), float(saved["time"]))
-        for name in cls.SAVED:
+        for name in engine._saved_names:
             getattr(engine.particles, name)[...] = saved[name]
         compact_j = np.asarray(saved["compact_j"], dtype=np.uint32)
         capacity = max(engine.lists.compact_j.shape[0], compact_j.shape[0])
+        in_3d = setup.dimension == 3
         engine.lists = engine.lists._replace(
             compact_first=np.asarray(saved["compact_first"], dtype=np.uint32).copy(),
             compact_j=np.zeros(capacity, dtype=np.uint32), compact_geo=np.zeros((4, capacity)),
-            pair_work=np.zeros((PAIR_WORK, capacity)))
+            pair_work=np.zeros((PAIR_WORK, capacity)),
+            compact_dz=np.zeros(capacity) if in_3d else None,
+            pair_z=np.zeros(capacity) if in_3d else None)
         engine.lists.compact_j[: compact_j.shape[0]] = compact_j
         engine.lists.compact_geo[:, : compact_j.shape[0]] = saved["compact_geo"]
+        if in_3d:
+            engine.lists.compact_dz[: compact_j.shape[0]] = saved["compact_dz"]
         engine.direct = bool(saved["direct"])
         engine.direct_windows = int(saved["direct_windows"])
         engine.lists_direct = bool(saved["lists_direct"])
@@ -348,6 +382,9 @@ class Integrator:
     d = property(lambda self: self.particles.d, doc="number densities at the last forces")
     fx = property(lambda self: self.particles.fx, doc="forces F_x at the last evaluation")
     fy = property(lambda self: self.particles.fy, doc="forces F_y at the last evaluation")
+    z = property(lambda self: self.particles.z, doc="positions z, storage order (3D; else None)")
+    vz = property(lambda self: self.particles.vz, doc="velocities v_z (3D; else None)")
+    fz = property(lambda self: self.particles.fz, doc="forces F_z at the last evaluation (3D)")
 
     def _rebuild(self):
         rc, n_cells = self._build

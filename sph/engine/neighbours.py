@@ -5,13 +5,14 @@ Lees-Edwards minimum image (:func:`sph.engine.box.separation`). It stores indice
 only: the geometry is recomputed at each step, so a particle crossing the box
 edge does not invalidate it. Building is O(N): particles are sorted by cell
 (which also keeps neighbours close in memory), and for each particle the cells
-within ``reach`` rows and columns are scanned (5 x 5 cells of at least rc/2, or
-3 x 3 of at least rc in small boxes); in a row reached across the top or bottom
-edge the x range is shifted by the image offset and spans one cell more.
+within ``reach`` rows and columns (and layers in 3D) are scanned (5 x 5 cells of at
+least rc/2, or 3 x 3 of at least rc in small boxes; 5 x 5 x 5 or 3 x 3 x 3 in 3D); in a
+row reached across the top or bottom edge the x range is shifted by the image offset and
+spans one cell more. In 3D z is plainly periodic.
 
 Where the list would last about one step whatever its skin (the kinetic regime),
 the integrator instead builds the pairs closer than h at every step and has the
-build write their geometry (dx, dy, r^2 and the image) as it tests them: the
+build write their geometry (dx, dy, r^2 and the image; dz in 3D) as it tests them: the
 compact list of :mod:`sph.engine.forces`, with no skin and no second geometry pass.
 
 The list stays valid while no pair can have come from beyond rc to within h.
@@ -28,6 +29,7 @@ from numba import njit, types
 from numba.extending import overload
 
 from .box import separation
+from .zaxis import at, difference, grown, layers, periodic_image, permute, plus_product, put
 
 
 @njit(cache=True, inline="always")
@@ -39,24 +41,39 @@ def _cell(u, n_cells):
     return n_cells - 1 if u >= n_cells else 0
 
 
+def _layer(z, i, cell_width, n_cells):
+    """The cell layer of particle i along z, 0 in 2D (``z`` None); compiled code only."""
+    raise NotImplementedError("_layer is resolved at compile time in numba code")
+
+
+@overload(_layer, inline="always")
+def _layer_overload(z, i, cell_width, n_cells):
+    if isinstance(z, types.NoneType):
+        return lambda z, i, cell_width, n_cells: 0
+    return lambda z, i, cell_width, n_cells: _cell(z[i] / cell_width, n_cells)
+
+
 @njit(cache=True)
 def sort_by_cell(particles, box_length, n_cells):
-    """Reorder the particles by cell (row-major); returns the cell start offsets.
+    """Reorder the particles by cell (x fastest, then y, then z in 3D); returns the cell
+    start offsets.
 
     Positions, velocities, displacements, densities (the continuity density is a state)
     and labels are permuted; forces are not (the caller recomputes them after a rebuild).
     """
-    x, y = particles.x, particles.y
+    x, y, z = particles.x, particles.y, particles.z
     n = x.shape[0]
+    n_all = layers(z, n_cells) * n_cells * n_cells
     cell_width = box_length / n_cells
     cell = np.empty(n, dtype=np.int64)
-    start = np.zeros(n_cells * n_cells + 1, dtype=np.int64)
+    start = np.zeros(n_all + 1, dtype=np.int64)
     for i in range(n):
         cx = _cell(x[i] / cell_width, n_cells)
         cy = _cell(y[i] / cell_width, n_cells)
-        cell[i] = cy * n_cells + cx
+        cz = _layer(z, i, cell_width, n_cells)
+        cell[i] = (cz * n_cells + cy) * n_cells + cx
         start[cell[i] + 1] += 1
-    for c in range(n_cells * n_cells):
+    for c in range(n_all):
         start[c + 1] += start[c]
     fill = start[:-1].copy()
     order = np.empty(n, dtype=np.int64)
@@ -66,15 +83,11 @@ def sort_by_cell(particles, box_length, n_cells):
     for values in (x, y, particles.vx, particles.vy, particles.disp_x, particles.disp_y,
                    particles.d):
         values[:] = values[order]
+    permute(z, order)
+    permute(particles.vz, order)
+    permute(particles.disp_z, order)
     particles.ids[:] = particles.ids[order]
     return start
-
-
-@njit(cache=True)
-def _grown(neighbours, needed):
-    bigger = np.empty(max(2 * neighbours.shape[0], needed), dtype=neighbours.dtype)
-    bigger[: neighbours.shape[0]] = neighbours
-    return bigger
 
 
 def _grown_geometry(geometry, needed):
@@ -94,12 +107,12 @@ def _grown_geometry_overload(geometry, needed):
     if isinstance(geometry, types.NoneType):
         return lambda geometry, needed: geometry
 
-    def grown(geometry, needed):
+    def grown_rows(geometry, needed):
         bigger = np.empty((geometry.shape[0], max(2 * geometry.shape[1], needed)),
                           dtype=geometry.dtype)
         bigger[:, : geometry.shape[1]] = geometry
         return bigger
-    return grown
+    return grown_rows
 
 
 @overload(_put_geometry, inline="always")
@@ -107,32 +120,34 @@ def _put_geometry_overload(geometry, k, dx, dy, r2, s):
     if isinstance(geometry, types.NoneType):
         return lambda geometry, k, dx, dy, r2, s: None
 
-    def put(geometry, k, dx, dy, r2, s):
+    def store(geometry, k, dx, dy, r2, s):
         geometry[0, k] = dx
         geometry[1, k] = dy
         geometry[2, k] = r2
         geometry[3, k] = s
-    return put
+    return store
 
 
 @njit(cache=True)
-def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours, geometry=None):
+def build_pairs(x, y, z, start, n_cells, box_length, offset, rc, first, neighbours,
+                geometry=None, geometry_dz=None):
     """Half Verlet list in compressed rows: the j > i of particle i closer than rc
     are ``neighbours[first[i]:first[i + 1]]``.
 
     With a ``geometry`` array, the rows of each pair's dx, dy, r^2 [length^2] and
     image sign s are written too (the compact list of :mod:`sph.engine.forces`,
-    when rc = h); ``geometry=None`` compiles without them.
+    when rc = h), and in 3D its dz into ``geometry_dz``; ``geometry=None`` compiles
+    without them. ``z`` is None in 2D.
 
     Particles must be sorted by cell (``start`` from :func:`sort_by_cell`). Cells
-    are at least rc / reach wide, and the cells within ``reach`` rows and columns
-    are scanned (the finer the cells, the fewer candidates beyond rc). Each scanned
-    cell is one image of the box, so the image shift of its particles (y by 0 or
-    +-L with x by +-offset; x by a multiple of L) is known per cell and the inner
-    loop needs no minimum-image arithmetic. Returns ``neighbours``, a larger copy
-    when it overflowed, and ``geometry`` (likewise). With fewer than 2 reach + 2
-    cells a side every pair is tested with :func:`sph.engine.box.separation` (small
-    boxes).
+    are at least rc / reach wide, and the cells within ``reach`` rows, columns (and
+    layers) are scanned (the finer the cells, the fewer candidates beyond rc). Each
+    scanned cell is one image of the box, so the image shift of its particles (y by 0
+    or +-L with x by +-offset; x, and z, by a multiple of L) is known per cell and the
+    inner loop needs no minimum-image arithmetic. Returns ``neighbours``, a larger copy
+    when it overflowed, ``geometry`` and ``geometry_dz`` (likewise). With fewer than
+    2 reach + 2 cells a side every pair is tested with :func:`sph.engine.box.separation`
+    (small boxes).
     """
     n = x.shape[0]
     rc2 = rc * rc
@@ -143,97 +158,117 @@ def build_pairs(x, y, start, n_cells, box_length, offset, rc, first, neighbours,
         for i in range(n):
             first[i] = n_pairs
             if n_pairs + n > neighbours.shape[0]:
-                neighbours = _grown(neighbours, n_pairs + n)
+                neighbours = grown(neighbours, n_pairs + n)
                 geometry = _grown_geometry(geometry, n_pairs + n)
+                geometry_dz = grown(geometry_dz, n_pairs + n)
+            zi = at(z, i)
             for j in range(i + 1, n):
                 dx, dy, s = separation(x[i], y[i], x[j], y[j], box_length, offset)
-                r2 = dx * dx + dy * dy
+                dz = periodic_image(difference(zi, z, j), box_length)
+                r2 = plus_product(dx * dx + dy * dy, dz, dz)
                 if r2 < rc2:
                     neighbours[n_pairs] = j
                     _put_geometry(geometry, n_pairs, dx, dy, r2, s)
+                    put(geometry_dz, n_pairs, dz)
                     n_pairs += 1
         first[n] = n_pairs
-        return neighbours, geometry
+        return neighbours, geometry, geometry_dz
     shift = offset / cell_width
+    n_layers = layers(z, n_cells)
+    reach_z = min(reach, n_layers - 1)  # 0 in 2D: one layer
     most = 0
-    for c in range(n_cells * n_cells):
+    for c in range(n_layers * n_cells * n_cells):
         most = max(most, start[c + 1] - start[c])
-    scanned_cells = (2 * reach + 1) * (2 * reach + 2)
+    scanned_cells = (2 * reach_z + 1) * (2 * reach + 1) * (2 * reach + 2)
     # the cells around a cell as runs of cells adjacent in storage (a row of one image,
     # split where it wraps in x), with the shift of i into their image
-    run_first = np.empty(2 * (2 * reach + 1), dtype=np.int64)
+    run_first = np.empty((2 * reach_z + 1) * 2 * (2 * reach + 1), dtype=np.int64)
     run_last = np.empty_like(run_first)
     x_shift = np.empty(run_first.shape[0])
     y_image_of = np.empty(run_first.shape[0])  # -1, 0 or +1: the image of the run's rows
-    for cy in range(n_cells):
-        for cx in range(n_cells):
-            n_runs = 0
-            for sy in range(-reach, reach + 1):
-                row = cy + sy
-                if row >= n_cells:  # image above: x + offset, y + L
-                    row, image = row - n_cells, 1
-                    col0, width = int(math.floor(cx - shift)) - reach, 2 * reach + 2
-                elif row < 0:  # image below: x - offset, y - L
-                    row, image = row + n_cells, -1
-                    col0, width = int(math.floor(cx + shift)) - reach, 2 * reach + 2
-                else:
-                    image, col0, width = 0, cx - reach, 2 * reach + 1
-                    if reach <= cx < n_cells - reach:  # the common case: one run, no image
-                        if row * n_cells + cx + reach >= cy * n_cells + cx:
-                            run_first[n_runs] = row * n_cells + cx - reach
-                            run_last[n_runs] = row * n_cells + cx + reach
-                            x_shift[n_runs] = 0.0
-                            y_image_of[n_runs] = 0.0
+    z_shift = np.empty(run_first.shape[0])
+    for cz in range(n_layers):
+        for cy in range(n_cells):
+            for cx in range(n_cells):
+                c = (cz * n_cells + cy) * n_cells + cx
+                n_runs = 0
+                for sz in range(-reach_z, reach_z + 1):
+                    layer = cz + sz
+                    z_wraps = (1 if layer >= n_layers else 0) - (1 if layer < 0 else 0)
+                    base = (layer - z_wraps * n_layers) * n_cells * n_cells
+                    for sy in range(-reach, reach + 1):
+                        row = cy + sy
+                        if row >= n_cells:  # image above: x + offset, y + L
+                            row, image = row - n_cells, 1
+                            col0, width = int(math.floor(cx - shift)) - reach, 2 * reach + 2
+                        elif row < 0:  # image below: x - offset, y - L
+                            row, image = row + n_cells, -1
+                            col0, width = int(math.floor(cx + shift)) - reach, 2 * reach + 2
+                        else:
+                            image, col0, width = 0, cx - reach, 2 * reach + 1
+                            if reach <= cx < n_cells - reach:  # the common case: one run, no image
+                                if base + row * n_cells + cx + reach >= c:
+                                    run_first[n_runs] = base + row * n_cells + cx - reach
+                                    run_last[n_runs] = base + row * n_cells + cx + reach
+                                    x_shift[n_runs] = 0.0
+                                    y_image_of[n_runs] = 0.0
+                                    z_shift[n_runs] = z_wraps * box_length
+                                    n_runs += 1
+                                continue
+                        for k in range(width):
+                            col = col0 + k
+                            wraps = 0  # the x image of the column (no division: it is slow)
+                            while col < 0:
+                                col += n_cells
+                                wraps -= 1
+                            while col >= n_cells:
+                                col -= n_cells
+                                wraps += 1
+                            cj = base + row * n_cells + col
+                            shift_x = image * offset + wraps * box_length
+                            if (k > 0 and cj == run_last[n_runs - 1] + 1
+                                    and shift_x == x_shift[n_runs - 1]):
+                                run_last[n_runs - 1] = cj
+                                continue
+                            if k > 0 and run_last[n_runs - 1] < c:
+                                n_runs -= 1  # all of the finished run is before this cell
+                            run_first[n_runs] = cj
+                            run_last[n_runs] = cj
+                            x_shift[n_runs] = shift_x
+                            y_image_of[n_runs] = image
+                            z_shift[n_runs] = z_wraps * box_length
                             n_runs += 1
-                        continue
-                for k in range(width):
-                    col = col0 + k
-                    wraps = 0  # the x image of the column (no division: it is slow)
-                    while col < 0:
-                        col += n_cells
-                        wraps -= 1
-                    while col >= n_cells:
-                        col -= n_cells
-                        wraps += 1
-                    cj = row * n_cells + col
-                    shift_x = image * offset + wraps * box_length
-                    if k > 0 and cj == run_last[n_runs - 1] + 1 and shift_x == x_shift[n_runs - 1]:
-                        run_last[n_runs - 1] = cj
-                        continue
-                    if k > 0 and run_last[n_runs - 1] < cy * n_cells + cx:
-                        n_runs -= 1  # all of the finished run is before this cell: no j > i
-                    run_first[n_runs] = cj
-                    run_last[n_runs] = cj
-                    x_shift[n_runs] = shift_x
-                    y_image_of[n_runs] = image
-                    n_runs += 1
-                if run_last[n_runs - 1] < cy * n_cells + cx:
-                    n_runs -= 1
-            c = cy * n_cells + cx
-            for i in range(start[c], start[c + 1]):  # i ascends: cells are in storage order
-                first[i] = n_pairs
-                if n_pairs + scanned_cells * most > neighbours.shape[0]:
-                    neighbours = _grown(neighbours, n_pairs + scanned_cells * most)
-                    geometry = _grown_geometry(geometry, n_pairs + scanned_cells * most)
-                # unsigned indices: numba checks a signed one for negative values
-                listed = np.uint64(n_pairs)
-                for m in range(n_runs):
-                    x_image = x[i] - x_shift[m]
-                    image = y_image_of[m]
-                    y_image = y[i] - image * box_length
-                    for j in range(np.uint64(max(start[run_first[m]], i + 1)),
-                                   np.uint64(start[run_last[m] + 1])):
-                        # branch-free: about a third of the candidates pass, a branch
-                        # the CPU cannot predict
-                        dx = x_image - x[j]
-                        dy = y_image - y[j]
-                        r2 = dx * dx + dy * dy
-                        neighbours[listed] = j
-                        _put_geometry(geometry, listed, dx, dy, r2, image)
-                        listed += np.uint64(r2 < rc2)
-                n_pairs = np.int64(listed)
+                        if run_last[n_runs - 1] < c:
+                            n_runs -= 1
+                for i in range(start[c], start[c + 1]):  # i ascends: cells are in storage order
+                    first[i] = n_pairs
+                    if n_pairs + scanned_cells * most > neighbours.shape[0]:
+                        neighbours = grown(neighbours, n_pairs + scanned_cells * most)
+                        geometry = _grown_geometry(geometry, n_pairs + scanned_cells * most)
+                        geometry_dz = grown(geometry_dz, n_pairs + scanned_cells * most)
+                    # unsigned indices: numba checks a signed one for negative values
+                    listed = np.uint64(n_pairs)
+                    zi = at(z, i)
+                    for m in range(n_runs):
+                        x_image = x[i] - x_shift[m]
+                        image = y_image_of[m]
+                        y_image = y[i] - image * box_length
+                        z_image = difference(zi, z_shift, m)
+                        for j in range(np.uint64(max(start[run_first[m]], i + 1)),
+                                       np.uint64(start[run_last[m] + 1])):
+                            # branch-free: about a third of the candidates pass, a branch
+                            # the CPU cannot predict
+                            dx = x_image - x[j]
+                            dy = y_image - y[j]
+                            dz = difference(z_image, z, j)
+                            r2 = plus_product(dx * dx + dy * dy, dz, dz)
+                            neighbours[listed] = j
+                            _put_geometry(geometry, listed, dx, dy, r2, image)
+                            put(geometry_dz, listed, dz)
+                            listed += np.uint64(r2 < rc2)
+                    n_pairs = np.int64(listed)
     first[n] = n_pairs
-    return neighbours, geometry
+    return neighbours, geometry, geometry_dz
 
 
 @njit(cache=True, inline="always")

@@ -2,7 +2,7 @@
 
 P^ab = (1/V) [ sum_i m c_i^a c_i^b + sum_{i<j} F_ij^a r_ij^b ],
 
-with the peculiar velocity c_i = v_i - (shear_rate (y_i - L/2), 0). The pair
+with the peculiar velocity c_i = v_i - (shear_rate (y_i - L/2), 0[, 0]). The pair
 term is in the ordering of the Appendix, Eq. (A5): P^xy is the flux of
 x momentum across planes of constant y, sum_{i<j} F_ij^x y_ij. The dissipative
 force (Eq. 5) is not central, so its virial is not symmetric: the other
@@ -21,48 +21,56 @@ from numba import njit
 
 from .box import streaming_velocity
 from .kernel import FASTMATH
+from .zaxis import at, plus_product
 
 #: Slots of the raw observable array (module constants: compile-time constants in the
 #: loops): kinetic sum_i c^a c^b (no mass), conservative virial sum r^a F^b
-#: (symmetric), dissipative virial, dissipation rate D, sum_i d_i.
+#: (symmetric), dissipative virial, dissipation rate D, sum_i d_i; then the zz parts,
+#: 0 in 2D, for the pressure and the kinetic energy in 3D.
 OBSERVABLES = (
     "K_xx", "K_xy", "K_yy",
     "Wc_xx", "Wc_xy", "Wc_yy",
     "Wd_xx", "Wd_xy", "Wd_yx", "Wd_yy",
     "D", "sum_d",
+    "Wc_zz", "Wd_zz", "K_zz",
 )
 (K_XX, K_XY, K_YY, WC_XX, WC_XY, WC_YY, WD_XX, WD_XY, WD_YX, WD_YY, D,
- SUM_D) = range(len(OBSERVABLES))
+ SUM_D, WC_ZZ, WD_ZZ, K_ZZ) = range(len(OBSERVABLES))
 N_OBSERVABLES = len(OBSERVABLES)
 
 
 @njit(cache=True, fastmath=FASTMATH)
 def accumulate_kinetic(particles, model, obs):
     """Add sum_i c^a c^b over the peculiar velocities, and sum_i d_i, to ``obs``."""
-    y, vx, vy, d = particles.y, particles.vx, particles.vy, particles.d
+    y, vx, vy, vz, d = particles.y, particles.vx, particles.vy, particles.vz, particles.d
     kxx = 0.0
     kxy = 0.0
     kyy = 0.0
+    kzz = 0.0
     sd = 0.0
     for i in range(y.shape[0]):
         cx = vx[i] - streaming_velocity(y[i], model.shear_rate, model.box_length)
         cy = vy[i]
+        cz = at(vz, i)
         kxx += cx * cx
         kxy += cx * cy
         kyy += cy * cy
+        kzz = plus_product(kzz, cz, cz)
         sd += d[i]
     obs[K_XX] += kxx
     obs[K_XY] += kxy
     obs[K_YY] += kyy
+    obs[K_ZZ] += kzz
     obs[SUM_D] += sd
 
 
-def observables(obs_mean: np.ndarray, mass: float, volume: float, n_particles: int) -> dict:
+def observables(obs_mean: np.ndarray, mass: float, volume: float, n_particles: int,
+                dimension: int = 2) -> dict:
     """Named physical quantities from a (window mean of the) raw ``obs`` array.
 
-    Returns P_xy_kin, P_xy_pot, P_xy_diss, P_xy_diss_transposed [force/length],
+    Returns P_xy_kin, P_xy_pot, P_xy_diss, P_xy_diss_transposed [force/length^(D-1)],
     pressure (mean normal stress, all parts), kinetic_energy (peculiar),
-    dissipation [energy/time] and rho_mean [mass/length^2].
+    dissipation [energy/time] and rho_mean [mass/length^D].
     """
     o = dict(zip(OBSERVABLES, obs_mean))
     kin = mass * np.array([[o["K_xx"], o["K_xy"]], [o["K_xy"], o["K_yy"]]])
@@ -70,13 +78,19 @@ def observables(obs_mean: np.ndarray, mass: float, volume: float, n_particles: i
     # W^ab = sum r^a F^b, so the (A5) ordering F^a r^b is its transpose.
     diss = np.array([[o["Wd_xx"], o["Wd_yx"]], [o["Wd_xy"], o["Wd_yy"]]])
     total = (kin + pot + diss) / volume
+    normal = 0.5 * (total[0, 0] + total[1, 1])
+    kinetic_energy = 0.5 * (kin[0, 0] + kin[1, 1])
+    if dimension == 3:
+        zz = (mass * o["K_zz"] + o["Wc_zz"] + o["Wd_zz"]) / volume
+        normal = (total[0, 0] + total[1, 1] + zz) / 3.0
+        kinetic_energy += 0.5 * mass * o["K_zz"]
     return {
         "P_xy_kin": kin[0, 1] / volume,
         "P_xy_pot": pot[0, 1] / volume,
         "P_xy_diss": diss[0, 1] / volume,
         "P_xy_diss_transposed": diss[1, 0] / volume,
-        "pressure": 0.5 * (total[0, 0] + total[1, 1]),
-        "kinetic_energy": 0.5 * (kin[0, 0] + kin[1, 1]),
+        "pressure": normal,
+        "kinetic_energy": kinetic_energy,
         "dissipation": o["D"],
         "rho_mean": mass * o["sum_d"] / n_particles,
     }
