@@ -4,7 +4,7 @@ import pytest
 import sph
 from sph.engine.integrate import Integrator
 from sph.run.engine_setup import engine_setup
-from sph.run.lattice import square_lattice
+from sph.run.lattice import lattice_sites
 
 
 @pytest.fixture(scope="session")
@@ -26,7 +26,7 @@ def affine_lattice(params, strain):
     is strain * L mod L: the infinite system is then an affinely sheared
     Bravais lattice, on which every SPH force vanishes by inversion symmetry.
     """
-    x, y = square_lattice(params)
+    x, y = lattice_sites(params)
     u = params.shear_rate * (y - 0.5 * params.box_length)
     x = (x + u * strain / params.shear_rate) % params.box_length
     return Integrator(engine_setup(params), x, y, u, np.zeros_like(y),

@@ -12,6 +12,9 @@ from typing import NamedTuple
 import numpy as np
 import pytest
 
+import sph
+from sph.analysis.statistics import radial_distribution
+from sph.cli import main
 from sph.engine.box import streaming_velocity
 from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.integrate import Integrator
@@ -253,3 +256,76 @@ def test_the_dimension_and_the_arrays_must_agree():
         Integrator(m.setup(), x, y, vx, vy)
     with pytest.raises(ValueError, match="a 2D run takes x, y, vx, vy, not z, vz"):
         Integrator(m.setup()._replace(dimension=2), x, y, vx, vy, z=z, vz=vz)
+
+
+@pytest.fixture(scope="module")
+def state_3d(tmp_path_factory):
+    """``sph relax --dim 3`` of N = 8^3 at kappa = 2, Ma 0.1."""
+    path = tmp_path_factory.mktemp("relax3d") / "state.nc"
+    assert main(["relax", "--dim", "3", "--n-side", "8", "--kappa", "2", "--mach", "0.1",
+                 "--out", str(path), "--quiet"]) == 0
+    return path
+
+
+def test_relax_in_3d_writes_a_disordered_calm_state(state_3d):
+    """The 3D state holds x, y, z, vx, vy, vz of N = n_side^3 particles inside the box,
+    says its dimension, and met the 2D criteria: lattice order S N below order_tol (the
+    largest S over the three lattice wave vectors) and v_rms below calm_tol c_s."""
+    ds = sph.read_dataset(state_3d, kind="state")
+    assert ds.attrs["dimension"] == 3 and ds.attrs["n_particles"] == 512
+    for name in ("x", "y", "z", "vx", "vy", "vz"):
+        assert ds[name].size == 512
+    for name in ("x", "y", "z"):
+        assert ds[name].min() >= 0 and ds[name].max() < 1
+    assert ds.attrs["relax_lattice_order_final"] * 512 < ds.attrs["relax_order_tol"]
+    assert ds.attrs["relax_v_rms_final"] < ds.attrs["relax_calm_tol"] * ds.attrs["c_s"]
+
+
+def test_shear_in_3d_from_the_cli(state_3d, tmp_path):
+    """``sph shear`` on a 3D state: a complete series at Ma 0.1, eta0 = 0.1, its
+    dimension and final z, vz recorded; eta_diss within 10% of eta0 over the second
+    half of 600 steps (a short run: the 3D check of eta_diss is the longer engine test
+    above), and the time step within every limit met."""
+    series = tmp_path / "series.nc"
+    assert main(["shear", str(state_3d), "--eta0", "0.1", "--steps", "600", "--sample-every",
+                 "20", "--accel-every", "100", "--out", str(series), "--quiet"]) == 0
+    ds = sph.read_dataset(series, kind="series")
+    assert ds.attrs["dimension"] == 3 and ds.attrs["status"] == "complete"
+    assert ds["final_z"].size == 512 and ds["final_vz"].size == 512
+    assert ds.attrs["dt_within_run_limits"] == 1
+    late = ds.P_xy_diss.values[ds.sizes["time"] // 2:]
+    assert -late.mean() / (ds.attrs["shear_rate"] * 0.1) == pytest.approx(1.0, abs=0.1)
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["shear", "{state}", "--eta0", "0.1", "--steps", "20", "--sample-every", "10",
+      "--snapshot-every", "20", "--out", "{tmp}/x.nc"],
+     "snapshot_every = 20 is not allowed in 3D"),
+    (["wave", "{state}", "--eta0", "0.1", "--out", "{tmp}/x.nc"],
+     "dimension = 3 is not allowed for the shear wave"),
+])
+def test_what_3d_does_not_run_is_refused(state_3d, tmp_path, capsys, argv, words):
+    """Field snapshots (2D maps) and the shear wave are not run in 3D: exit 2, one line
+    naming the option, no output."""
+    capsys.readouterr()
+    assert main([a.format(state=state_3d, tmp=tmp_path) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err and err.count("\n") == 1, err
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_g_of_r_of_an_ideal_gas_is_one_in_3d():
+    """Uniform random points in the unit cube (N = 400, 20 samples): g(r) over [0, 0.3]
+    from the 3D shell volumes is 1 in every bin within 5 of its standard errors (a 2D
+    normalisation would make it grow as r)."""
+    rng = np.random.default_rng(8)
+    n, r_max, bins = 400, 0.3, 10
+    counts = []
+    for _ in range(20):
+        p = rng.uniform(0, 1, (n, 3))
+        d = p[:, None, :] - p[None, :, :]
+        d -= np.round(d)
+        r = np.sqrt((d**2).sum(-1))[np.triu_indices(n, 1)]
+        counts.append(np.histogram(r[r < r_max], bins=bins, range=(0, r_max))[0])
+    g, error = radial_distribution(np.array(counts), r_max, n, 1.0, 3)
+    assert np.all(np.abs(g[1:] - 1) < 5 * error[1:])

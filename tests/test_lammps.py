@@ -28,7 +28,7 @@ import pytest
 import sph
 from sph.engine.integrate import Integrator
 from sph.run.engine_setup import engine_setup
-from sph.run.lattice import square_lattice
+from sph.run.lattice import lattice_sites
 from sph.run.timestep import choose_time_step
 
 pytestmark = pytest.mark.lammps
@@ -89,7 +89,7 @@ def perturbed_configuration(params, moving, displacement=0.3):
     """A lattice perturbed by up to ``displacement`` spacings, with random velocities if
     ``moving``."""
     rng = np.random.default_rng(3)
-    x, y = square_lattice(params)
+    x, y = lattice_sites(params)
     shift = displacement * params.spacing
     x = (x + rng.uniform(-shift, shift, x.size)) % params.box_length
     y = (y + rng.uniform(-shift, shift, y.size)) % params.box_length

@@ -23,7 +23,7 @@ from typing import NamedTuple
 import numpy as np
 import xarray as xr
 
-from ..data.contract import COMPONENTS, MODEL_ATTRS, RDF_BINS
+from ..data.contract import COMPONENTS, MODEL_ATTRS, MODEL_DEFAULTS, RDF_BINS
 from ..data.variables import (BLOCKED, DRIFTING, KURTOSIS_BLOCKS, PROVENANCE_VARIABLES,
                               point_dataset)
 from ..errors import ParameterError, positive_int
@@ -106,8 +106,10 @@ def _rdf(series: xr.Dataset, cut_time: float) -> tuple[np.ndarray, np.ndarray]:
     if not kept.any():
         return np.full(RDF_BINS, np.nan), np.full(RDF_BINS, np.nan)
     a = series.attrs
+    dimension = int(a.get("dimension", MODEL_DEFAULTS["dimension"]))
     return analysis.radial_distribution(series["pair_count"].values[kept], float(a["h"]),
-                                        int(a["n_particles"]), float(a["box_length"]) ** 2)
+                                        int(a["n_particles"]), float(a["box_length"]) ** dimension,
+                                        dimension)
 
 
 #: fewest and most bins of the a_x PDF (also the config schema's bounds of
@@ -180,7 +182,8 @@ def analyse_run(series: xr.Dataset, bins: int = 81, span: float = 10.0) -> xr.Da
     bins, span = pdf_settings(bins, span)
     point = point_dataset(measurements(series, bins, span), _coordinates(series, bins, span))
     attrs = series.attrs
-    model = {k: attrs[k].item() if hasattr(attrs[k], "item") else attrs[k] for k in MODEL_ATTRS}
+    model = {k: (attrs[k].item() if hasattr(attrs[k], "item") else attrs[k]) if k in attrs
+             else MODEL_DEFAULTS[k] for k in MODEL_ATTRS}
     point.attrs = {"sph_kind": "point", **model,
                    "transient_criterion": "sph.analysis.statistics.equilibration_cut on "
                                           "P_xy_kin + P_xy_pot + P_xy_diss (max effective "

@@ -302,19 +302,24 @@ def kurtosis_factors(a: np.ndarray) -> tuple[float, float]:
 
 
 def radial_distribution(pair_counts: np.ndarray, r_max: float, n_particles: int,
-                        area: float) -> tuple[np.ndarray, np.ndarray]:
+                        volume: float, dimension: int = 2) -> tuple[np.ndarray, np.ndarray]:
     """g(r) in equal bins over [0, r_max] from the pair counts of each sample (rows: times,
     columns: bins; each pair counted once), with a standard error from up to 10
     contiguous blocks of samples.
 
     g = mean count / ideal count, the ideal count of a bin being the pairs an uncorrelated
-    fluid of the same density puts there: N (N - 1) / 2 * ring area / box area.
+    fluid of the same density puts there: N (N - 1) / 2 * shell measure / box ``volume``
+    (the ring's area in 2D, the spherical shell's volume in 3D).
     """
     counts = np.asarray(pair_counts, dtype=float)
     if counts.ndim != 2 or counts.shape[0] < 1:
         raise ValueError(f"pair_counts must be (samples, bins), got shape {counts.shape}")
     edges = np.linspace(0.0, r_max, counts.shape[1] + 1)
-    ideal = 0.5 * n_particles * (n_particles - 1) * np.pi * np.diff(edges**2) / area
+    if dimension == 2:
+        shells = np.pi * np.diff(edges**2)
+    else:
+        shells = 4.0 / 3.0 * np.pi * np.diff(edges**3)
+    ideal = 0.5 * n_particles * (n_particles - 1) * shells / volume
     n_blocks = min(10, counts.shape[0])
     if n_blocks < 2:
         return counts.mean(axis=0) / ideal, np.full(counts.shape[1], np.nan)

@@ -18,7 +18,9 @@ _DEFAULTS = Params()
 #: the Params fields that ``sph relax`` takes as options (of their type, with their
 #: defaults), beside --mach, and what each means
 _RELAX_FIELDS = {
-    "n_side": "particles per side; N = n_side^2",
+    "dimension": "2 (the paper's) or 3: a cubic box, flow along x, gradient along y, z "
+                 "periodic",
+    "n_side": "particles per side; N = n_side^D",
     "kappa": "kernel support over lattice spacing, h = kappa L / n_side",
     "kernel": f"smoothing kernel of support h: {', '.join(CHOICES['kernel'])}",
     "viscous_force": f"dissipative pair force: {', '.join(CHOICES['viscous_force'])} (the "
@@ -26,7 +28,7 @@ _RELAX_FIELDS = {
     "density": f"density: {', '.join(CHOICES['density'])} (the paper's Eq. 1)",
     "gamma": "EOS exponent (Eq. 6)",
     "seed": "seed of the perturbation",
-    "rho0": "reference density [mass/length^2]",
+    "rho0": "reference density [mass/length^D]",
     "box_length": "L [length]",
     "shear_rate": "shear rate of the later production run [1/time]; sets c_s with Ma",
     "skin": "Verlet skin [fraction of h]",
@@ -41,8 +43,9 @@ def register(sub) -> None:
                    help="Mach number Ma = shear_rate L / c_s (paper: 0.1 and 3)")
     r.add_argument("--out", required=True, help="state file to write (netCDF)")
     for name, about in _RELAX_FIELDS.items():
-        r.add_argument(f"--{name.replace('_', '-')}", type=field_type(name),
-                       default=getattr(_DEFAULTS, name), help=about)
+        flags = ("--dim", "--dimension") if name == "dimension" else (f"--{name.replace('_', '-')}",)
+        r.add_argument(*flags, dest=name, type=field_type(name), default=getattr(_DEFAULTS, name),
+                       help=about)
     _keyword_options(r, relax, (
         ("--relax-eta0", float, "viscosity of the relaxation [mass/(length time)]", "eta0"),
         ("--displacement", float, "initial random displacement of the lattice sites [spacings]"),

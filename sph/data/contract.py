@@ -5,7 +5,7 @@ Each file names its kind in the ``sph_kind`` attribute. Readers check it
 the names, units and long names from here, and those of a point file and of the
 campaign summary from their registry (:mod:`sph.data.variables`), so that a variable
 is added in one place. Units are in the project's scales: the box length L, the density rho0 and
-the inverse shear rate (mass = rho0 L^2).
+the inverse shear rate (mass = rho0 L^D in D = 2 or 3 dimensions).
 
 Kinds: state (``sph relax``), series (``sph shear``), checkpoint, point (``sph
 analyse``), timestep_check, summary (``sph summarize``), resolution_summary,
@@ -30,10 +30,14 @@ def format_value(value: float) -> str:
 COMPONENTS = ("kin", "pot", "diss")
 #: model and run attributes a point and a summary carry over from their series
 MODEL_ATTRS = ("n_side", "n_particles", "kappa", "kernel", "viscous_force", "density", "gamma",
-               "h", "c_s", "rho0", "box_length", "shear_rate", "steps", "sample_every", "accel_every")
+               "h", "c_s", "rho0", "box_length", "shear_rate", "steps", "sample_every", "accel_every",
+               "dimension")
 #: attributes of a state that fix the model a run from it must have
 STATE_MODEL = ("n_side", "kappa", "kernel", "viscous_force", "density", "mach", "gamma",
-               "rho0", "box_length")
+               "rho0", "box_length", "dimension")
+#: the value of a model attribute that files written before it existed lack: the
+#: dimension came with 3D, and every earlier file is 2D
+MODEL_DEFAULTS = {"dimension": 2}
 
 #: series variables along ``time`` (window means): long name and units
 SERIES_VARIABLES = {
@@ -52,6 +56,8 @@ SERIES_VARIABLES = {
 #: label; lab-frame velocities), with its time in the attribute ``final_time``: where a
 #: run continues (``sph shear --continue-from``)
 FINAL_STATE = ("x", "y", "vx", "vy")
+#: what a state (and a final state) holds besides, in 3D
+STATE_3D = ("z", "vz")
 #: fields of a snapshot (``snapshot_<field>``, dims snapshot, particle)
 SNAPSHOT_FIELDS = ("x", "y", "cx", "cy", "ax", "ay", "rho")
 #: bins of g(r) over [0, h]: pair distances inside the kernel support, every accel_every

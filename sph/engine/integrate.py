@@ -241,6 +241,13 @@ class Integrator:
         self._forces(np.zeros(N_OBSERVABLES), density="summation")  # the continuity density's start
         self.measure()
 
+    @classmethod
+    def of(cls, setup: Setup, positions, velocities, time=0.0) -> "Integrator":
+        """An integrator from the D coordinate arrays of the positions, (x, y) or (x, y, z),
+        and of the velocities."""
+        (x, y, *z), (vx, vy, *vz) = positions, velocities
+        return cls(setup, x, y, vx, vy, time, z=z[0] if z else None, vz=vz[0] if vz else None)
+
     def _allocate(self, setup: Setup, n: int, time: float) -> None:
         self.setup = setup
         self.model = Model(w0=kernel_w0(setup.kernel, setup.h, setup.dimension),
@@ -484,11 +491,22 @@ class Integrator:
         out[self.ids] = values
         return out
 
+    @property
+    def positions(self) -> tuple:
+        """(x, y) or (x, y, z), storage order."""
+        return (self.x, self.y) + ((self.z,) if self.z is not None else ())
+
+    @property
+    def velocities(self) -> tuple:
+        """(v_x, v_y) or (v_x, v_y, v_z), lab frame, storage order."""
+        return (self.vx, self.vy) + ((self.vz,) if self.vz is not None else ())
+
     def accelerations(self):
-        """(a_x, a_y) [length/time^2] at the last force evaluation, storage order."""
-        return self.fx / self.model.mass, self.fy / self.model.mass
+        """(a_x, a_y[, a_z]) [length/time^2] at the last force evaluation, storage order."""
+        forces = (self.fx, self.fy) + ((self.fz,) if self.fz is not None else ())
+        return tuple(f / self.model.mass for f in forces)
 
     def peculiar_velocities(self):
-        """(c_x, c_y): velocities less the streaming profile, storage order."""
-        return (self.vx - streaming_velocity(self.y, self.model.shear_rate, self.model.box_length),
-                self.vy.copy())
+        """(c_x, c_y[, c_z]): velocities less the streaming profile, storage order."""
+        return ((self.vx - streaming_velocity(self.y, self.model.shear_rate, self.model.box_length),)
+                + tuple(v.copy() for v in self.velocities[1:]))

@@ -45,15 +45,15 @@ def friction_limit(rate: float) -> float:
     return 1.0 / rate if rate > 0 else math.inf
 
 
-def lattice_friction(kernel: str, viscous_force: str, kappa: float) -> float:
-    """The friction rate of a particle of the square lattice of spacing 1 with support
-    kappa, over eta0 / m (:meth:`sph.engine.forces.ViscousForce.lattice_rate`),
+def lattice_friction(kernel: str, viscous_force: str, kappa: float, dimension: int = 2) -> float:
+    """The friction rate of a particle of the square (cubic, in 3D) lattice of spacing 1
+    with support kappa, over eta0 / m (:meth:`sph.engine.forces.ViscousForce.lattice_rate`),
     dimensionless, to compare models at one kappa."""
-    chosen, w0 = KERNELS[kernel], kernel_w0(kernel, kappa)
+    chosen, w0 = KERNELS[kernel], kernel_w0(kernel, kappa, dimension)
     k = np.arange(-math.ceil(kappa), math.ceil(kappa) + 1)
-    x, y = np.meshgrid(k, k)
-    q = np.hypot(x, y).ravel() / kappa
+    axes = np.meshgrid(*[k] * dimension)
+    q = (np.hypot(*axes) if dimension == 2 else np.sqrt(sum(c * c for c in axes))).ravel() / kappa
     q = [float(qj) for qj in q[(q > 0) & (q < 1)]]
     d = chosen.w(0.0, w0) + sum(chosen.w(qj, w0) for qj in q)
     dw_over_r = [abs(chosen.dw_over_r(qj, w0, kappa)) for qj in q]
-    return VISCOUS_FORCES[viscous_force].lattice_rate(dw_over_r, q, d)
+    return VISCOUS_FORCES[viscous_force].lattice_rate(dw_over_r, q, d, dimension)

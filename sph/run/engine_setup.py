@@ -12,4 +12,4 @@ def engine_setup(params: Params) -> Setup:
                  h=params.h, mass=params.mass, p0=params.p0, rho0=params.rho0,
                  gamma=params.gamma, eta0=params.eta0, kernel=params.kernel,
                  viscous_force=params.viscous_force, density=params.density,
-                 skin=params.skin)
+                 skin=params.skin, dimension=params.dimension)

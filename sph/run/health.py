@@ -49,12 +49,13 @@ def diagnose(engine: Integrator, params: Params, step: TimeStep, limits: HealthL
         cause = (f"dt = {step.dt:.3g} ({step.source}) may still be too large for this flow "
                  f"(sound limit {step.limit_sound:.3g}, viscous limit {step.limit_viscous:.3g}); "
                  "try --dt-factor 0.5")
-    for name, values in (("x", engine.x), ("y", engine.y), ("v_x", engine.vx),
-                         ("v_y", engine.vy), ("density", engine.d)):
+    axes = "xyz"[:len(engine.positions)]
+    for name, values in (*zip(axes, engine.positions),
+                         *zip((f"v_{a}" for a in axes), engine.velocities), ("density", engine.d)):
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             return f"{where}: {name} of particle {engine.ids[bad[0]]} is {values[bad[0]]}; {cause}"
-    for name, values in (("x", engine.x), ("y", engine.y)):
+    for name, values in zip(axes, engine.positions):
         # the wrap moves a particle back by one box length: one that crossed more in a
         # step is left outside
         bad = np.flatnonzero((values < 0) | (values >= params.box_length))

@@ -3,7 +3,9 @@
 Units: the box length L, the density rho0 and the inverse shear rate set the
 scales (the paper takes L = rho0 = shear_rate = 1). The Mach number is based on
 the velocity difference across the box, Ma = shear_rate L / c_s, so Ma = 0.1
-gives c_s = 10 and Ma = 3 gives c_s = 1/3.
+gives c_s = 10 and Ma = 3 gives c_s = 1/3. The model is the paper's 2D one, or the
+same in 3D (``dimension``): a cubic box with the flow along x, the gradient along y
+and z plainly periodic.
 """
 
 import dataclasses
@@ -13,7 +15,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from ..engine.forces import DENSITIES, VISCOUS_FORCES
-from ..engine.kernel import KERNELS
+from ..engine.kernel import DIMENSIONS, KERNELS
 from ..errors import ParameterError
 
 BOUNDARIES = ("lees-edwards", "periodic")
@@ -22,7 +24,8 @@ BOUNDARIES = ("lees-edwards", "periodic")
 CHOICES = {"kernel": tuple(KERNELS), "viscous_force": tuple(VISCOUS_FORCES),
            "density": tuple(DENSITIES), "boundary": BOUNDARIES}
 
-#: largest n_side: memory (about 1.5 kB a particle) of one node
+#: largest n_side in 2D: memory (about 1.5 kB a particle) of one node; in 3D n_side^3
+#: may not exceed MAX_N_SIDE^2 either (n_side <= 161)
 MAX_N_SIDE = 2048
 #: Mach numbers the engine can run: the paper's 0.1 and 3 with decades to spare
 MACH_RANGE = (1e-3, 100.0)
@@ -57,14 +60,14 @@ BOUNDS = {"n_side": Bounds(4, high=MAX_N_SIDE), "kappa": Bounds(1, low_allowed=F
           "gamma": Bounds(1), "shear_rate": Bounds(0, low_allowed=False),
           "rho0": Bounds(0, low_allowed=False), "box_length": Bounds(0, low_allowed=False),
           "dt": Bounds(0, low_allowed=False), "seed": Bounds(0, high=MAX_SEED),
-          "skin": Bounds(0, high=1)}
+          "skin": Bounds(0, high=1), "dimension": Bounds(2, high=3)}
 
 
 @dataclass(frozen=True)
 class Params:
     """Parameters of one SPH run.
 
-    n_side      particles per side of the initial square lattice; N = n_side^2
+    n_side      particles per side of the initial square (cubic) lattice; N = n_side^D
     kappa       kernel support over lattice spacing, h = kappa L / n_side
     kernel      smoothing kernel of support h (:data:`sph.engine.kernel.KERNELS`; the
                 paper's is Lucy's)
@@ -75,7 +78,7 @@ class Params:
     eta0        input shear viscosity [mass/(length time)] (Eq. 5)
     gamma       exponent of the equation of state (Eq. 6)
     shear_rate  imposed shear rate [1/time]
-    rho0        reference density [mass/length^2]
+    rho0        reference density [mass/length^D]
     box_length  L [length]
     dt          time step [time]; None chooses it (see :mod:`sph.run.timestep`)
     seed        seed of the initial perturbation
@@ -84,6 +87,7 @@ class Params:
                 faster calm step, docs/performance.md)
     boundary    "lees-edwards" (sheared at shear_rate) or "periodic" (no shear: the
                 relaxation and the shear wave); c_s is set by shear_rate either way
+    dimension   D = 2 (the paper's) or 3
     """
 
     n_side: int = 32
@@ -101,6 +105,7 @@ class Params:
     seed: int = 1
     skin: float = 0.05
     boundary: str = "lees-edwards"
+    dimension: int = 2
 
     def __post_init__(self):
         def need(name, ok, allowed):
@@ -114,9 +119,13 @@ class Params:
         need("n_side", isinstance(self.n_side, int) and not isinstance(self.n_side, bool)
              and BOUNDS["n_side"].above_low(self.n_side),
              f"an integer >= {BOUNDS['n_side'].low} is required")
-        need("n_side", BOUNDS["n_side"].below_high(self.n_side),
-             f"n_side <= {MAX_N_SIDE} (N = {MAX_N_SIDE**2:.2g}: the engine needs about 1.5 kB "
-             "a particle, so larger boxes do not fit in the memory of one node)")
+        need("dimension", isinstance(self.dimension, int) and not isinstance(self.dimension, bool)
+             and self.dimension in DIMENSIONS, f"one of {', '.join(map(str, DIMENSIONS))}")
+        largest = MAX_N_SIDE if self.dimension == 2 else int(round(MAX_N_SIDE ** (2 / 3)))
+        need("n_side", self.n_side <= largest,
+             f"n_side <= {largest} in {self.dimension}D (N = {largest**self.dimension:.2g}: the "
+             "engine needs about 1.5 kB a particle, so larger boxes do not fit in the memory "
+             "of one node)")
         need("mach", BOUNDS["mach"].holds(self.mach),
              f"{MACH_RANGE[0]:g} <= Ma <= {MACH_RANGE[1]:g} (the sound-limited dt grows as "
              "Ma: below, a shear time takes more than 4e5 steps at n_side = 32; above, the "
@@ -158,7 +167,7 @@ class Params:
 
     @property
     def n_particles(self) -> int:
-        return self.n_side * self.n_side
+        return self.n_side**self.dimension
 
     @property
     def spacing(self) -> float:
@@ -172,11 +181,12 @@ class Params:
 
     @property
     def volume(self) -> float:
-        return self.box_length**2
+        """L^D [length^D]."""
+        return self.box_length**self.dimension
 
     @property
     def mass(self) -> float:
-        """Particle mass m = rho0 L^2 / N [mass]."""
+        """Particle mass m = rho0 L^D / N [mass]."""
         return self.rho0 * self.volume / self.n_particles
 
     @property
@@ -195,7 +205,7 @@ class Params:
         attrs.update(n_particles=self.n_particles, h=self.h, mass=self.mass, c_s=self.c_s,
                      p0=self.p0, spacing=self.spacing,
                      **VISCOUS_FORCES[self.viscous_force].attrs(self.eta0, self.rho0, self.c_s,
-                                                                 self.h))
+                                                                 self.h, self.dimension))
         return attrs
 
     @classmethod

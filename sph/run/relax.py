@@ -1,4 +1,4 @@
-"""The relaxation prerun: a perturbed square lattice, without shear, into a
+"""The relaxation prerun: a perturbed square (cubic, in 3D) lattice, without shear, into a
 disordered and calm *state* (positions and velocities to start a run from).
 """
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from ..data.contract import STATE_MODEL
+from ..data.contract import FINAL_STATE, MODEL_DEFAULTS, STATE_3D, STATE_MODEL
 from ..engine.integrate import Integrator
 from ..errors import (FileContractError, ParameterError, RelaxationError, SimulationError,
                       positive_int)
@@ -51,7 +51,7 @@ def relax(params: Params, *, eta0: float = 0.1, displacement: float = 3.0,
           order_tol: float = 10.0, calm_tol: float = 1e-3, cycle_sound_times: float = 10.0,
           max_steps: int = 200_000, progress: bool = True,
           checkpoint: Checkpointer | None = None) -> xr.Dataset:
-    """Relax a perturbed square lattice, without shear, into a disordered calm state.
+    """Relax a perturbed square (cubic) lattice, without shear, into a disordered calm state.
 
     Every lattice site is moved uniformly within +-displacement/2 spacings;
     then cycles of ``cycle_sound_times`` sound crossings of one spacing are run
@@ -88,10 +88,9 @@ class _Relaxation(RunLoop):
                          title="Relaxed SPH state (no shear)", **loop)
 
     def start(self) -> Integrator:
-        x, y = perturbed_lattice(self.params, self.settings["relax_displacement"],
-                                 np.random.default_rng(self.params.seed))
-        zero = np.zeros_like(x)
-        return Integrator(self.setup, x, y, zero, zero)
+        positions = perturbed_lattice(self.params, self.settings["relax_displacement"],
+                                      np.random.default_rng(self.params.seed))
+        return Integrator.of(self.setup, positions, [np.zeros_like(c) for c in positions])
 
     def load(self, saved: dict) -> None:
         self.history = {name: list(saved[name]) for name in self.history}
@@ -115,14 +114,14 @@ class _Relaxation(RunLoop):
                 f"{self._order_times_n():.3g} (need < {self.settings['relax_order_tol']:g}), "
                 f"v_rms / c_s = {self._v_rms_over_c_s():.3g} (need < "
                 f"{self.settings['relax_calm_tol']:g}); raise max_steps or eta0")
-        engine.vx[:] = 0.0
-        engine.vy[:] = 0.0
+        for v in engine.velocities:
+            v[:] = 0.0
         engine.advance(cycle, self.step.dt)
         problem = diagnose(engine, self.unsheared, self.step, HealthLimits(), math.inf)
         if problem:
             raise SimulationError(f"relaxation failed {problem}")
-        self.history["lattice_order"].append(lattice_order(engine.x, engine.y, self.params))
-        self.history["v_rms"].append(float(np.sqrt(np.mean(engine.vx**2 + engine.vy**2))))
+        self.history["lattice_order"].append(lattice_order(engine.positions, self.params))
+        self.history["v_rms"].append(float(np.sqrt(np.mean(sum(v**2 for v in engine.velocities)))))
 
     def note(self) -> str:
         return f"S N = {self._order_times_n():.2f}, v_rms/c_s = {self._v_rms_over_c_s():.2e}"
@@ -139,11 +138,11 @@ class _Relaxation(RunLoop):
 
     def output(self, stop_reason: str) -> xr.Dataset:
         engine = self.engine
+        variables = (*FINAL_STATE, *(STATE_3D if self.params.dimension == 3 else ()))
         ds = xr.Dataset(
-            {name: ("particle", engine.by_id(values), {"units": units})
-             for name, values, units in (("x", engine.x, "length"), ("y", engine.y, "length"),
-                                         ("vx", engine.vx, "length time-1"),
-                                         ("vy", engine.vy, "length time-1"))},
+            {name: ("particle", engine.by_id(getattr(engine, name)),
+                    {"units": "length time-1" if name.startswith("v") else "length"})
+             for name in variables},
             coords={"particle": np.arange(self.params.n_particles),
                     "cycle": np.arange(len(self.history["v_rms"]))})
         ds["relax_lattice_order"] = ("cycle", np.array(self.history["lattice_order"]),
@@ -156,7 +155,8 @@ class _Relaxation(RunLoop):
 
 def state_params(state: xr.Dataset, **changes) -> Params:
     """The model parameters a state was relaxed with, with ``changes`` applied."""
-    missing = [name for name in STATE_MODEL if name not in state.attrs]
+    missing = [name for name in STATE_MODEL if name not in state.attrs
+               and name not in MODEL_DEFAULTS]
     if missing:  # a default would run another model without a word
         raise FileContractError(f"the state has no attribute {', '.join(missing)}: the model "
                                 f"of a state is fixed by {', '.join(STATE_MODEL)}")

@@ -14,7 +14,7 @@ from collections.abc import Callable
 import numpy as np
 import xarray as xr
 
-from ..data.contract import FINAL_STATE, PROFILE_BINS, STATE_MODEL
+from ..data.contract import FINAL_STATE, PROFILE_BINS, STATE_3D, STATE_MODEL
 from ..engine.box import streaming_velocity
 from ..engine.integrate import Integrator
 from ..engine.stress import observables
@@ -38,22 +38,27 @@ def _same_model(params: Params, own: Params, whose: str) -> None:
             raise ParameterError(f"{name} = {asked!r} does not match {given!r} {whose}")
 
 
+def state_names(params: Params) -> tuple:
+    """The particle arrays of a state of ``params``: x, y, vx, vy, and z, vz in 3D."""
+    return FINAL_STATE + (STATE_3D if params.dimension == 3 else ())
+
+
 def _start(state: xr.Dataset, continue_from: xr.Dataset | None, params: Params):
-    """(x, y, vx, vy, time, how) a run starts from: the end of ``continue_from``, a
+    """(x, y, vx, vy[, z, vz], time, how) a run starts from: the end of ``continue_from``, a
     complete series of this model, lab-frame velocities and the time of its
     Lees-Edwards images included ("continued"); else the relaxed ``state`` ("relaxed",
     at time 0, velocities made lab-frame by the caller)."""
+    names = state_names(params)
     if continue_from is None or continue_from.attrs.get("status") != "complete":
-        return (state["x"].values, state["y"].values, state["vx"].values, state["vy"].values,
-                0.0, "relaxed")
+        return (*(state[v].values for v in names), 0.0, "relaxed")
     _same_model(params, state_params(continue_from), "of the series to continue: a run "
                 "continues one of its own model")
-    missing = [f"final_{v}" for v in FINAL_STATE if f"final_{v}" not in continue_from]
+    missing = [f"final_{v}" for v in names if f"final_{v}" not in continue_from]
     if missing or "final_time" not in continue_from.attrs:
         raise FileContractError(f"the series to continue has no final state "
                                 f"({', '.join(missing) or 'final_time'}): it was written by an "
                                 "older version; run it again")
-    final = [continue_from[f"final_{v}"].values for v in FINAL_STATE]
+    final = [continue_from[f"final_{v}"].values for v in names]
     if not all(v.size == params.n_particles for v in final):
         raise FileContractError(f"the series to continue has {final[0].size} particles, but "
                                 f"n_side = {params.n_side} needs {params.n_particles}")
@@ -103,7 +108,14 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     _same_model(params, own, "of the state: relax a state with these parameters")
     if not (math.isfinite(dt_factor) and 0 < dt_factor <= 1):
         raise ParameterError(f"dt_factor = {dt_factor!r} is not allowed: 0 < dt_factor <= 1")
-    if not all(state[v].size == params.n_particles for v in ("x", "y", "vx", "vy")):
+    absent = [v for v in state_names(params) if v not in state]
+    if absent:
+        raise FileContractError(f"the state has no {', '.join(absent)}, which a "
+                                f"{params.dimension}D run starts from")
+    if snapshot_every and params.dimension == 3:
+        raise ParameterError(f"snapshot_every = {snapshot_every} is not allowed in 3D: the "
+                             "field snapshots are maps of the 2D flow; 0 records none")
+    if not all(state[v].size == params.n_particles for v in state_names(params)):
         raise FileContractError(f"the state has {state['x'].size} particles, but its n_side = "
                                 f"{params.n_side} needs {params.n_particles}")
     run = {"steps": steps, "sample_every": sample_every, "accel_every": accel_every,
@@ -140,7 +152,7 @@ def schedule(steps, sample_every, accel_every, snapshot_every, check_every, stop
 
 class _ShearRun(RunLoop):
     """Blocks of ``sample_every`` steps under Lees-Edwards shear, each recorded, from
-    ``start`` ((x, y, vx, vy, time, how): :func:`_start`); ``run`` is the schedule
+    ``start`` ((x, y, vx, vy[, z, vz], time, how): :func:`_start`); ``run`` is the schedule
     (:func:`shear`'s keywords)."""
 
     def __init__(self, state: xr.Dataset, params: Params, step: TimeStep, run: dict, start,
@@ -163,11 +175,14 @@ class _ShearRun(RunLoop):
                          identity_arrays=tuple(self.initial), **loop)
 
     def start(self) -> Integrator:
-        x, y, vx, vy = self.initial
+        arrays = dict(zip(state_names(self.params), self.initial))
+        positions = [arrays[a] for a in "xyz"[:self.params.dimension]]
+        velocities = [arrays[f"v{a}"] for a in "xyz"[:self.params.dimension]]
         if self.config["start"] == "relaxed":
-            vx, vy = vx - vx.mean(), vy - vy.mean()
-            vx = vx + streaming_velocity(y, self.params.shear_rate, self.params.box_length)
-        return Integrator(self.setup, x, y, vx, vy, time=self.start_time)
+            velocities = [v - v.mean() for v in velocities]
+            velocities[0] = velocities[0] + streaming_velocity(positions[1], self.params.shear_rate,
+                                                               self.params.box_length)
+        return Integrator.of(self.setup, positions, velocities, time=self.start_time)
 
     def load(self, saved: dict) -> None:
         self.recorded = ShearRecords(self.n_records, self.params.n_particles, PROFILE_BINS, saved)
@@ -178,24 +193,24 @@ class _ShearRun(RunLoop):
     def advance(self) -> None:
         engine, params, recorded = self.engine, self.params, self.recorded
         values = observables(engine.advance(self.sample_every, self.step.dt), params.mass,
-                             params.volume, params.n_particles)
-        ax, ay = engine.accelerations()
-        cx, cy = engine.peculiar_velocities()
-        recorded.meet_limits(params.h, float(np.sqrt(ax**2 + ay**2).max()),
-                             float(np.sqrt(cx**2 + cy**2).max()), engine.friction_rate())
+                             params.volume, params.n_particles, params.dimension)
+        a = engine.accelerations()
+        c = engine.peculiar_velocities()
+        recorded.meet_limits(params.h, float(np.sqrt(sum(v**2 for v in a)).max()),
+                             float(np.sqrt(sum(v**2 for v in c)).max()), engine.friction_rate())
         problem = diagnose(engine, params, self.step, self.limits, recorded.dt_force_min)
         if problem or not all(math.isfinite(v) for v in values.values()):
             problem = problem or f"at step {engine.steps}: non-finite stress {values}"
             raise SimulationError(f"shear run failed {problem}", partial=self.with_provenance(
                 self._series("failed", failure=problem)))
-        recorded.record_window(values, engine.y, cx, params.box_length)
+        recorded.record_window(values, engine.y, c[0], params.box_length)
         since_start = engine.time - self.start_time
         if self.accel_every and engine.steps % self.accel_every == 0:
-            recorded.record_samples(engine.by_id(ax), engine.by_id(cx), engine.pair_distances(),
-                                    since_start, params.h)
-        if self.snapshot_every and engine.steps % self.snapshot_every == 0:
+            recorded.record_samples(engine.by_id(a[0]), engine.by_id(c[0]),
+                                    engine.pair_distances(), since_start, params.h)
+        if self.snapshot_every and engine.steps % self.snapshot_every == 0:  # 2D only
             recorded.record_snapshot(np.array([engine.by_id(v) for v in (
-                engine.x, engine.y, cx, cy, ax, ay, params.mass * engine.d)]), since_start)
+                engine.x, engine.y, *c, *a, params.mass * engine.d)]), since_start)
         self.window_means = values
 
     def note(self) -> str:
@@ -226,7 +241,7 @@ class _ShearRun(RunLoop):
 
     def output(self, stop_reason: str) -> xr.Dataset:
         series = self._series("complete", stop_reason=stop_reason, steps_run=self.engine.steps)
-        for name in FINAL_STATE:  # where a run at a smaller dt continues from (continue_from)
+        for name in state_names(self.params):  # where a run at dt/2 continues from
             series[f"final_{name}"] = ("particle", self.engine.by_id(getattr(self.engine, name)), {
                 "long_name": f"{name} of every particle at the end of the run, by label"})
         return series

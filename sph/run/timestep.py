@@ -18,7 +18,9 @@ Limits known before the run, with h the kernel support:
   quadric), and another viscous force's by its friction rate relative to Eq. (5)'s on
   the same lattice ((a + b) / c over 3 for :class:`sph.engine.forces.ViscousForce`: 10/9
   for the 3D coefficients, 2/3 for Morris's; 5.05 for the artificial viscosity, 16 over
-  3 less its regularisation).
+  3 less its regularisation). In 3D the friction rate is that of the cubic lattice,
+  against the same 2D Lucy rate at the same kappa (1.47 at kappa = 2 for Lucy and Eq. 5
+  with its 3D coefficients, 1.32 at kappa = 3: the continuum's ratio is 35/30).
 A dt above the sound or viscous limit is replaced by the limit, and the attributes say
 so and why. The force, flow and friction limits are known only at run time: the sheared
 runs record the smallest values met (``dt_limit_force_min``, ``dt_limit_flow_min``,
@@ -63,7 +65,8 @@ def choose_time_step(params: Params, eta0: float | None = None, factor: float = 
     h = params.h
     sound = flow_limit(h, params.c_s)
     # the ratios first: exactly 1 for the paper's model, whose limit stays the measured one
-    relative = (lattice_friction(params.kernel, params.viscous_force, params.kappa)
+    relative = (lattice_friction(params.kernel, params.viscous_force, params.kappa,
+                                 params.dimension)
                 / lattice_friction("lucy", "espanol-revenga", params.kappa))
     viscous = VISCOUS_LIMIT * params.rho0 * h * h / eta0 / relative
     paper = next((dt for ma, dt in PAPER_DT.items() if math.isclose(params.mach, ma)), None)

@@ -37,6 +37,9 @@ def shear_wave(state: xr.Dataset, params: Params, *, amplitude: float = 0.01,
     records the amplitudes of sin(k y) and cos(k y) in v_x. With a ``checkpoint``,
     the run saves itself and resumes as :func:`sph.run.shear.shear` does.
     """
+    if params.dimension != 2:
+        raise ParameterError(f"dimension = {params.dimension} is not allowed for the shear wave: "
+                             "it is measured in 2D only (its 3D run is not written yet)")
     if not (math.isfinite(amplitude) and 0 < amplitude < 1):
         raise ParameterError(f"amplitude = {amplitude!r} is not allowed: "
                              "0 < amplitude < 1 (units of c_s)")
