@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 
-.PHONY: setup check test campaign quick studies bench clean
+.PHONY: setup check test campaign quick quick-3d studies bench clean
 
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -27,6 +27,10 @@ campaign: setup  ## the paper's campaign (config/config.yaml): Figs. 1-4 and the
 quick: setup  ## the same grid and figures from short runs (a quick look)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml --report reports/quick.html
+
+quick-3d: setup  ## the quick look's sweep in 3D (config/3d-quick.yaml, docs/3d.md)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/3d-quick.yaml
+	$(BIN)/snakemake --cores $(CORES) --configfile config/3d-quick.yaml --report reports/3d-quick.html
 
 studies: setup  ## beyond the paper, each its own campaign: kappa, N, replicas, schemes
 	for study in kappa size replicas schemes; do \

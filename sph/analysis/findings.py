@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 from scipy.special import chdtri
 
-from ..data.contract import DRIFTING, STUDIES
+from ..data.contract import DRIFTING, MODEL_DEFAULTS, STUDIES
 from ..errors import FileContractError
 from . import statistics
 from .gates import Reason, reasons
@@ -135,10 +135,11 @@ def between_machs(name: str, larger: float, smaller: float) -> Callable:
 
 
 def heating_fraction(at: At):
-    """d<K>/dt over the power the shear puts in, eta_total shear_rate^2 L^2: 0 in a steady
+    """d<K>/dt over the power the shear puts in, eta_total shear_rate^2 L^D: 0 in a steady
     state, where the friction takes all of it."""
     a = at.ds.attrs
-    power = at("eta_total")[0] * float(a["shear_rate"]) ** 2 * float(a["box_length"]) ** 2
+    power = (at("eta_total")[0] * float(a["shear_rate"]) ** 2
+             * float(a["box_length"]) ** int(a.get("dimension", MODEL_DEFAULTS["dimension"])))
     rate, error = at("kinetic_energy_rate")
     return rate / power, error / abs(power)
 

@@ -2,7 +2,7 @@
 
 The point has dimensions (mach, eta0, dt_factor, seed) of length one: the
 viscosities eta_kin, eta_pot, eta_diss, eta_total (eta = -<P_xy>/shear_rate) and
-the energy-balance viscosity eta_energy = <D> / (shear_rate^2 L^2), each with a
+the energy-balance viscosity eta_energy = <D> / (shear_rate^2 L^D), each with a
 blocking standard error; <rho>; the kurtosis and unit-variance PDF of a_x; g(r); the
 mean velocity profile <v_x>(y) against the imposed one.
 
@@ -219,6 +219,7 @@ def measurements(series: xr.Dataset, bins: int, span: float) -> dict:
     attrs = series.attrs
     shear_rate = float(attrs["shear_rate"])
     box_length = float(attrs["box_length"])
+    volume = box_length ** int(attrs.get("dimension", MODEL_DEFAULTS["dimension"]))
     window = viscosities(series)
     total, cut, drifts, scale = window.total, window.cut, window.drifts, window.scale
     time = series["time"].values
@@ -226,7 +227,7 @@ def measurements(series: xr.Dataset, bins: int, span: float) -> dict:
     kept = slice(cut, None)
     averages = dict(window.eta)
     averages["eta_energy"] = analysis.block_average(
-        series["dissipation"].values[kept] / (shear_rate**2 * box_length**2))
+        series["dissipation"].values[kept] / (shear_rate**2 * volume))
     averages["rho_mean"] = analysis.block_average(series["rho_mean"].values[kept])
     profile = analysis.velocity_profile(series["vx_deviation"].values[kept],
                                         series["y_slab"].values, shear_rate, box_length)

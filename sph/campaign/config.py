@@ -223,6 +223,14 @@ def check_config(config: dict) -> None:
                                   "list each point once")
             seen[name] = i
     model, study, size = config["model"], config["resolution"], config["size"]
+    if model["dimension"] == 3:
+        for key, values, why in (("snapshots.points", config["snapshots"]["points"],
+                                  "the field snapshots are maps of the 2D flow"),
+                                 ("wave.eta0", config["wave"]["eta0"],
+                                  "the shear wave is measured in 2D only")):
+            if values:
+                raise ConfigError(f"config error: {key} = {values!r} is not allowed with "
+                                  f"model.dimension = 3: {why}; give []")
     own = [{name: model[name] for name in ("kernel", "viscous_force", "density")}]
     for key, n_sides, kappas, machs, schemes in (
             ("model", [model["n_side"]], [model["kappa"]], config["mach"], own),
@@ -233,7 +241,8 @@ def check_config(config: dict) -> None:
         for n_side, kappa, mach, scheme in itertools.product(n_sides, kappas, machs, schemes):
             try:
                 params = Params(n_side=int(n_side), kappa=float(kappa), **scheme,
-                                gamma=float(model["gamma"]), mach=float(mach))
+                                gamma=float(model["gamma"]), mach=float(mach),
+                                dimension=model["dimension"])
             except ParameterError as err:
                 raise ConfigError(f"config error: {key}: {err}") from None
             try:  # the relaxation this model runs, checked as sph relax checks it

@@ -24,6 +24,8 @@ LOGS = f"{RESULTS}/logs"
 BENCH = f"{RESULTS}/benchmarks"
 
 N_SIDE = str(config["model"]["n_side"])
+# 2 (the paper's) or 3: one campaign runs in one dimension (config/3d.yaml)
+DIMENSION = config["model"]["dimension"]
 KAPPA = format_value(config["model"]["kappa"])
 # the model's scheme; every run's path starts with its kernel, viscous force and density
 SCHEME = {name: config["model"][name] for name in ("kernel", "viscous_force", "density")}
@@ -136,6 +138,7 @@ def study_result(own, values, campaign, name):
     with open(os.path.join(workflow.basedir, "config/config.yaml")) as default:
         model = yaml.safe_load(default)["model"]
     same = all(config["model"][key] == value for key, value in model.items()) and (
+        DIMENSION == 2) and (
         tuple(SCHEME.values()) == (next(iter(KERNELS)), next(iter(VISCOUS_FORCES)),
                                    next(iter(DENSITIES))))
     other = f"results/{campaign}/{name}"
@@ -153,10 +156,19 @@ def snapshot_every(wildcards):
     return max(shear["sample_every"], every // shear["sample_every"] * shear["sample_every"])
 
 
+#: the cost of a 3D particle-step over a 2D one with as many neighbours (AMD EPYC, znver4:
+#: 2.7 ms a step at N = 16^3, kappa = 2, about 30 neighbours; 0.9-1.1 ms at N = 64^2,
+#: kappa = 3, 28)
+COST_3D = 2.5
+
+
 def run_cost(steps, n_side, kappa):
-    """Cost [particle-steps] of a run of ``steps`` at n_side^2 particles: the pairs per
-    particle grow as kappa^2 (measured at kappa = 3, and no cheaper below)."""
-    return int(steps) * int(n_side) ** 2 * max(1.0, (float(kappa) / 3.0) ** 2)
+    """Cost [particle-steps] of a run of ``steps`` at n_side^D particles: the pairs per
+    particle grow as the ball of radius kappa, pi kappa^2 (4/3 pi kappa^3 in 3D; measured
+    at kappa = 3 in 2D, and no cheaper below)."""
+    ball = math.pi * float(kappa) ** 2 if DIMENSION == 2 else 4 / 3 * math.pi * float(kappa) ** 3
+    per_pair = 1.0 if DIMENSION == 2 else COST_3D
+    return int(steps) * int(n_side) ** DIMENSION * max(1.0, ball / (9 * math.pi)) * per_pair
 
 
 def run_minutes(steps, n_side, kappa, margin=8.0):
@@ -207,7 +219,7 @@ def relax_priority(wildcards):
 def shear_mem_mb(wildcards):
     """Memory [MB]: interpreter and numba, plus the a_x and c_x samples and snapshots."""
     shear = config["shear"]
-    n_particles = int(wildcards.n_side) ** 2
+    n_particles = int(wildcards.n_side) ** DIMENSION
     samples = steps_at(config, wildcards.factor) // shear["accel_every"] * n_particles * 16 * 3
     every = snapshot_every(wildcards)
     snaps = (shear["steps"] // every if every else 0) * n_particles * 7 * 8 * 3

@@ -7,10 +7,11 @@ force, density, n_side, kappa, mach, seed)."""
 WARM_SHELL = (
     "(export NUMBA_NUM_THREADS={threads}; mkdir -p {params.tmp} && "
     "for scheme in {params.schemes}; do IFS=, read kernel force density <<< $scheme; "
-    "sph relax --mach 3 --n-side 8 --kappa 2.5 --kernel $kernel --viscous-force $force "
-    "--density $density --out {params.tmp}/state.nc --quiet && "
+    f"sph relax --dim {DIMENSION} --mach 3 --n-side 8 --kappa 2.5 --kernel $kernel "
+    "--viscous-force $force --density $density --out {params.tmp}/state.nc --quiet && "
     "sph shear {params.tmp}/state.nc --eta0 0.01 --steps 20 --sample-every 10 "
-    "--accel-every 10 --snapshot-every 10 --out {params.tmp}/series.nc --quiet && "
+    f"--accel-every 10 --snapshot-every {10 if DIMENSION == 2 else 0} "
+    "--out {params.tmp}/series.nc --quiet && "
     "{params.then}rm {params.tmp}/state.nc {params.tmp}/series.nc || exit 1; done && "
     "echo 'numba cache warm for code {params.code}' > {output.marker}) > {log} 2>&1")
 # each scheme the campaign runs compiles its own loops
@@ -88,7 +89,7 @@ rule relax:
         ),
     shell:
         "export NUMBA_NUM_THREADS={threads}; "
-        "sph relax --mach {wildcards.mach} --seed {wildcards.seed} "
+        f"sph relax --dim {DIMENSION} --mach {{wildcards.mach}} --seed {{wildcards.seed}} "
         "--n-side {wildcards.n_side} --kappa {wildcards.kappa} "
         "--kernel {wildcards.kernel} --viscous-force {wildcards.viscous_force} "
         "--density {wildcards.density} "

@@ -28,8 +28,13 @@ properties:
     additionalProperties: false
     default: {}
     properties:
+      dimension:
+        description: "2 (the paper's model) or 3: a cubic box, the flow along x, the gradient along y, z periodic (docs/3d.md); a 3D campaign takes no field snapshots and no waves"
+        type: integer
+        enum: [2, 3]
+        default: 2
       n_side:
-        description: particles per side of the initial lattice, N = n_side^2 (paper 32)
+        description: particles per side of the initial lattice, N = n_side^D (paper 32)
         type: integer
         minimum: 4
         default: 32
