@@ -7,8 +7,6 @@ kappa = h/dx = 2 gives about 33 neighbours inside h (the 2D paper's 28 at kappa 
 """
 
 import math
-from typing import NamedTuple
-
 import numpy as np
 import pytest
 
@@ -19,70 +17,35 @@ from sph.engine.box import streaming_velocity
 from sph.engine.forces import VISCOUS_FORCES
 from sph.engine.integrate import Integrator
 from sph.engine.kernel import KERNELS, kernel_w0
-from sph.engine.state import Setup
 from sph.engine.stress import OBSERVABLES, observables
+from sph.run.engine_setup import engine_setup
 
 from . import reference
 
-SCHEMES = ([(k, "espanol-revenga") for k in KERNELS]
-           + [("lucy", v) for v in list(VISCOUS_FORCES)[1:]])
+def _scheme(kernel: str, viscous_force: str):
+    """The paper's scheme in the fast tier, the others marked slow (seconds each)."""
+    slow = (kernel, viscous_force) != ("lucy", "espanol-revenga")
+    return pytest.param(kernel, viscous_force, marks=pytest.mark.slow if slow else ())
 
 
-class Model3D(NamedTuple):
-    """A 3D model in the unit box, as the reference reads it."""
-
-    n_side: int
-    kappa: float
-    mach: float
-    eta0: float
-    kernel: str = "lucy"
-    viscous_force: str = "espanol-revenga"
-    density: str = "summation"
-    gamma: float = 7.0
-    rho0: float = 1.0
-    shear_rate: float = 1.0
-    box_length: float = 1.0
-
-    @property
-    def n_particles(self):
-        return self.n_side**3
-
-    @property
-    def h(self):
-        return self.kappa * self.box_length / self.n_side
-
-    @property
-    def mass(self):
-        return self.rho0 * self.box_length**3 / self.n_particles
-
-    @property
-    def volume(self):
-        return self.box_length**3
-
-    @property
-    def c_s(self):
-        return self.shear_rate * self.box_length / self.mach
-
-    @property
-    def p0(self):
-        return self.rho0 * self.c_s**2 / self.gamma
-
-    def setup(self, shear_rate=None):
-        return Setup(box_length=self.box_length,
-                     shear_rate=self.shear_rate if shear_rate is None else shear_rate,
-                     h=self.h, mass=self.mass, p0=self.p0, rho0=self.rho0, gamma=self.gamma,
-                     eta0=self.eta0, kernel=self.kernel, viscous_force=self.viscous_force,
-                     density=self.density, skin=0.05, dimension=3)
+#: every kernel with Eq. (5), and Lucy's with every other viscous force
+SCHEMES = [_scheme(k, v) for k, v in ([(k, "espanol-revenga") for k in KERNELS]
+                                      + [("lucy", v) for v in list(VISCOUS_FORCES)[1:]])]
 
 
-def cubic_lattice(m: Model3D):
+def model(**changes) -> sph.Params:
+    """A 3D model in the unit box: Params with dimension 3 and ``changes``."""
+    return sph.Params(dimension=3, **changes)
+
+
+def cubic_lattice(m: sph.Params):
     """Sites of the n_side^3 cubic lattice, cell-centred."""
     sites = (np.arange(m.n_side) + 0.5) * m.box_length / m.n_side
     x, y, z = np.meshgrid(sites, sites, sites, indexing="ij")
     return x.ravel(), y.ravel(), z.ravel()
 
 
-def random_state(m: Model3D, seed: int, speed=0.3):
+def random_state(m: sph.Params, seed: int, speed=0.3):
     """Uniformly random positions and random velocities about the shear profile, with no
     net peculiar momentum (with a net y momentum P_y the peculiar x momentum would drift
     by shear_rate P_y t)."""
@@ -92,15 +55,15 @@ def random_state(m: Model3D, seed: int, speed=0.3):
     return x, y, z, vx + streaming_velocity(y, m.shear_rate, m.box_length), vy, vz
 
 
-def perturbed_lattice_engine(m: Model3D, seed=3, speed=0.05):
+def perturbed_lattice_engine(m: sph.Params, seed=3, speed=0.05):
     """The lattice moved by up to a third of a spacing, with the shear profile and a small
     random velocity: a sheared run's start."""
     rng = np.random.default_rng(seed)
     spacing = m.box_length / m.n_side
     x, y, z = (c + rng.uniform(-1 / 6, 1 / 6, c.size) * spacing for c in cubic_lattice(m))
     vx, vy, vz = rng.normal(0, speed, (3, m.n_particles))
-    return Integrator(m.setup(), x, y, vx + streaming_velocity(y, m.shear_rate, m.box_length),
-                      vy, z=z, vz=vz)
+    vx = vx + streaming_velocity(y, m.shear_rate, m.box_length)
+    return Integrator(engine_setup(m), x, y, vx, vy, z=z, vz=vz)
 
 
 @pytest.mark.parametrize("kernel", KERNELS)
@@ -113,10 +76,11 @@ def test_kernels_are_normalised_in_3d(kernel):
     r = np.linspace(0.0, h, 200_001)
     w = np.array([KERNELS[kernel].w(min(v / h, 1.0), w0) for v in r])
     assert 4 * math.pi * np.trapezoid(r * r * w, r) == pytest.approx(1.0, abs=1e-8)
-    np.testing.assert_allclose(w, reference.KERNELS[kernel](r, h, 3)[0], rtol=1e-13, atol=1e-13 * w0)
+    np.testing.assert_allclose(w, reference.KERNELS[kernel](r, h, 3)[0], rtol=1e-13,
+                               atol=1e-13 * w0)
 
 
-def assert_matches_reference(engine, m: Model3D, shear_rate):
+def assert_matches_reference(engine, m: sph.Params, shear_rate):
     """Densities, forces, virials and dissipation of the engine against the reference at
     its configuration: 1e-12 relative (round-off of sums in another order)."""
     ref = reference.forces(m, engine.x, engine.y, engine.vx, engine.vy, m.eta0, shear_rate,
@@ -128,7 +92,8 @@ def assert_matches_reference(engine, m: Model3D, shear_rate):
                                    err_msg=name)
     obs = dict(zip(OBSERVABLES, engine.measure()))
     virial_scale = np.abs(ref["W_cons"]).max() + np.abs(ref["W_diss"]).max()
-    for slot, (a, b) in {"Wc_xx": (0, 0), "Wc_xy": (0, 1), "Wc_yy": (1, 1), "Wc_zz": (2, 2)}.items():
+    conservative = {"Wc_xx": (0, 0), "Wc_xy": (0, 1), "Wc_yy": (1, 1), "Wc_zz": (2, 2)}
+    for slot, (a, b) in conservative.items():
         assert obs[slot] == pytest.approx(ref["W_cons"][a, b], abs=1e-12 * virial_scale), slot
     for slot, (a, b) in {"Wd_xx": (0, 0), "Wd_xy": (0, 1), "Wd_yx": (1, 0), "Wd_yy": (1, 1),
                          "Wd_zz": (2, 2)}.items():
@@ -142,10 +107,10 @@ def test_forces_match_the_all_images_reference(kernel, viscous_force):
     force component, virial (zz included, for the pressure) and the dissipation rate as
     the O(N^2) reference that tries all 27 images; the pair forces sum to zero (momentum,
     1e-12 of sum |F|)."""
-    m = Model3D(n_side=10, kappa=2.0, mach=0.1, eta0=0.1, kernel=kernel,
+    m = model(n_side=10, kappa=2.0, mach=0.1, eta0=0.1, kernel=kernel,
                 viscous_force=viscous_force)
     x, y, z, vx, vy, vz = random_state(m, seed=7)
-    engine = Integrator(m.setup(), x, y, vx, vy, time=0.37, z=z, vz=vz)
+    engine = Integrator(engine_setup(m), x, y, vx, vy, time=0.37, z=z, vz=vz)
     assert_matches_reference(engine, m, m.shear_rate)
     for name in ("fx", "fy", "fz"):
         f = getattr(engine, name)
@@ -157,9 +122,9 @@ def test_forces_of_the_other_pair_lists(n_side, direct):
     """The pairs inside h built with their geometry (the kinetic regime's list) and, in a
     box of under 6 cells a side, the list of every pair tested: the same forces as the
     reference (Lucy, Eq. 5 in 3D, N = 10^3 and 6^3, kappa = 2)."""
-    m = Model3D(n_side=n_side, kappa=2.0, mach=3.0, eta0=0.01)
+    m = model(n_side=n_side, kappa=2.0, mach=3.0, eta0=0.01)
     x, y, z, vx, vy, vz = random_state(m, seed=11)
-    engine = Integrator(m.setup(), x, y, vx, vy, time=0.81, z=z, vz=vz)
+    engine = Integrator(engine_setup(m), x, y, vx, vy, time=0.81, z=z, vz=vz)
     engine.direct = direct
     engine._rebuild()
     engine.measure()
@@ -171,9 +136,9 @@ def test_momentum_conserved_in_a_sheared_run():
     """Kinetic regime (Ma 3, eta0 = 1e-3, fast random velocities, many Lees-Edwards
     crossings): the peculiar momentum in x, y and z stays at its start to round-off
     (1e-12 of N m shear_rate L) over 600 steps, with the lists rebuilt many times."""
-    m = Model3D(n_side=10, kappa=2.0, mach=3.0, eta0=1e-3)
+    m = model(n_side=10, kappa=2.0, mach=3.0, eta0=1e-3)
     x, y, z, vx, vy, vz = random_state(m, seed=2, speed=0.5)
-    engine = Integrator(m.setup(), x, y, vx, vy, z=z, vz=vz)
+    engine = Integrator(engine_setup(m), x, y, vx, vy, z=z, vz=vz)
     scale = m.n_particles * m.mass * m.shear_rate * m.box_length
 
     def momentum():
@@ -202,11 +167,11 @@ def test_eta_diss_of_the_affine_shear_tends_to_the_continuum(kernel, viscous_for
         assert chosen.continuum(3) == pytest.approx(expected, rel=1e-15)
     error = {}
     for kappa, n_side in ((2.0, 8), (4.0, 12)):
-        m = Model3D(n_side=n_side, kappa=kappa, mach=0.1, eta0=0.1, kernel=kernel,
+        m = model(n_side=n_side, kappa=kappa, mach=0.1, eta0=0.1, kernel=kernel,
                     viscous_force=viscous_force)
         x, y, z = cubic_lattice(m)
-        engine = Integrator(m.setup(), x, y, streaming_velocity(y, m.shear_rate, m.box_length),
-                            0 * y, z=z, vz=0 * z)
+        u = streaming_velocity(y, m.shear_rate, m.box_length)
+        engine = Integrator(engine_setup(m), x, y, u, 0 * y, z=z, vz=0 * z)
         values = observables(engine.measure(), m.mass, m.volume, m.n_particles, 3)
         error[kappa] = -values["P_xy_diss"] / (m.shear_rate * m.eta0) / expected - 1
     other = -values["P_xy_diss_transposed"] / (m.shear_rate * m.eta0)
@@ -221,7 +186,7 @@ def test_a_sheared_run_gives_eta_diss_eta0():
     (the lattice sum above is off by a few per cent at kappa = 2) and of the density,
     which enters squared; eta_diss of the transposed ordering stays near b/10 = eta0/6,
     far outside that."""
-    m = Model3D(n_side=10, kappa=2.0, mach=0.1, eta0=0.1)
+    m = model(n_side=10, kappa=2.0, mach=0.1, eta0=0.1)
     engine = perturbed_lattice_engine(m)
     dt = 0.2 / engine.friction_rate()
     engine.advance(int(0.5 / dt), dt)
@@ -235,13 +200,13 @@ def test_checkpoint_resumes_bit_for_bit():
     """A kinetic-regime run (Ma 3, eta0 = 1e-3) saved after 300 steps and restored goes on
     exactly as the run that never stopped: every array and every observable the same bit
     for bit after 300 more steps."""
-    m = Model3D(n_side=10, kappa=2.0, mach=3.0, eta0=1e-3)
+    m = model(n_side=10, kappa=2.0, mach=3.0, eta0=1e-3)
     x, y, z, vx, vy, vz = random_state(m, seed=4, speed=0.5)
-    straight = Integrator(m.setup(), x, y, vx, vy, z=z, vz=vz)
-    resumed = Integrator(m.setup(), x, y, vx, vy, z=z, vz=vz)
+    straight = Integrator(engine_setup(m), x, y, vx, vy, z=z, vz=vz)
+    resumed = Integrator(engine_setup(m), x, y, vx, vy, z=z, vz=vz)
     straight.advance(300, 1e-3)
     resumed.advance(300, 1e-3)
-    resumed = Integrator.restore(m.setup(), resumed.save())
+    resumed = Integrator.restore(engine_setup(m), resumed.save())
     expected, got = straight.advance(300, 1e-3), resumed.advance(300, 1e-3)
     np.testing.assert_array_equal(got, expected)
     for name in ("x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "d", "ids"):
@@ -250,12 +215,12 @@ def test_checkpoint_resumes_bit_for_bit():
 
 def test_the_dimension_and_the_arrays_must_agree():
     """A 3D setup without z, or a 2D one with it, is refused with the arrays named."""
-    m = Model3D(n_side=4, kappa=2.0, mach=0.1, eta0=0.1)
+    m = model(n_side=5, kappa=2.0, mach=0.1, eta0=0.1)
     x, y, z, vx, vy, vz = random_state(m, seed=1)
     with pytest.raises(ValueError, match="a 3D run takes x, y, vx, vy, z, vz"):
-        Integrator(m.setup(), x, y, vx, vy)
+        Integrator(engine_setup(m), x, y, vx, vy)
     with pytest.raises(ValueError, match="a 2D run takes x, y, vx, vy, not z, vz"):
-        Integrator(m.setup()._replace(dimension=2), x, y, vx, vy, z=z, vz=vz)
+        Integrator(engine_setup(m)._replace(dimension=2), x, y, vx, vy, z=z, vz=vz)
 
 
 @pytest.fixture(scope="module")

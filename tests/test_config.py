@@ -40,6 +40,13 @@ BAD_CONFIGS = {
     "Mach too large": ("mach: [1.0e+300]\n", "mach[0]"),
     "eta0 too large": ("eta0: [1.0e+300]\n", "eta0[0]"),
     "n_side too large": ("model: {n_side: 100000}\n", "n_side = 100000"),
+    "dimension not 2 or 3": ("model: {dimension: 4}\n", "model.dimension"),
+    "snapshots in 3D": ("model: {dimension: 3, n_side: 8, kappa: 2.0}\nwave: {eta0: []}\n",
+                        "snapshots.points = [{'mach': 3.0, 'eta0': 0.0001}"),
+    "waves in 3D": ("model: {dimension: 3, n_side: 8, kappa: 2.0}\nsnapshots: {points: []}\n",
+                    "wave.eta0 = [0.1, 0.01] is not allowed with model.dimension = 3"),
+    "3D n_side too large": ("model: {dimension: 3, n_side: 200}\nsnapshots: {points: []}\n"
+                            "wave: {eta0: []}\n", "n_side = 200 is not allowed: n_side <= 161"),
     "quoted number": ('eta0: ["0.1"]\n', "remove the quotes"),
     "not a whole number of steps": ("shear: {steps: 2000.5}\n", "shear.steps"),
     "precision checks not at records": ("shear: {target_stderr: 0.05, check_every: 150}\n",

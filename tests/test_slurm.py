@@ -11,8 +11,10 @@ database, so job states come from squeue), then checks the outputs with the loca
 run's own checks (tests/test_workflow.py), that every job went through SLURM, and that
 the jobs found the numba cache the ``warm_numba_cache`` job compiled. Afterwards it
 cancels the cluster's jobs and stops exactly the daemons it started (by their PIDs).
-A second test sends one shear run through sbatch with a 1-minute limit and checks that,
-stopped by the limit, it resumes from its checkpoint when submitted again.
+A second test runs the 3D campaign at smoke size (config/smoke-3d.yaml) the same way, as
+a 3D campaign is meant to run. A third sends one shear run through sbatch with a 1-minute
+limit and checks that, stopped by the limit, it resumes from its checkpoint when
+submitted again.
 
 Needs root (slurmd starts each job as its user) and the two packages; without them the
 test is skipped, except under CI (CI=true), where it fails: `.ci/run` installs them.
@@ -29,7 +31,9 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+import xarray as xr
 import yaml
 
 # the local smoke run's checks of the outputs
@@ -213,10 +217,9 @@ def profile_overrides() -> list[str]:
     return ["--default-resources", *(f"{k}={v}" for k, v in resources.items())]
 
 
-@pytest.fixture(scope="module")
-def slurm_smoke(slurm_cluster, tmp_path_factory):
-    """The smoke campaign run through profiles/slurm on the test cluster; its directory."""
-    where = workflow_copy(tmp_path_factory.mktemp("slurm_smoke"))
+def campaign_through_slurm(slurm_cluster, where: Path, configfile: str) -> dict:
+    """The campaign of ``configfile`` run through profiles/slurm on the test cluster in the
+    workflow copy ``where``: its directory, log and numba cache."""
     # A cold numba cache of its own (the engine puts it under $XDG_CACHE_HOME, which
     # sbatch --export=ALL passes on), so the warm_numba_cache job really compiles.
     cache = where / "xdg-cache"
@@ -226,7 +229,7 @@ def slurm_smoke(slurm_cluster, tmp_path_factory):
         "timeout", "-k", "30", str(WORKFLOW_TIMEOUT),
         sys.executable, "-m", "snakemake", "--snakefile", str(where / "Snakefile"),
         "--directory", str(where), "--profile", str(REPO / "profiles/slurm"),
-        "--configfile", "config/smoke.yaml", *profile_overrides(),
+        "--configfile", configfile, *profile_overrides(),
         # no accounting on the test cluster: job states from squeue (needs MinJobAge)
         "--slurm-status-command", "squeue",
         # first status check after 2 s, not 40 s: the smoke jobs take seconds
@@ -243,8 +246,39 @@ def slurm_smoke(slurm_cluster, tmp_path_factory):
         pytest.fail(f"snakemake through SLURM exited {run.returncode} after {elapsed:.0f} s"
                     f"{' (timeout)' if run.returncode in (124, 137) else ''}\n"
                     f"{run.stderr[-6000:]}\n--- slurmctld.log\n{ctld[-3000:]}", pytrace=False)
-    print(f"smoke campaign through SLURM: {elapsed:.0f} s")
+    print(f"{configfile} through SLURM: {elapsed:.0f} s")
     return {"where": where, "log": run.stdout + run.stderr, "cache": cache, **slurm_cluster}
+
+
+@pytest.fixture(scope="module")
+def slurm_smoke(slurm_cluster, tmp_path_factory):
+    """The smoke campaign run through profiles/slurm on the test cluster."""
+    return campaign_through_slurm(slurm_cluster, workflow_copy(tmp_path_factory.mktemp(
+        "slurm_smoke")), "config/smoke.yaml")
+
+
+def test_slurm_runs_the_3d_campaign_at_smoke_size(slurm_cluster, tmp_path):
+    """config/smoke-3d.yaml (N = 8^3, 2 eta0 x 2 Mach, 2000 steps) through profiles/slurm,
+    as a 3D campaign runs on a cluster: the summary over the grid with finite viscosities,
+    3D runs (dimension 3, z and vz in their final states), Fig. 1 and the findings page,
+    and every shear run an sbatch job."""
+    done = campaign_through_slurm(slurm_cluster, workflow_copy(tmp_path), "config/smoke-3d.yaml")
+    results = tmp_path / "results/smoke-3d"
+    with xr.open_dataset(results / "summary.nc") as s:
+        np.testing.assert_allclose(s["mach"], [0.1, 3.0])
+        np.testing.assert_allclose(s["eta0"], [1e-4, 1e-2])
+        assert s.attrs["dimension"] == 3
+        for name in ("eta_kin", "eta_pot", "eta_diss", "eta_total"):
+            assert np.all(np.isfinite(s[name])), name
+    series = sorted((results / "shear").rglob("*.nc"))
+    assert len(series) == 2 * 2 * 2
+    with xr.open_dataset(series[0]) as ds:
+        assert ds.attrs["dimension"] == 3 and ds["final_z"].size == 512
+    reports = tmp_path / "reports/smoke-3d"
+    assert (reports / "fig1_viscosity.png").read_bytes()[:4] == b"\x89PNG"
+    assert "eta_diss = eta0" in (reports / "findings.html").read_text()
+    shear_logs = list((tmp_path / ".snakemake/slurm_logs/rule_shear").rglob("*.log"))
+    assert len(shear_logs) == 2 * 2, done["log"][-3000:]  # the dt/2 repeats: rule repeat
 
 
 def test_slurm_smoke_outputs_follow_the_contract(slurm_smoke):

@@ -46,7 +46,7 @@ from numba.extending import overload
 from .box import minimum_image
 from .kernel import FASTMATH, kernel_dw_over_r, kernel_w, literal_choice
 from .stress import WC_XX, WC_XY, WC_YY, WC_ZZ, WD_XX, WD_XY, WD_YX, WD_YY, D
-from .zaxis import (add_to, at, difference, dimension_of, in_3d, periodic_image, plus,
+from .zaxis import (add_to, at, choose, difference, dimension_of, periodic_image, plus,
                     plus_product, product, put, scaled_plus, subtract_from, zero, zero_like)
 
 
@@ -466,7 +466,7 @@ def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, kerne
     m2 = mass * mass
     viscous = viscous_constants(viscous_force, model.eta0, m2, model.rho0, h, geometry_dz)
     inv_h = 1.0 / h
-    lanes = np.zeros((N_SUMS + in_3d(geometry_dz, 2), SUM_LANES))
+    lanes = np.zeros((N_SUMS + choose(geometry_dz, 0, 2), SUM_LANES))
     # unsigned indices: numba tests a signed index for a negative value (from the end)
     for start in range(np.uint64(0), np.uint64(n_pairs), np.uint64(SUM_LANES)):
         for lane in range(min(np.uint64(SUM_LANES), np.uint64(n_pairs) - start)):

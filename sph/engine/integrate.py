@@ -225,7 +225,8 @@ class Integrator:
     def __init__(self, setup: Setup, x, y, vx, vy, time=0.0, *, z=None, vz=None):
         given = {"x": x, "y": y, "vx": vx, "vy": vy, "z": z, "vz": vz}
         wanted = ("x", "y", "vx", "vy") + (("z", "vz") if setup.dimension == 3 else ())
-        extra = [name for name, values in given.items() if values is not None and name not in wanted]
+        extra = [name for name, values in given.items()
+                 if values is not None and name not in wanted]
         if extra or any(given[name] is None for name in wanted):
             raise ValueError(f"a {setup.dimension}D run takes {', '.join(wanted)}"
                              + (f", not {', '.join(extra)}" if extra else ""))
@@ -508,5 +509,5 @@ class Integrator:
 
     def peculiar_velocities(self):
         """(c_x, c_y[, c_z]): velocities less the streaming profile, storage order."""
-        return ((self.vx - streaming_velocity(self.y, self.model.shear_rate, self.model.box_length),)
-                + tuple(v.copy() for v in self.velocities[1:]))
+        streaming = streaming_velocity(self.y, self.model.shear_rate, self.model.box_length)
+        return (self.vx - streaming, *(v.copy() for v in self.velocities[1:]))

@@ -29,7 +29,7 @@ from numba import njit, types
 from numba.extending import overload
 
 from .box import separation
-from .zaxis import at, difference, grown, layers, periodic_image, permute, plus_product, put
+from .zaxis import at, choose, difference, grown, periodic_image, permute, plus_product, put
 
 
 @njit(cache=True, inline="always")
@@ -63,7 +63,7 @@ def sort_by_cell(particles, box_length, n_cells):
     """
     x, y, z = particles.x, particles.y, particles.z
     n = x.shape[0]
-    n_all = layers(z, n_cells) * n_cells * n_cells
+    n_all = choose(z, 1, n_cells) * n_cells * n_cells
     cell_width = box_length / n_cells
     cell = np.empty(n, dtype=np.int64)
     start = np.zeros(n_all + 1, dtype=np.int64)
@@ -174,7 +174,7 @@ def build_pairs(x, y, z, start, n_cells, box_length, offset, rc, first, neighbou
         first[n] = n_pairs
         return neighbours, geometry, geometry_dz
     shift = offset / cell_width
-    n_layers = layers(z, n_cells)
+    n_layers = choose(z, 1, n_cells)
     reach_z = min(reach, n_layers - 1)  # 0 in 2D: one layer
     most = 0
     for c in range(n_layers * n_cells * n_cells):

@@ -7,7 +7,8 @@ time to its 3D code or, for None, to no code at all: the loops are written once 
 both dimensions, and in 2D they compile to the same instructions as the 2D loops
 without these calls (the golden file of tests/golden is reproduced bit for bit).
 A z value read from None is None, and the arithmetic on it here passes the 2D
-terms through unchanged.
+terms through unchanged. Each function is a stub for Python (it raises) and an
+overload for compiled code.
 """
 
 import numpy as np
@@ -15,68 +16,27 @@ from numba import types
 from numba.extending import overload
 
 
-def _absent(value) -> bool:
-    return isinstance(value, types.NoneType)
+def _absent(*values) -> bool:
+    """True if any of the numba types ``values`` is None's (at typing time)."""
+    return any(isinstance(value, types.NoneType) for value in values)
+
+
+def dimension_of(z) -> int:
+    """The dimension that the numba type of a z array (or None) stands for: 2 or 3; at
+    typing time, in overloads."""
+    return 2 if _absent(z) else 3
+
+
+def _compiled_only(name: str):
+    raise NotImplementedError(f"zaxis.{name} is resolved at compile time in numba code")
+
+
+# reading and writing
 
 
 def at(values, i):
-    """values[i], or None for None; compiled code only."""
-    raise NotImplementedError("zaxis.at is resolved at compile time in numba code")
-
-
-def put(values, i, value):
-    """values[i] = value, nothing when either is None; compiled code only."""
-    raise NotImplementedError("zaxis.put is resolved at compile time in numba code")
-
-
-def add_to(values, i, value):
-    """values[i] += value (i an index or a tuple of them), nothing when either is None;
-    compiled code only."""
-    raise NotImplementedError("zaxis.add_to is resolved at compile time in numba code")
-
-
-def difference(value, values, j):
-    """value - values[j], or None when ``value`` is None; compiled code only."""
-    raise NotImplementedError("zaxis.difference is resolved at compile time in numba code")
-
-
-def plus_product(total, a, b):
-    """total + a b, or ``total`` itself when ``a`` is None (no addition of zero: the 2D
-    expression is left as it is); compiled code only."""
-    raise NotImplementedError("zaxis.plus_product is resolved at compile time in numba code")
-
-
-def scaled_plus(scale, a, b):
-    """scale a + b, or None when ``a`` is None; compiled code only."""
-    raise NotImplementedError("zaxis.scaled_plus is resolved at compile time in numba code")
-
-
-def periodic_image(dz, box_length):
-    """The minimum image dz [length] of a difference of two coordinates in [0, L) along
-    the plain periodic z axis (Lees-Edwards shifts only across y), or None; compiled code
-    only."""
-    raise NotImplementedError("zaxis.periodic_image is resolved at compile time in numba code")
-
-
-def zero(values):
-    """values[:] = 0, nothing for None; compiled code only."""
-    raise NotImplementedError("zaxis.zero is resolved at compile time in numba code")
-
-
-def permute(values, order):
-    """values[:] = values[order], nothing for None; compiled code only."""
-    raise NotImplementedError("zaxis.permute is resolved at compile time in numba code")
-
-
-def grown(values, needed):
-    """A larger copy of ``values`` with room for ``needed`` entries (doubling), or None;
-    compiled code only."""
-    raise NotImplementedError("zaxis.grown is resolved at compile time in numba code")
-
-
-def layers(values, n_cells):
-    """Cell layers along z: ``n_cells``, or 1 in 2D (``values`` None); compiled code only."""
-    raise NotImplementedError("zaxis.layers is resolved at compile time in numba code")
+    """values[i], or None for None."""
+    _compiled_only("at")
 
 
 @overload(at, inline="always")
@@ -86,9 +46,14 @@ def _at(values, i):
     return lambda values, i: values[i]
 
 
+def put(values, i, value):
+    """values[i] = value, nothing when either is None."""
+    _compiled_only("put")
+
+
 @overload(put, inline="always")
 def _put(values, i, value):
-    if _absent(values) or _absent(value):
+    if _absent(values, value):
         return lambda values, i, value: None
 
     def store(values, i, value):
@@ -96,14 +61,42 @@ def _put(values, i, value):
     return store
 
 
+def add_to(values, i, value):
+    """values[i] += value (i an index or a tuple of them), nothing when either is None."""
+    _compiled_only("add_to")
+
+
 @overload(add_to, inline="always")
 def _add_to(values, i, value):
-    if _absent(values) or _absent(value):
+    if _absent(values, value):
         return lambda values, i, value: None
 
     def add(values, i, value):
         values[i] += value
     return add
+
+
+def subtract_from(values, i, value):
+    """values[i] -= value, nothing when either is None."""
+    _compiled_only("subtract_from")
+
+
+@overload(subtract_from, inline="always")
+def _subtract_from(values, i, value):
+    if _absent(values, value):
+        return lambda values, i, value: None
+
+    def subtract(values, i, value):
+        values[i] -= value
+    return subtract
+
+
+# arithmetic: None in, None out (or the 2D term untouched)
+
+
+def difference(value, values, j):
+    """value - values[j], or None when ``value`` is None."""
+    _compiled_only("difference")
 
 
 @overload(difference, inline="always")
@@ -113,6 +106,36 @@ def _difference(value, values, j):
     return lambda value, values, j: value - values[j]
 
 
+def product(a, b):
+    """a b, or None when either is None."""
+    _compiled_only("product")
+
+
+@overload(product, inline="always")
+def _product(a, b):
+    if _absent(a, b):
+        return lambda a, b: None
+    return lambda a, b: a * b
+
+
+def plus(a, b):
+    """a + b, or None when ``a`` is None."""
+    _compiled_only("plus")
+
+
+@overload(plus, inline="always")
+def _plus(a, b):
+    if _absent(a):
+        return lambda a, b: None
+    return lambda a, b: a + b
+
+
+def plus_product(total, a, b):
+    """total + a b, or ``total`` itself when ``a`` is None (no addition of zero: the 2D
+    expression is left as it is)."""
+    _compiled_only("plus_product")
+
+
 @overload(plus_product, inline="always")
 def _plus_product(total, a, b):
     if _absent(a):
@@ -120,11 +143,50 @@ def _plus_product(total, a, b):
     return lambda total, a, b: total + a * b
 
 
+def scaled_plus(scale, a, b):
+    """scale a + b, or None when ``a`` is None."""
+    _compiled_only("scaled_plus")
+
+
 @overload(scaled_plus, inline="always")
 def _scaled_plus(scale, a, b):
     if _absent(a):
         return lambda scale, a, b: None
     return lambda scale, a, b: scale * a + b
+
+
+def zero_like(values):
+    """0.0 to start a sum of ``values``, or None for None."""
+    _compiled_only("zero_like")
+
+
+@overload(zero_like, inline="always")
+def _zero_like(values):
+    if _absent(values):
+        return lambda values: None
+    return lambda values: 0.0
+
+
+def choose(values, in_2d, in_3d):
+    """``in_3d``, or ``in_2d`` when ``values`` is None (a count that differs by dimension:
+    cell layers, sums)."""
+    _compiled_only("choose")
+
+
+@overload(choose, inline="always")
+def _choose(values, in_2d, in_3d):
+    if _absent(values):
+        return lambda values, in_2d, in_3d: in_2d
+    return lambda values, in_2d, in_3d: in_3d
+
+
+# the periodic z axis
+
+
+def periodic_image(dz, box_length):
+    """The minimum image dz [length] of a difference of two coordinates in [0, L) along
+    the plain periodic z axis (Lees-Edwards shifts only across y), or None."""
+    _compiled_only("periodic_image")
 
 
 @overload(periodic_image, inline="always")
@@ -138,49 +200,10 @@ def _periodic_image(dz, box_length):
     return image
 
 
-@overload(zero, inline="always")
-def _zero(values):
-    if _absent(values):
-        return lambda values: None
-
-    def clear(values):
-        values[:] = 0.0
-    return clear
-
-
-@overload(permute, inline="always")
-def _permute(values, order):
-    if _absent(values):
-        return lambda values, order: None
-
-    def reorder(values, order):
-        values[:] = values[order]
-    return reorder
-
-
-@overload(grown, inline="always")
-def _grown(values, needed):
-    if _absent(values):
-        return lambda values, needed: None
-
-    def larger(values, needed):
-        bigger = np.empty(max(2 * values.shape[0], needed), dtype=values.dtype)
-        bigger[: values.shape[0]] = values
-        return bigger
-    return larger
-
-
-@overload(layers, inline="always")
-def _layers(values, n_cells):
-    if _absent(values):
-        return lambda values, n_cells: 1
-    return lambda values, n_cells: n_cells
-
-
 def periodic_wrap(values, box_length):
-    """Coordinates along the plain periodic z axis put back into [0, L) in place, nothing
-    for None; compiled code only."""
-    raise NotImplementedError("zaxis.periodic_wrap is resolved at compile time in numba code")
+    """Coordinates along the periodic z axis put back into [0, L) in place; nothing for
+    None."""
+    _compiled_only("periodic_wrap")
 
 
 @overload(periodic_wrap, inline="always")
@@ -197,79 +220,60 @@ def _periodic_wrap(values, box_length):
     return wrap
 
 
-def product(a, b):
-    """a b, or None when either is None; compiled code only."""
-    raise NotImplementedError("zaxis.product is resolved at compile time in numba code")
+# whole arrays
 
 
-def plus(a, b):
-    """a + b, or None when ``a`` is None; compiled code only."""
-    raise NotImplementedError("zaxis.plus is resolved at compile time in numba code")
+def zero(values):
+    """values[:] = 0, nothing for None."""
+    _compiled_only("zero")
 
 
-def subtract_from(values, i, value):
-    """values[i] -= value, nothing for None; compiled code only."""
-    raise NotImplementedError("zaxis.subtract_from is resolved at compile time in numba code")
-
-
-def zero_like(values):
-    """0.0 to start a sum of ``values``, or None for None; compiled code only."""
-    raise NotImplementedError("zaxis.zero_like is resolved at compile time in numba code")
-
-
-def in_3d(values, n):
-    """``n`` in 3D, 0 in 2D (``values`` None); compiled code only."""
-    raise NotImplementedError("zaxis.in_3d is resolved at compile time in numba code")
-
-
-def dimension_of(z) -> int:
-    """The dimension that the numba type of a z array (or None) stands for: 2 or 3; at
-    typing time, in overloads."""
-    return 2 if _absent(z) else 3
-
-
-@overload(product, inline="always")
-def _product(a, b):
-    if _absent(a) or _absent(b):
-        return lambda a, b: None
-    return lambda a, b: a * b
-
-
-@overload(plus, inline="always")
-def _plus(a, b):
-    if _absent(a):
-        return lambda a, b: None
-    return lambda a, b: a + b
-
-
-@overload(subtract_from, inline="always")
-def _subtract_from(values, i, value):
-    if _absent(values) or _absent(value):
-        return lambda values, i, value: None
-
-    def subtract(values, i, value):
-        values[i] -= value
-    return subtract
-
-
-@overload(zero_like, inline="always")
-def _zero_like(values):
+@overload(zero, inline="always")
+def _zero(values):
     if _absent(values):
         return lambda values: None
-    return lambda values: 0.0
+
+    def clear(values):
+        values[:] = 0.0
+    return clear
 
 
-@overload(in_3d, inline="always")
-def _in_3d(values, n):
+def permute(values, order):
+    """values[:] = values[order], nothing for None."""
+    _compiled_only("permute")
+
+
+@overload(permute, inline="always")
+def _permute(values, order):
     if _absent(values):
-        return lambda values, n: 0
-    return lambda values, n: n
+        return lambda values, order: None
+
+    def reorder(values, order):
+        values[:] = values[order]
+    return reorder
+
+
+def grown(values, needed):
+    """A larger copy of ``values`` with room for ``needed`` entries (doubling), or None."""
+    _compiled_only("grown")
+
+
+@overload(grown, inline="always")
+def _grown(values, needed):
+    if _absent(values):
+        return lambda values, needed: None
+
+    def larger(values, needed):
+        bigger = np.empty(max(2 * values.shape[0], needed), dtype=values.dtype)
+        bigger[: values.shape[0]] = values
+        return bigger
+    return larger
 
 
 def with_room(values, needed):
     """``values`` if it holds ``needed`` entries, else a larger copy (:func:`grown`); None
-    for None; compiled code only."""
-    raise NotImplementedError("zaxis.with_room is resolved at compile time in numba code")
+    for None."""
+    _compiled_only("with_room")
 
 
 @overload(with_room, inline="always")
