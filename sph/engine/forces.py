@@ -47,7 +47,7 @@ from .box import minimum_image
 from .kernel import FASTMATH, kernel_dw_over_r, kernel_w, literal_choice
 from .stress import WC_XX, WC_XY, WC_YY, WC_ZZ, WD_XX, WD_XY, WD_YX, WD_YY, D
 from .zaxis import (add_to, at, choose, difference, dimension_of, periodic_image, plus,
-                    plus_product, product, put, scaled_plus, subtract_from, zero, zero_like)
+                    plus_product, product, put, scaled_plus, zero, zero_like)
 
 
 class ViscousForce(NamedTuple):
@@ -532,7 +532,7 @@ def _add_pair_forces(particles, lists):
             fzi = plus(fzi, at(pair_fz, k))
             fx[j] -= pair_fx[k]
             fy[j] -= pair_fy[k]
-            subtract_from(fz, j, at(pair_fz, k))
+            add_to(fz, j, product(-1.0, at(pair_fz, k)))  # F_ji = -F_ij, exactly
         fx[i] += fxi
         fy[i] += fyi
         add_to(fz, i, fzi)

@@ -7,8 +7,11 @@ time to its 3D code or, for None, to no code at all: the loops are written once 
 both dimensions, and in 2D they compile to the same instructions as the 2D loops
 without these calls (the golden file of tests/golden is reproduced bit for bit).
 A z value read from None is None, and the arithmetic on it here passes the 2D
-terms through unchanged. Each function is a stub for Python (it raises) and an
-overload for compiled code.
+terms through unchanged.
+
+Each function is written as its numba overload: called with the numba types of the
+arguments, it returns the code for them. :func:`_compiled` turns it into the function
+that compiled code calls (Python code cannot).
 """
 
 import numpy as np
@@ -27,32 +30,31 @@ def dimension_of(z) -> int:
     return 2 if _absent(z) else 3
 
 
-def _compiled_only(name: str):
-    raise NotImplementedError(f"zaxis.{name} is resolved at compile time in numba code")
+def _compiled(typing):
+    """The function that compiled code calls and numba resolves, inlined, by ``typing``
+    (an overload: numba types in, code out); its name and docstring are ``typing``'s."""
+    def stub(*args):
+        raise NotImplementedError(f"zaxis.{typing.__name__} is resolved at compile time in "
+                                  "numba code")
+    stub.__name__, stub.__qualname__, stub.__doc__ = (typing.__name__, typing.__qualname__,
+                                                      typing.__doc__)
+    overload(stub, inline="always")(typing)
+    return stub
 
 
 # reading and writing
 
-
+@_compiled
 def at(values, i):
     """values[i], or None for None."""
-    _compiled_only("at")
-
-
-@overload(at, inline="always")
-def _at(values, i):
     if _absent(values):
         return lambda values, i: None
     return lambda values, i: values[i]
 
 
+@_compiled
 def put(values, i, value):
     """values[i] = value, nothing when either is None."""
-    _compiled_only("put")
-
-
-@overload(put, inline="always")
-def _put(values, i, value):
     if _absent(values, value):
         return lambda values, i, value: None
 
@@ -61,13 +63,9 @@ def _put(values, i, value):
     return store
 
 
+@_compiled
 def add_to(values, i, value):
     """values[i] += value (i an index or a tuple of them), nothing when either is None."""
-    _compiled_only("add_to")
-
-
-@overload(add_to, inline="always")
-def _add_to(values, i, value):
     if _absent(values, value):
         return lambda values, i, value: None
 
@@ -76,105 +74,61 @@ def _add_to(values, i, value):
     return add
 
 
-def subtract_from(values, i, value):
-    """values[i] -= value, nothing when either is None."""
-    _compiled_only("subtract_from")
-
-
-@overload(subtract_from, inline="always")
-def _subtract_from(values, i, value):
-    if _absent(values, value):
-        return lambda values, i, value: None
-
-    def subtract(values, i, value):
-        values[i] -= value
-    return subtract
-
-
 # arithmetic: None in, None out (or the 2D term untouched)
 
-
+@_compiled
 def difference(value, values, j):
     """value - values[j], or None when ``value`` is None."""
-    _compiled_only("difference")
-
-
-@overload(difference, inline="always")
-def _difference(value, values, j):
     if _absent(value):
         return lambda value, values, j: None
     return lambda value, values, j: value - values[j]
 
 
+@_compiled
 def product(a, b):
     """a b, or None when either is None."""
-    _compiled_only("product")
-
-
-@overload(product, inline="always")
-def _product(a, b):
     if _absent(a, b):
         return lambda a, b: None
     return lambda a, b: a * b
 
 
+@_compiled
 def plus(a, b):
     """a + b, or None when ``a`` is None."""
-    _compiled_only("plus")
-
-
-@overload(plus, inline="always")
-def _plus(a, b):
     if _absent(a):
         return lambda a, b: None
     return lambda a, b: a + b
 
 
+@_compiled
 def plus_product(total, a, b):
     """total + a b, or ``total`` itself when ``a`` is None (no addition of zero: the 2D
     expression is left as it is)."""
-    _compiled_only("plus_product")
-
-
-@overload(plus_product, inline="always")
-def _plus_product(total, a, b):
     if _absent(a):
         return lambda total, a, b: total
     return lambda total, a, b: total + a * b
 
 
+@_compiled
 def scaled_plus(scale, a, b):
     """scale a + b, or None when ``a`` is None."""
-    _compiled_only("scaled_plus")
-
-
-@overload(scaled_plus, inline="always")
-def _scaled_plus(scale, a, b):
     if _absent(a):
         return lambda scale, a, b: None
     return lambda scale, a, b: scale * a + b
 
 
+@_compiled
 def zero_like(values):
     """0.0 to start a sum of ``values``, or None for None."""
-    _compiled_only("zero_like")
-
-
-@overload(zero_like, inline="always")
-def _zero_like(values):
     if _absent(values):
         return lambda values: None
     return lambda values: 0.0
 
 
+@_compiled
 def choose(values, in_2d, in_3d):
     """``in_3d``, or ``in_2d`` when ``values`` is None (a count that differs by dimension:
     cell layers, sums)."""
-    _compiled_only("choose")
-
-
-@overload(choose, inline="always")
-def _choose(values, in_2d, in_3d):
     if _absent(values):
         return lambda values, in_2d, in_3d: in_2d
     return lambda values, in_2d, in_3d: in_3d
@@ -182,15 +136,10 @@ def _choose(values, in_2d, in_3d):
 
 # the periodic z axis
 
-
+@_compiled
 def periodic_image(dz, box_length):
     """The minimum image dz [length] of a difference of two coordinates in [0, L) along
     the plain periodic z axis (Lees-Edwards shifts only across y), or None."""
-    _compiled_only("periodic_image")
-
-
-@overload(periodic_image, inline="always")
-def _periodic_image(dz, box_length):
     if _absent(dz):
         return lambda dz, box_length: None
 
@@ -200,14 +149,10 @@ def _periodic_image(dz, box_length):
     return image
 
 
+@_compiled
 def periodic_wrap(values, box_length):
     """Coordinates along the periodic z axis put back into [0, L) in place; nothing for
     None."""
-    _compiled_only("periodic_wrap")
-
-
-@overload(periodic_wrap, inline="always")
-def _periodic_wrap(values, box_length):
     if _absent(values):
         return lambda values, box_length: None
 
@@ -222,14 +167,9 @@ def _periodic_wrap(values, box_length):
 
 # whole arrays
 
-
+@_compiled
 def zero(values):
     """values[:] = 0, nothing for None."""
-    _compiled_only("zero")
-
-
-@overload(zero, inline="always")
-def _zero(values):
     if _absent(values):
         return lambda values: None
 
@@ -238,13 +178,9 @@ def _zero(values):
     return clear
 
 
+@_compiled
 def permute(values, order):
     """values[:] = values[order], nothing for None."""
-    _compiled_only("permute")
-
-
-@overload(permute, inline="always")
-def _permute(values, order):
     if _absent(values):
         return lambda values, order: None
 
@@ -253,13 +189,9 @@ def _permute(values, order):
     return reorder
 
 
+@_compiled
 def grown(values, needed):
     """A larger copy of ``values`` with room for ``needed`` entries (doubling), or None."""
-    _compiled_only("grown")
-
-
-@overload(grown, inline="always")
-def _grown(values, needed):
     if _absent(values):
         return lambda values, needed: None
 
@@ -270,14 +202,10 @@ def _grown(values, needed):
     return larger
 
 
+@_compiled
 def with_room(values, needed):
     """``values`` if it holds ``needed`` entries, else a larger copy (:func:`grown`); None
     for None."""
-    _compiled_only("with_room")
-
-
-@overload(with_room, inline="always")
-def _with_room(values, needed):
     if _absent(values):
         return lambda values, needed: None
 
