@@ -67,6 +67,15 @@ def measure(n_side: int, regime: str, repeats: int, particle_steps: float) -> di
             "spread": float((max(times) - min(times)) / step)}
 
 
+def machine_line() -> str:
+    """The first line of a benchmark: the CPU, what numba compiles for, and the commit."""
+    from .data.provenance import git_state, machine
+    cpu = machine()
+    commit, dirty = git_state()
+    return (f"machine: {cpu['cpu_model']} (compiled for {cpu['llvm_cpu']}: "
+            f"{cpu['cpu_vector_extensions']}); commit {commit}{' dirty' if dirty == 1 else ''}")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m sph.bench", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -84,12 +93,8 @@ def main(argv=None) -> int:
         return 0
     import os
 
-    from .data.provenance import git_state, machine
     env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
-    cpu = machine()
-    commit, dirty = git_state()
-    print(f"machine: {cpu['cpu_model']} (compiled for {cpu['llvm_cpu']}: "
-          f"{cpu['cpu_vector_extensions']}); commit {commit}{' dirty' if dirty == 1 else ''}")
+    print(machine_line())
     print(f"{'regime':>8} {'N':>7} {'us/step':>10} {'Mp-steps/s':>11} {'ns/particle-step':>17} "
           f"{'pairs<h':>9} {'listed':>9} {'steps/rebuild':>13} {'peak MB':>8} {'spread':>7}")
     rows = []

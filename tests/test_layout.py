@@ -100,9 +100,13 @@ def test_the_schema_bounds_are_the_engines_bounds():
     import yaml
 
     from sph.analysis.point import MAX_PDF_BINS, MIN_PDF_BINS, MIN_PDF_SPAN
+    from sph.engine.kernel import DIMENSIONS
+    from sph.run.params import Params
 
     schema = yaml.safe_load((PACKAGE_DIR.parent / "workflow/schemas/config.schema.yaml").read_text())
     analysis = schema["properties"]["analysis"]["properties"]
     assert analysis["pdf_bins"]["minimum"] == MIN_PDF_BINS
     assert analysis["pdf_bins"]["maximum"] == MAX_PDF_BINS
     assert analysis["pdf_span"]["minimum"] == MIN_PDF_SPAN
+    dimension = schema["properties"]["model"]["properties"]["dimension"]
+    assert dimension["enum"] == list(DIMENSIONS) and dimension["default"] == Params().dimension

@@ -43,7 +43,8 @@ def register(sub) -> None:
                    help="Mach number Ma = shear_rate L / c_s (paper: 0.1 and 3)")
     r.add_argument("--out", required=True, help="state file to write (netCDF)")
     for name, about in _RELAX_FIELDS.items():
-        flags = ("--dim", "--dimension") if name == "dimension" else (f"--{name.replace('_', '-')}",)
+        flag = f"--{name.replace('_', '-')}"
+        flags = ("--dim", flag) if name == "dimension" else (flag,)
         r.add_argument(*flags, dest=name, type=field_type(name), default=getattr(_DEFAULTS, name),
                        help=about)
     _keyword_options(r, relax, (
