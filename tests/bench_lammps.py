@@ -3,9 +3,10 @@
 LAMMPS's ``sph/taitwater/morris`` (the Lucy kernel, the Tait EOS with gamma = 7, Morris's
 viscosity, the continuity density) against ours with the same model (``morris``,
 ``continuity``): one configuration (the lattice perturbed by 0.3 spacings, random
-velocities), a periodic box, the same dt, one thread each, in this process. It prints
-the median wall time per step over ``--repeats`` blocks of ``--steps`` steps, after a
-warm-up block, and the ratio, after a line naming the CPU. Needs the ``lammps`` extra.
+velocities), a periodic box, the same dt, one thread each, in this process. After a
+warm-up block each, their ``--repeats`` blocks of ``--steps`` steps alternate, so that a
+busy machine slows both alike. It prints a line naming the CPU, the median wall time per
+step of each, and the median of the blocks' ratios. Needs the ``lammps`` extra.
 """
 
 import argparse
@@ -22,37 +23,25 @@ from sph.run.timestep import choose_time_step
 from .test_lammps import _lammps, perturbed_configuration, write_data
 
 
-def lammps_seconds_per_step(lammps, data: Path, params, dt: float, steps: int, repeats: int):
-    """Median wall time [s] of a LAMMPS step over ``repeats`` blocks of ``steps``."""
+def lammps_instance(lammps, data: Path, params, dt: float, steps: int):
+    """A LAMMPS of ``sph/taitwater/morris`` on ``data``, warmed up by ``steps`` steps."""
     lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
-    try:
-        for command in ("units lj", f"dimension {params.dimension}", "boundary p p p",
-                        "atom_style sph", "atom_modify map array", f"read_data {data}",
-                        "pair_style sph/taitwater/morris",
-                        f"pair_coeff * * {params.rho0!r} {params.c_s!r} {params.eta0!r} "
-                        f"{params.h!r}",
-                        f"neighbor {0.05 * params.h!r} bin", "fix integrate all sph",
-                        f"timestep {dt!r}", f"run {steps}"):
-            lmp.command(command)
-        times = []
-        for _ in range(repeats):
-            start = time.perf_counter()
-            lmp.command(f"run {steps}")
-            times.append((time.perf_counter() - start) / steps)
-    finally:
-        lmp.close()
-    return float(np.median(times))
+    for command in ("units lj", f"dimension {params.dimension}", "boundary p p p",
+                    "atom_style sph", "atom_modify map array", f"read_data {data}",
+                    "pair_style sph/taitwater/morris",
+                    f"pair_coeff * * {params.rho0!r} {params.c_s!r} {params.eta0!r} "
+                    f"{params.h!r}",
+                    f"neighbor {0.05 * params.h!r} bin", "fix integrate all sph",
+                    f"timestep {dt!r}", f"run {steps}"):
+        lmp.command(command)
+    return lmp
 
 
-def ours_seconds_per_step(engine, dt: float, steps: int, repeats: int) -> float:
-    """Median wall time [s] of a step of ours over ``repeats`` blocks of ``steps``."""
-    engine.advance(steps, dt)
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        engine.advance(steps, dt)
-        times.append((time.perf_counter() - start) / steps)
-    return float(np.median(times))
+def seconds_per_step(advance, steps: int) -> float:
+    """Wall time [s] per step of ``advance(steps)``."""
+    start = time.perf_counter()
+    advance(steps)
+    return (time.perf_counter() - start) / steps
 
 
 def main(argv=None) -> None:
@@ -72,17 +61,25 @@ def main(argv=None) -> None:
                         density="continuity", boundary="periodic")
     engine = perturbed_configuration(params, moving=True)
     dt = choose_time_step(params).dt
+    engine.advance(args.steps, dt)  # compiled and warmed up
     with tempfile.TemporaryDirectory() as tmp:
         data = Path(tmp) / "config.data"
         write_data(data, engine, params)
-        theirs = lammps_seconds_per_step(lammps, data, params, dt, args.steps, args.repeats)
-    ours = ours_seconds_per_step(engine, dt, args.steps, args.repeats)
+        lmp = lammps_instance(lammps, data, params, dt, args.steps)
+    try:  # the blocks interleaved, so that both see the same machine
+        times = np.array([(seconds_per_step(lambda n: lmp.command(f"run {n}"), args.steps),
+                           seconds_per_step(lambda n: engine.advance(n, dt), args.steps))
+                          for _ in range(args.repeats)])
+    finally:
+        lmp.close()
+    theirs, ours = np.median(times, axis=0)
+    ratio = np.median(times[:, 0] / times[:, 1])
     print(machine_line())
     print(f"{args.dimension}D, N = {params.n_particles}, kappa = {args.kappa:g}, Ma {args.mach:g}, "
           f"eta0 {args.eta0:g}, dt {dt:.3g}, {engine.n_interacting} pairs inside h")
     print(f"  LAMMPS sph/taitwater/morris: {theirs * 1e6:9.1f} us/step")
     print(f"  ours (morris, continuity):   {ours * 1e6:9.1f} us/step")
-    print(f"  LAMMPS / ours: {theirs / ours:.2f}")
+    print(f"  LAMMPS / ours, the median of the blocks' ratios: {ratio:.2f}")
 
 
 if __name__ == "__main__":

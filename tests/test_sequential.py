@@ -11,6 +11,7 @@ from scipy.stats import norm
 
 from sph.analysis.point import analyse_run
 from sph.analysis.verdict import MARGINS, Z, equivalent, z_for_looks
+from sph.campaign import sequential
 from sph.campaign.sequential import (NEEDED, EquivalentTo, decidable_by_cap, head,
                                      looks_schedule)
 from sph.errors import InputError
@@ -19,19 +20,25 @@ from .test_campaign import fake_series
 PARTS = (0.01, 0.02, 0.03)  # eta_kin, eta_pot, eta_diss; the margin of eta_pot is 2e-3
 
 
-def _looks(shift, looks=10, n=4000, futility=0.0, parts=PARTS, repeat_seed=2):
-    """The reference point at dt and what each look of a repeat (eta_pot moved by
-    ``shift``) returns, n / looks records apart (no look before a fifth); 1000 particles'
-    samples a time, so that the kurtoses are decided too. ``futility`` 0: no quantity is
-    given up before the cap. ``repeat_seed`` 1 gives the repeat the reference's noise, so
-    that its difference is ``shift`` at every look."""
+def _repeat(shift, looks=10, n=4000, futility=0.0, parts=PARTS, repeat_seed=2):
+    """The rule of a repeat (eta_pot moved by ``shift``) against the reference point at
+    dt, and the repeat's series as it stands at look k (k = 1 ... looks - 1), n / looks
+    records apart (no look before a fifth); 1000 particles' samples a time, so that the
+    kurtoses are decided too. ``futility`` 0: no quantity is given up before the cap.
+    ``repeat_seed`` 1 gives the repeat the reference's noise, so that its difference is
+    ``shift`` at every look."""
     reference = analyse_run(fake_series(parts, seed=1, particles=1000))
     repeat = fake_series((parts[0], parts[1] + shift, parts[2]), seed=repeat_seed, dt_factor=0.5,
                          particles=1000)
     rule = EquivalentTo(reference, looks=looks, min_steps=int(repeat["step"][n // 5 - 1]),
                         cap=int(repeat["step"][-1]), futility=futility)
-    every = n // looks
-    return [rule(head(repeat, int(repeat["step"][k * every - 1]))) for k in range(1, looks)]
+    return rule, lambda k: head(repeat, int(repeat["step"][k * (n // looks) - 1]))
+
+
+def _looks(shift, looks=10, **repeat):
+    """What each look of the repeat of :func:`_repeat` returns."""
+    rule, at_look = _repeat(shift, looks, **repeat)
+    return [rule(at_look(k)) for k in range(1, looks)]
 
 
 def test_equal_means_stop_at_the_first_look():
@@ -65,6 +72,24 @@ def test_a_quantity_out_of_reach_is_given_up():
     assert all(v is None for v in _looks(0.0, parts=parts, repeat_seed=1))
     found = _looks(0.0, futility=0.1, parts=parts, repeat_seed=1)
     assert found[:2] == [None, None] and found[2] == "undecidable by the cap: eta_pot", found
+
+
+def test_a_give_up_reuses_the_look_before(monkeypatch):
+    """The give-up of the out-of-reach case at the third look needs the second look's
+    verdict: the rule keeps it from that call, so each look analyses its series once. A
+    rule that did not see that look (a repeat resumed from its checkpoint) analyses the
+    series as it stood then, and gives up alike."""
+    analyses = []
+    counted = lambda *args, **kwargs: analyses.append(1) or analyse_run(*args, **kwargs)
+    monkeypatch.setattr(sequential, "analyse_run", counted)
+    parts = (PARTS[0], 2e-4, PARTS[2])
+    rule, at_look = _repeat(0.0, futility=0.1, parts=parts, repeat_seed=1)
+    found = [rule(at_look(k)) for k in (1, 2, 3)]
+    assert found == [None, None, "undecidable by the cap: eta_pot"], found
+    assert len(analyses) == 2, analyses  # looks 2 and 3; look 1 is before the minimum
+    resumed, at_look = _repeat(0.0, futility=0.1, parts=parts, repeat_seed=1)
+    assert resumed(at_look(3)) == found[2]
+    assert len(analyses) == 4, analyses
 
 
 def test_a_quantity_the_cap_can_decide_is_not_given_up():

@@ -104,6 +104,7 @@ class EquivalentTo:
                                  "the cap)")
         self.futility = float(futility)
         self.bins, self.span = bins, span
+        self._last_look = (-1, [])  # (step, futile quantities) of the look before
         self.description = (f"every quantity the findings read ({', '.join(NEEDED)}) decided "
                             f"against the run at dt at z = {z_for_looks(self.looks):.3g} "
                             f"({self.looks} looks), or with a chance below {self.futility:g} of being "
@@ -163,15 +164,20 @@ class EquivalentTo:
         if steps < self.min_steps:
             return None
         codes, open_, futile = self._open(series)
+        last_look, self._last_look = self._last_look, (steps, futile)
         if len(futile) < len(open_):
             return None
         if futile:
             # given up only when the look before found the same: one look's blocking
-            # errors are too noisy to give up on
+            # errors are too noisy to give up on. That look is this run's last call, or,
+            # after a resume, the series as it stood then, analysed again
             before = steps - looks_schedule(self.cap, int(series.attrs["sample_every"]),
                                             self.looks)
-            if before < self.min_steps or not set(futile) <= set(
-                    self._open(head(series, before))[2]):
+            if before < self.min_steps:
+                return None
+            futile_before = (last_look[1] if last_look[0] == before
+                             else self._open(head(series, before))[2])
+            if not set(futile) <= set(futile_before):
                 return None
             return "undecidable by the cap: " + " ".join(futile)
         return "equivalent" if all(c == 1 for c in codes.values()) else "different"
