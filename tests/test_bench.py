@@ -25,5 +25,16 @@ def test_the_figures_name_the_machine_and_the_commit(capsys):
     cpu = machine()
     assert lines[0].startswith(f"machine: {cpu['cpu_model']} (compiled for {cpu['llvm_cpu']}")
     assert git_state()[0] in lines[0]
-    assert lines[1].split()[:3] == ["regime", "N", "us/step"]
-    assert lines[2].split()[:2] == ["calm", "64"]
+    assert lines[1] == "2D, kappa = 3, one thread"
+    assert lines[2].split()[:3] == ["regime", "N", "us/step"]
+    assert lines[3].split()[:2] == ["calm", "64"]
+
+
+def test_the_3d_benchmark_times_a_3d_box_in_both_regimes():
+    """``--dimension 3``: N = n_side^3 at kappa = 2 (docs/3d.md), and its kinetic case too
+    rebuilds its pairs at every step: at N = 8^3 its list lasts 1 step, the calm one's 9.3
+    (measured); the bounds leave a factor of 2 either way."""
+    calm = bench.measure(8, "calm", repeats=1, particle_steps=1e5, dimension=3)
+    kinetic = bench.measure(8, "kinetic", repeats=1, particle_steps=1e5, dimension=3)
+    assert calm["N"] == kinetic["N"] == 512 and calm["kappa"] == 2.0
+    assert kinetic["steps_per_rebuild"] <= 2 and calm["steps_per_rebuild"] >= 4.5, (calm, kinetic)
