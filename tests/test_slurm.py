@@ -18,7 +18,8 @@ submitted again.
 
 Needs root (slurmd starts each job as its user) and the two packages; without them the
 test is skipped, except under CI (CI=true), where it fails: `.ci/run` installs them.
-About 8-13 minutes on 2 cores.
+22 minutes on 2 cores of an AMD EPYC (znver3) beside a run on one of them: the 2D smoke
+campaign 11.4 minutes, the 3D one 7.7, the resubmitted run 2.6.
 """
 
 import importlib.util
