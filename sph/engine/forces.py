@@ -450,43 +450,88 @@ N_SUMS = 8
 SUM_LANES = 256
 
 
+@njit(cache=True, inline="always")
+def _pair_terms(geometry, work, geometry_dz, work_z, k, m2, inv_h, h, w0, viscous, kernel,
+                viscous_force):
+    """Pair k's r_ij (dx, dy, dz), v_ij (dvx, dvy, dvz), its conservative force over r_ij
+    (fc [mass/time^2]: F^C = fc r_ij) and F^diss (fdx, fdy, fdz) [mass length/time^2];
+    the z parts None in 2D."""
+    dx = geometry[0, k]
+    dy = geometry[1, k]
+    r = geometry[2, k]
+    dz = at(geometry_dz, k)
+    dvx = work[0, k]
+    dvy = work[1, k]
+    dvz = at(work_z, k)
+    # 0 beyond h (a pair of the Verlet list): a select, not min(q, 1), which
+    # would round r / h before 1 - r / h
+    wr = kernel_dw_over_r(kernel, r * inv_h, w0, h) if r < h else 0.0
+    fc = -m2 * work[2, k] * wr
+    fdx, fdy, fdz = viscous_pair(viscous_force, viscous, wr, work[3, k], work[4, k],
+                                 dx, dy, dz, r, dvx, dvy, dvz)
+    return dx, dy, dz, dvx, dvy, dvz, fc, fdx, fdy, fdz
+
+
+def _z_pair_forces(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
+                   lanes, kernel, viscous_force):
+    """3D: F_ij^z of the first ``n_pairs`` pairs into row 5 of ``work``, and the zz parts
+    of both virials into rows 8 and 9 of ``lanes``; nothing in 2D (``geometry_dz``
+    None); compiled code only."""
+    raise NotImplementedError("_z_pair_forces is resolved at compile time in numba code")
+
+
+@overload(_z_pair_forces, inline="always")
+def _z_pair_forces_overload(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0,
+                            viscous, lanes, kernel, viscous_force):
+    if dimension_of(geometry_dz) == 2:
+        return (lambda geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
+                lanes, kernel, viscous_force: None)
+
+    def z_part(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
+               lanes, kernel, viscous_force):
+        for start in range(np.uint64(0), np.uint64(n_pairs), np.uint64(SUM_LANES)):
+            for lane in range(min(np.uint64(SUM_LANES), np.uint64(n_pairs) - start)):
+                k = start + lane
+                _, _, dz, _, _, _, fc, _, _, fdz = _pair_terms(
+                    geometry, work, geometry_dz, work_z, k, m2, inv_h, h, w0, viscous, kernel,
+                    viscous_force)
+                work[5, k] = fc * dz + fdz
+                lanes[8, lane] += fc * dz * dz
+                lanes[9, lane] += dz * fdz
+    return z_part
+
+
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, kernel,
                  viscous_force):
     """F_ij (Eqs. 4 and 5) of the first ``n_pairs`` pairs into rows 0 and 1 of ``work``
-    (over their v_ij; F_ij^z over v_ij^z in ``work_z`` in 3D, where ``geometry_dz`` holds
-    the pairs' dz; both None in 2D), and the virials and the dissipation rate into ``obs``.
+    (over their v_ij; in 3D F_ij^z into its row 5, from v_ij^z in ``work_z`` and the
+    pairs' dz in ``geometry_dz``; both None in 2D), and the virials and the dissipation
+    rate into ``obs``.
 
     Every access is to the pair's own column or lane, so LLVM runs the loop in vector
-    registers (see :data:`SUM_LANES`). ``error_model="numpy"``: a division by r^2 = 0
-    (coincident particles) gives inf, which the health check reports, instead of a test
-    and branch every pair.
+    registers (see :data:`SUM_LANES`). It does so only while it has few arrays to prove
+    apart: in 3D the z force and the zz virials are a loop of their own, before the main
+    one overwrites v_ij (one loop takes 1.5 times as long at N = 16^3).
+    ``error_model="numpy"``: a division by r^2 = 0 (coincident particles) gives inf,
+    which the health check reports, instead of a test and branch every pair.
     """
     mass, h, w0 = model.mass, model.h, model.w0
     m2 = mass * mass
     viscous = viscous_constants(viscous_force, model.eta0, m2, model.rho0, h, geometry_dz)
     inv_h = 1.0 / h
     lanes = np.zeros((N_SUMS + choose(geometry_dz, 0, 2), SUM_LANES))
+    _z_pair_forces(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
+                   lanes, kernel, viscous_force)
     # unsigned indices: numba tests a signed index for a negative value (from the end)
     for start in range(np.uint64(0), np.uint64(n_pairs), np.uint64(SUM_LANES)):
         for lane in range(min(np.uint64(SUM_LANES), np.uint64(n_pairs) - start)):
             k = start + lane
-            dx = geometry[0, k]
-            dy = geometry[1, k]
-            r = geometry[2, k]
-            dz = at(geometry_dz, k)
-            dvx = work[0, k]
-            dvy = work[1, k]
-            dvz = at(work_z, k)
-            # 0 beyond h (a pair of the Verlet list): a select, not min(q, 1), which
-            # would round r / h before 1 - r / h
-            wr = kernel_dw_over_r(kernel, r * inv_h, w0, h) if r < h else 0.0
-            fc = -m2 * work[2, k] * wr
-            fdx, fdy, fdz = viscous_pair(viscous_force, viscous, wr, work[3, k], work[4, k],
-                                         dx, dy, dz, r, dvx, dvy, dvz)
+            dx, dy, dz, dvx, dvy, dvz, fc, fdx, fdy, fdz = _pair_terms(
+                geometry, work, geometry_dz, work_z, k, m2, inv_h, h, w0, viscous, kernel,
+                viscous_force)
             work[0, k] = fc * dx + fdx
             work[1, k] = fc * dy + fdy
-            put(work_z, k, scaled_plus(fc, dz, fdz))
             lanes[0, lane] += fc * dx * dx
             lanes[1, lane] += fc * dx * dy
             lanes[2, lane] += fc * dy * dy
@@ -495,8 +540,6 @@ def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, kerne
             lanes[5, lane] += dy * fdx
             lanes[6, lane] += dy * fdy
             lanes[7, lane] -= plus_product(dvx * fdx + dvy * fdy, dvz, fdz)
-            add_to(lanes, (8, lane), product(product(fc, dz), dz))
-            add_to(lanes, (9, lane), product(dz, fdz))
     for slot, row in ((WC_XX, 0), (WC_XY, 1), (WC_YY, 2), (WD_XX, 3), (WD_XY, 4), (WD_YX, 5),
                       (WD_YY, 6), (D, 7)):
         total = 0.0
@@ -510,13 +553,27 @@ def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, kerne
         obs[WC_ZZ + row - N_SUMS] += total
 
 
+def _z_force_row(pair_z, pair_work):
+    """F_ij^z, row 5 of ``pair_work`` in 3D; None in 2D (``pair_z`` None); compiled code
+    only."""
+    raise NotImplementedError("_z_force_row is resolved at compile time in numba code")
+
+
+@overload(_z_force_row, inline="always")
+def _z_force_row_overload(pair_z, pair_work):
+    if dimension_of(pair_z) == 2:
+        return lambda pair_z, pair_work: None
+    return lambda pair_z, pair_work: pair_work[5]
+
+
 @njit(cache=True, fastmath=FASTMATH)
 def _add_pair_forces(particles, lists):
-    """Each pair's F_ij (rows 0 and 1 of ``lists.pair_work``, ``lists.pair_z`` in 3D) added
+    """Each pair's F_ij (rows 0 and 1 of ``lists.pair_work``, and its row 5 in 3D) added
     to i and subtracted from j: the forces [mass length/time^2] of the particles."""
     fx, fy, fz = particles.fx, particles.fy, particles.fz
     compact_first, compact_j = lists.compact_first, lists.compact_j
-    pair_fx, pair_fy, pair_fz = lists.pair_work[0], lists.pair_work[1], lists.pair_z
+    pair_fx, pair_fy = lists.pair_work[0], lists.pair_work[1]
+    pair_fz = _z_force_row(lists.pair_z, lists.pair_work)
     n = fx.shape[0]
     fx[:] = 0.0
     fy[:] = 0.0

@@ -33,7 +33,7 @@ from .forces import (density_pass, force_pass, friction_scale, pair_friction, pa
                      pair_velocities)
 from .kernel import kernel_dw_over_r, kernel_w0
 from .neighbours import build_pairs, cells_per_side, list_still_valid, sort_by_cell
-from .state import PAIR_WORK, Model, PairLists, Setup, new_pair_lists, new_particles
+from .state import Model, PairLists, Setup, new_pair_lists, new_particles, pair_work_rows
 from .stress import N_OBSERVABLES, accumulate_kinetic
 from .zaxis import add_to, at, plus_product, product, with_room, zero
 
@@ -359,7 +359,7 @@ class Integrator:
         engine.lists = engine.lists._replace(
             compact_first=np.asarray(saved["compact_first"], dtype=np.uint32).copy(),
             compact_j=np.zeros(capacity, dtype=np.uint32), compact_geo=np.zeros((4, capacity)),
-            pair_work=np.zeros((PAIR_WORK, capacity)),
+            pair_work=np.zeros((pair_work_rows(setup.dimension), capacity)),
             compact_dz=np.zeros(capacity) if in_3d else None,
             pair_z=np.zeros(capacity) if in_3d else None)
         engine.lists.compact_j[: compact_j.shape[0]] = compact_j

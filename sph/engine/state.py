@@ -22,8 +22,8 @@ they read ``model.eta0`` or ``particles.vx`` instead of long positional lists.
   (:func:`sph.engine.neighbours.build_pairs`): the half Verlet list (pairs closer than
   rc at the build, their geometry computed at each step), or the pairs inside h built
   with their geometry where a Verlet list would not outlast a step; ``pair_work`` is
-  the passes' scratch, :data:`PAIR_WORK` rows a pair. In 3D ``compact_dz`` holds the
-  pairs' dz and ``pair_z`` their v_ij^z, then F_ij^z; both are None in 2D.
+  the passes' scratch, :func:`pair_work_rows` rows a pair. In 3D ``compact_dz`` holds the
+  pairs' dz and ``pair_z`` their v_ij^z; both are None in 2D.
 """
 
 from collections import namedtuple
@@ -39,8 +39,13 @@ PairLists = namedtuple("PairLists", "compact_first compact_j compact_geo pair_wo
                                     "compact_dz pair_z")
 #: rows of ``PairLists.pair_work``: v_ij (x, y), then the pair's density term or its
 #: pressure term, 1/rho_i, 1/rho_j; the force pass writes F_ij over v_ij
-#: (:mod:`sph.engine.forces`)
+#: (:mod:`sph.engine.forces`), and F_ij^z into a sixth row in 3D
 PAIR_WORK = 5
+
+
+def pair_work_rows(dimension: int) -> int:
+    """Rows of ``PairLists.pair_work`` in ``dimension`` 2 or 3 (:data:`PAIR_WORK`)."""
+    return PAIR_WORK + (dimension == 3)
 
 
 def new_particles(n: int, dimension: int = 2) -> Particles:
@@ -60,5 +65,6 @@ def new_pair_lists(n: int, capacity: int, dimension: int = 2) -> PairLists:
     def z_zeros():
         return np.zeros(capacity) if dimension == 3 else None
     return PairLists(np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
-                     np.zeros((4, capacity)), np.zeros((PAIR_WORK, capacity)), z_zeros(),
+                     np.zeros((4, capacity)), np.zeros((pair_work_rows(dimension), capacity)),
+                     z_zeros(),
                      z_zeros())
