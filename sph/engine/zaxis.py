@@ -1,7 +1,7 @@
 """The third axis: what 3D adds to the 2D loops, compiled to nothing in 2D.
 
 Every z quantity is an array of its own (positions, velocities, displacements and
-forces of the particles; dz and v_ij^z, then F_ij^z, of the pairs), and None in 2D.
+forces of the particles; dz and v_ij^z of the pairs), and None in 2D.
 numba types None as a type of its own, so each function here resolves at compile
 time to its 3D code or, for None, to no code at all: the loops are written once for
 both dimensions, and in 2D they compile to the same instructions as the 2D loops
