@@ -512,7 +512,7 @@ def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, kerne
     Every access is to the pair's own column or lane, so LLVM runs the loop in vector
     registers (see :data:`SUM_LANES`). It does so only while it has few arrays to prove
     apart: in 3D the z force and the zz virials are a loop of their own, before the main
-    one overwrites v_ij (one loop takes 1.5 times as long at N = 16^3).
+    one overwrites v_ij (in one loop the pass took twice as long at N = 16^3).
     ``error_model="numpy"``: a division by r^2 = 0 (coincident particles) gives inf,
     which the health check reports, instead of a test and branch every pair.
     """
