@@ -68,8 +68,8 @@ def measure(n_side: int, regime: str, repeats: int, particle_steps: float,
         times.append((time.perf_counter() - start) / steps)
     step = float(np.median(times))
     engine.measure()
-    return {"regime": regime, "n_side": n_side, "N": p.n_particles, "kappa": p.kappa, "seconds_per_step": step,
-            "particle_steps_per_s": p.n_particles / step,
+    return {"regime": regime, "n_side": n_side, "N": p.n_particles, "kappa": p.kappa,
+            "seconds_per_step": step, "particle_steps_per_s": p.n_particles / step,
             "pairs_in_support": engine.n_interacting, "pairs_listed": engine.n_pairs,
             "steps_per_rebuild": repeats * steps / max(engine.rebuilds - rebuilds, 1),
             "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
@@ -103,15 +103,16 @@ def main(argv=None) -> int:
     parser.add_argument("--one", nargs=2, help=argparse.SUPPRESS)  # a child: n_side regime
     args = parser.parse_args(argv)
     sizes = SIZES[args.dimension] if args.sizes is None else args.sizes
+    kappa = KAPPA[args.dimension] if args.kappa is None else args.kappa
     if args.one:
         print(json.dumps(measure(int(args.one[0]), args.one[1], args.repeats, args.particle_steps,
-                                 args.dimension, args.kappa)))
+                                 args.dimension, kappa)))
         return 0
     import os
 
     env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
     print(machine_line())
-    print(f"{args.dimension}D, kappa = {args.kappa or KAPPA[args.dimension]:g}, one thread")
+    print(f"{args.dimension}D, kappa = {kappa:g}, one thread")
     print(f"{'regime':>8} {'N':>7} {'us/step':>10} {'Mp-steps/s':>11} {'ns/particle-step':>17} "
           f"{'pairs<h':>9} {'listed':>9} {'steps/rebuild':>13} {'peak MB':>8} {'spread':>7}")
     rows = []
@@ -120,7 +121,7 @@ def main(argv=None) -> int:
             out = subprocess.run([sys.executable, "-m", "sph.bench", "--one", str(n_side), regime,
                                   "--repeats", str(args.repeats), "--particle-steps",
                                   str(args.particle_steps), "--dimension", str(args.dimension),
-                                  *(["--kappa", str(args.kappa)] if args.kappa else [])],
+                                  "--kappa", str(kappa)],
                                  capture_output=True, text=True, env=env, check=True)
             r = json.loads(out.stdout.strip().splitlines()[-1])
             rows.append(r)

@@ -66,5 +66,4 @@ def new_pair_lists(n: int, capacity: int, dimension: int = 2) -> PairLists:
         return np.zeros(capacity) if dimension == 3 else None
     return PairLists(np.zeros(n + 1, dtype=np.uint32), np.zeros(capacity, dtype=np.uint32),
                      np.zeros((4, capacity)), np.zeros((pair_work_rows(dimension), capacity)),
-                     z_zeros(),
-                     z_zeros())
+                     z_zeros(), z_zeros())
