@@ -20,14 +20,16 @@ from .test_campaign import fake_series
 PARTS = (0.01, 0.02, 0.03)  # eta_kin, eta_pot, eta_diss; the margin of eta_pot is 2e-3
 
 
-def _repeat(shift, looks=10, n=4000, futility=0.0, parts=PARTS, repeat_seed=2):
+def _repeat(shift, looks=10, n=4000, futility=0.0, parts=PARTS, repeat_seed=2, flags=None):
     """The rule of a repeat (eta_pot moved by ``shift``) against the reference point at
     dt, and the repeat's series as it stands at look k (k = 1 ... looks - 1), n / looks
     records apart (no look before a fifth); 1000 particles' samples a time, so that the
     kurtoses are decided too. ``futility`` 0: no quantity is given up before the cap.
     ``repeat_seed`` 1 gives the repeat the reference's noise, so that its difference is
-    ``shift`` at every look."""
+    ``shift`` at every look. ``flags``: gate flags of the reference set to other values."""
     reference = analyse_run(fake_series(parts, seed=1, particles=1000))
+    for name, value in (flags or {}).items():
+        reference[name][...] = value
     repeat = fake_series((parts[0], parts[1] + shift, parts[2]), seed=repeat_seed, dt_factor=0.5,
                          particles=1000)
     rule = EquivalentTo(reference, looks=looks, min_steps=int(repeat["step"][n // 5 - 1]),
@@ -90,6 +92,34 @@ def test_a_give_up_reuses_the_look_before(monkeypatch):
     resumed, at_look = _repeat(0.0, futility=0.1, parts=parts, repeat_seed=1)
     assert resumed(at_look(3)) == found[2]
     assert len(analyses) == 4, analyses
+
+
+def test_a_quantity_the_run_at_dt_cannot_carry_is_not_waited_for():
+    """eta_pot moved by exactly its margin keeps the repeat to its cap (above). Where the
+    run at dt has no blocking plateau for eta_pot, no claim can read eta_pot at this point
+    whatever the repeat finds: the repeat stops once the rest is decided, at the first
+    look, and says what it did not wait for and why. Its verdict on eta_pot stays
+    "undecided"."""
+    margin = MARGINS["eta_pot"].rel * PARTS[1]
+    rule, at_look = _repeat(margin, flags={"eta_pot_plateau": 0})
+    assert rule.waits_for == tuple(q for q in NEEDED if q != "eta_pot")
+    found = [rule(at_look(k)) for k in (1, 2)]
+    assert found == [None, "equivalent; not waited for: eta_pot (no blocking plateau for "
+                     "eta_pot at dt)"], found
+    check = rule.verdicts(at_look(2))
+    assert int(check["timestep_verdict"].sel(component="eta_pot").min()) == 0
+
+
+def test_what_the_run_at_dt_cannot_carry_at_all():
+    """A run at dt that blew up carries no claim: the repeat has nothing to wait for and
+    stops at its first look. One whose energy balance is undecided carries no viscosity,
+    so the repeat waits only for the density and the kurtoses."""
+    rule, at_look = _repeat(0.0, flags={"run_failed": 1})
+    assert rule.waits_for == () and rule(at_look(1)) is None
+    assert rule(at_look(2)).startswith("nothing to wait for; not waited for: eta_kin (blew up")
+    rule, _ = _repeat(0.0, flags={"energy_balance_ok": 0})
+    assert rule.waits_for == ("rho_mean", "accel_kurtosis", "velocity_kurtosis")
+    assert rule.not_carried["eta_diss"] == "energy balance undecided"
 
 
 def test_a_quantity_the_cap_can_decide_is_not_given_up():

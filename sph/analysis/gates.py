@@ -78,9 +78,10 @@ def _flag(point: xr.Dataset, name: str, quantity: str | None = None):
     return int(np.asarray(value.values).item())
 
 
-def reasons(point: xr.Dataset, quantity: str) -> list[Reason]:
+def reasons(point: xr.Dataset, quantity: str, timestep: bool = True) -> list[Reason]:
     """Why ``point`` (a dataset selected down to one run) cannot carry a verdict on
-    ``quantity``; empty when it can."""
+    ``quantity``; empty when it can. ``timestep`` False leaves out the time-step check:
+    what the run itself cannot carry, whatever its repeat at a smaller dt finds."""
     q = STANDS_FOR.get(quantity, quantity)
     found = []
     failed = _flag(point, "failed")
@@ -91,7 +92,7 @@ def reasons(point: xr.Dataset, quantity: str) -> list[Reason]:
         return [Reason("blew up", "a smaller dt")]
     if quantity in UNSTEADY:
         return found
-    dt = _flag(point, "timestep_verdict", q)
+    dt = _flag(point, "timestep_verdict", q) if timestep else 1
     if dt is None:
         limits = _flag(point, "dt_within_run_limits")
         beyond = " and dt beyond the run's own limits" if limits == 0 else ""

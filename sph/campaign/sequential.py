@@ -19,7 +19,11 @@ blocking plateau: a quantity without a plateau, or that drifts, stays undecided 
 check's own gates), so a look never decides on a window too short to measure it.
 
 The repeat waits only for the quantities the findings read (:data:`NEEDED`; the check
-still reports every one), and not for a quantity that cannot be decided by the cap: one
+still reports every one), and of those only for the ones the run at dt can carry: a
+quantity that drifts there, has no blocking plateau there, or (a viscosity) whose energy
+balance is not shown there keeps the point out of every claim that reads it, whatever the
+repeat finds (:func:`sph.analysis.gates.reasons`), so deciding its check would change no
+verdict. Nor does it wait for a quantity that cannot be decided by the cap: one
 whose chance of being decided there, either way, is below ``futility`` (by default
 :data:`FUTILITY`; 0 waits to the cap) at two looks in a row, averaged over what its true
 difference may be given the repeat so far. This is the predictive power of stochastic
@@ -36,7 +40,7 @@ from statistics import NormalDist
 import xarray as xr
 
 from ..analysis.findings import claimed_quantities
-from ..analysis.gates import STANDS_FOR
+from ..analysis.gates import STANDS_FOR, reasons
 from ..analysis.point import analyse_run
 from ..analysis.verdict import z_for_looks
 from ..errors import FileContractError, ParameterError, positive_int
@@ -85,10 +89,12 @@ def decidable_by_cap(difference: float, sigma_reference: float, sigma_now: float
 class EquivalentTo:
     """``stop_when`` of a repeat at dt * dt_factor against ``reference``, the point of the
     run at dt (:func:`sph.analysis.point.analyse_run`), capped at ``cap`` steps: once every
-    quantity of :data:`NEEDED` is decided at the z of ``looks`` tests, or cannot be by the
-    cap (a chance below ``futility`` of being decided there), it returns "equivalent",
-    "different" or "undecidable by the cap: <quantities>";
-    None before ``min_steps`` steps or while one may still be decided."""
+    quantity of :data:`NEEDED` that the run at dt can carry (:attr:`waits_for`) is decided
+    at the z of ``looks`` tests, or cannot be by the cap (a chance below ``futility`` of
+    being decided there), it returns "equivalent", "different" or "undecidable by the cap:
+    <quantities>", each followed by the needed quantities not waited for and why ("nothing
+    to wait for" if none is left); None before ``min_steps`` steps or while one may still
+    be decided."""
 
     def __init__(self, reference: xr.Dataset, looks: int, min_steps: int, cap: int,
                  futility: float = FUTILITY, bins: int = 81, span: float = 10.0):
@@ -105,10 +111,18 @@ class EquivalentTo:
         self.futility = float(futility)
         self.bins, self.span = bins, span
         self._last_look = (-1, [])  # (step, futile quantities) of the look before
-        self.description = (f"every quantity the findings read ({', '.join(NEEDED)}) decided "
-                            f"against the run at dt at z = {z_for_looks(self.looks):.3g} "
-                            f"({self.looks} looks), or with a chance below {self.futility:g} of being "
-                            f"decided by step {self.cap}, from step {self.min_steps}")
+        run = reference.isel({d: 0 for d in ("mach", "eta0", "dt_factor", "seed")
+                              if d in reference.dims})
+        #: why the run at dt cannot carry a needed quantity, of each that it cannot
+        self.not_carried = {q: ", ".join(r.what for r in found) for q in NEEDED
+                            if (found := reasons(run, q, timestep=False))}
+        #: the needed quantities the repeat waits for
+        self.waits_for = tuple(q for q in NEEDED if q not in self.not_carried)
+        self.description = (f"every quantity the findings read ({', '.join(NEEDED)}) that the "
+                            f"run at dt can carry decided against it at z = "
+                            f"{z_for_looks(self.looks):.3g} ({self.looks} looks), or with a "
+                            f"chance below {self.futility:g} of being decided by step "
+                            f"{self.cap}, from step {self.min_steps}")
 
     def check_against(self, attrs: dict) -> None:
         """Refuse a repeat whose point is not the reference's, naming what differs."""
@@ -154,15 +168,23 @@ class EquivalentTo:
         undecided, and those of them that cannot be decided by the cap."""
         point = analyse_run(series, bins=self.bins, span=self.span)
         check = self._check(point, float(series.attrs["dt_factor"]))
-        codes = {q: int(check["timestep_verdict"].sel(component=q).values.min()) for q in NEEDED}
+        codes = {q: int(check["timestep_verdict"].sel(component=q).values.min())
+                 for q in self.waits_for}
         open_ = [q for q, code in codes.items() if code == 0]
         steps = int(series["step"].values[-1])
         return codes, open_, [q for q in open_ if self._futile(point, check, q, steps)]
+
+    def _not_waited_for(self) -> str:
+        """The stop reason's account of the needed quantities the run at dt cannot carry."""
+        return "".join(f"; not waited for: {q} ({why} at dt)"
+                       for q, why in self.not_carried.items())
 
     def __call__(self, series: xr.Dataset) -> str | None:
         steps = int(series["step"].values[-1])
         if steps < self.min_steps:
             return None
+        if not self.waits_for:
+            return "nothing to wait for" + self._not_waited_for()
         codes, open_, futile = self._open(series)
         last_look, self._last_look = self._last_look, (steps, futile)
         if len(futile) < len(open_):
@@ -179,8 +201,9 @@ class EquivalentTo:
                              else self._open(head(series, before))[2])
             if not set(futile) <= set(futile_before):
                 return None
-            return "undecidable by the cap: " + " ".join(futile)
-        return "equivalent" if all(c == 1 for c in codes.values()) else "different"
+            return "undecidable by the cap: " + " ".join(futile) + self._not_waited_for()
+        return ("equivalent" if all(c == 1 for c in codes.values()) else "different") + \
+            self._not_waited_for()
 
 
 def head(series: xr.Dataset, last_step: int) -> xr.Dataset:
