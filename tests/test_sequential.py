@@ -168,7 +168,9 @@ def test_the_false_pass_rate_is_that_of_one_test():
     whose error falls as 1/sqrt(steps), looked at 9 times (10 looks, none before the
     second): the chance that any look says "equivalent" is at most that of one test at
     z = 2 (2.3%); 20000 simulated repeats, so the rate is known to +-0.2%. A z of 2 at
-    every look would pass far more often."""
+    every look would pass far more often. The rate grows as the errors shrink against the
+    margin, since early looks can pass too: 0.4% at an error at the cap of 0.3 of the
+    margin, 1.0% (the bound's worst case) at 0.01 of it."""
     rng = np.random.default_rng(7)
     looks, margin, sigma_cap, n = 10, 1.0, 0.3, 20000
     k = np.arange(2, looks + 1)
@@ -185,6 +187,8 @@ def test_the_false_pass_rate_is_that_of_one_test():
         naive |= np.abs(diff[:, j]) + Z * sigma[j] <= margin
     assert passed.mean() <= norm.sf(Z) + 3 * np.sqrt(norm.sf(Z) / n)
     assert naive.mean() > 1.5 * norm.sf(Z)  # the inflation the correction avoids
+    precise = (walk * np.sqrt(k) <= -z).any(axis=1)  # errors << margin: |diff| + z sigma <= margin
+    assert passed.mean() < precise.mean() <= norm.sf(Z) + 3 * np.sqrt(norm.sf(Z) / n)
     # with the futility rule (0.1 at two looks in a row), on the first 4000: a repeat given
     # up never passes later, and at the margin most are given up (neither verdict is
     # within reach there)
