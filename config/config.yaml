@@ -31,7 +31,8 @@ timestep_check:
   sequential: true      # steps: it stops once its check is decided (docs/findings.md),
   looks: 10             # testing itself every tenth of its steps from a fifth on; it does
   min_steps: null       # not wait for a quantity that two looks in a row give a chance
-  futility: 0.1         # below futility of being decided by the cap (0: wait to the cap)
+  futility: 0.1         # below futility of being decided by the cap (0: wait to the cap),
+                        # nor for one the run at dt cannot carry (docs/findings.md)
 replicas:               # independent relaxations of some points, whose spread checks the
   seeds: [2, 3]         # blocking errors: config/replicas.yaml (make studies)
   points: []

@@ -18,8 +18,9 @@ LOOKS = 10
 def register(sub) -> None:
     """Add ``shear-to-equivalence`` to the subparsers ``sub``."""
     s = shear_parser(sub, "shear-to-equivalence", "the time-step check's repeat: a sheared "
-                     "run at --dt-factor that stops once every checked quantity is decided "
-                     "against the run at dt (equivalent or different within its margin)",
+                     "run at --dt-factor that stops once every quantity the findings read "
+                     "and the run at dt can carry is decided against that run (equivalent or "
+                     "different within its margin)",
                      "the cap: at most this many time steps")
     s.add_argument("--reference", required=True, metavar="POINT",
                    help="point file of the run at dt ('sph analyse') to check against")
@@ -30,9 +31,10 @@ def register(sub) -> None:
                    help="no test before this many steps (the repeat's own transient and "
                    "plateau); default: a fifth of --steps")
     s.add_argument("--futility", type=float, default=FUTILITY,
-                   help="stop waiting for a quantity whose chance of being decided by the cap, "
-                   "if its difference stays as it is, is below this (default %(default)s; 0 "
-                   "waits to the cap)")
+                   help="stop waiting for a quantity whose chance of being decided by the cap "
+                   "(averaged over what its true difference may be, given the repeat so far) "
+                   "is below this at two looks in a row (default %(default)s; 0 waits to "
+                   "the cap)")
     s.set_defaults(handler=_shear_to_equivalence)
 
 

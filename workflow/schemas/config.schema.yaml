@@ -163,7 +163,7 @@ properties:
         minimum: 0
         default: null
       futility:
-        description: a sequential repeat stops waiting for a quantity whose chance of being decided by the cap, if its difference stays what it is (the conditional power), is below this; 0 waits to the cap
+        description: a sequential repeat stops waiting for a quantity whose chance of being decided by the cap, averaged over what its true difference may be given the repeat so far (the predictive power), is below this at two looks in a row; 0 waits to the cap. It never waits for a quantity that the run at dt cannot carry (it drifts there, has no blocking plateau there, or is a viscosity whose energy balance is not shown there)
         type: number
         minimum: 0
         exclusiveMaximum: 1
