@@ -176,8 +176,10 @@ class EquivalentTo:
 
     def _not_waited_for(self) -> str:
         """The stop reason's account of the needed quantities the run at dt cannot carry."""
-        return "".join(f"; not waited for: {q} ({why} at dt)"
-                       for q, why in self.not_carried.items())
+        if not self.not_carried:
+            return ""
+        return "; not waited for: " + ", ".join(f"{q} ({why} at dt)"
+                                                for q, why in self.not_carried.items())
 
     def __call__(self, series: xr.Dataset) -> str | None:
         steps = int(series["step"].values[-1])
