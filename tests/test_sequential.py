@@ -104,8 +104,8 @@ def test_a_quantity_the_run_at_dt_cannot_carry_is_not_waited_for():
     rule, at_look = _repeat(margin, flags={"eta_pot_plateau": 0})
     assert rule.waits_for == tuple(q for q in NEEDED if q != "eta_pot")
     found = [rule(at_look(k)) for k in (1, 2)]
-    assert found == [None, "equivalent; not waited for: eta_pot (no blocking plateau for "
-                     "eta_pot at dt)"], found
+    assert found == [None, "equivalent; not waited for: eta_pot (at dt: no blocking plateau "
+                     "for eta_pot)"], found
     check = rule.verdicts(at_look(2))
     assert int(check["timestep_verdict"].sel(component="eta_pot").min()) == 0
 
@@ -116,7 +116,8 @@ def test_what_the_run_at_dt_cannot_carry_at_all():
     so the repeat waits only for the density and the kurtoses."""
     rule, at_look = _repeat(0.0, flags={"run_failed": 1})
     assert rule.waits_for == () and rule(at_look(1)) is None
-    assert rule(at_look(2)).startswith("nothing to wait for; not waited for: eta_kin (blew up")
+    assert rule(at_look(2)).startswith("nothing to wait for; not waited for: eta_kin (at dt: "
+                                       "blew up)")
     rule, _ = _repeat(0.0, flags={"energy_balance_ok": 0})
     assert rule.waits_for == ("rho_mean", "accel_kurtosis", "velocity_kurtosis")
     assert rule.not_carried["eta_diss"] == "energy balance undecided"

@@ -178,7 +178,7 @@ class EquivalentTo:
         """The stop reason's account of the needed quantities the run at dt cannot carry."""
         if not self.not_carried:
             return ""
-        return "; not waited for: " + ", ".join(f"{q} ({why} at dt)"
+        return "; not waited for: " + ", ".join(f"{q} (at dt: {why})"
                                                 for q, why in self.not_carried.items())
 
     def __call__(self, series: xr.Dataset) -> str | None:
