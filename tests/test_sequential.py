@@ -1,7 +1,8 @@
 """The time-step check's repeat as a sequential equivalence test (sph.campaign.sequential):
 on synthetic series it stops early on equal means, stops on a known shift, and stays
 undecided to its cap on a shift equal to the margin; with its futility rule it gives up a
-quantity out of reach by the cap, and not one within reach; its false-pass rate,
+quantity out of reach by the cap, and not one within reach; it does not wait for a
+quantity that the run at dt cannot carry; its false-pass rate,
 simulated, stays within that of one test at z = 2, and the futility rule never adds to
 it."""
 
