@@ -25,8 +25,8 @@ rule analyse:
 
 
 rule summarize:
-    """All points (xarray.open_mfdataset) and the time-step verdicts -> summary (mach, eta0),
-    with the spread of the replicas against the runs' blocking errors."""
+    """All points (sph.campaign.summary.open_points) and the time-step verdicts -> summary
+    (mach, eta0), with the spread of the replicas against the runs' blocking errors."""
     input:
         points=ALL_POINTS,
         check=TIMESTEP,
