@@ -1,4 +1,4 @@
-# Quick look, what to run first: Fig. 1's shape in about five minutes on 2 cores, merged
+# Quick look, what to run first: Fig. 1's shape in under five minutes on 2 cores, merged
 # over config/config.yaml:
 #   snakemake --cores 2 --configfile config/quick.yaml      (make quick)
 # The paper's model (N = 32^2, kappa = 3) at 6 of its 12 eta0, one or two a decade, both
