@@ -78,6 +78,21 @@ def _flag(point: xr.Dataset, name: str, quantity: str | None = None):
     return int(np.asarray(value.values).item())
 
 
+def _timestep_reasons(point: xr.Dataset, q: str) -> list[Reason]:
+    """Why the time-step check of ``q`` at ``point`` keeps it out: absent, undecided or
+    different at the smaller dt; empty when equivalent."""
+    dt = _flag(point, "timestep_verdict", q)
+    if dt is None:
+        limits = _flag(point, "dt_within_run_limits")
+        beyond = " and dt beyond the run's own limits" if limits == 0 else ""
+        return [Reason(f"no time-step check of {q}{beyond}", "a repeat at dt/2")]
+    if dt == 0:
+        return [Reason(f"{q} undecided at dt/2", "a longer repeat at dt/2")]
+    if dt < 0:
+        return [Reason(f"{q} changes at dt/2", "a smaller dt")]
+    return []
+
+
 def reasons(point: xr.Dataset, quantity: str, timestep: bool = True) -> list[Reason]:
     """Why ``point`` (a dataset selected down to one run) cannot carry a verdict on
     ``quantity``; empty when it can. ``timestep`` False leaves out the time-step check:
@@ -92,15 +107,8 @@ def reasons(point: xr.Dataset, quantity: str, timestep: bool = True) -> list[Rea
         return [Reason("blew up", "a smaller dt")]
     if quantity in UNSTEADY:
         return found
-    dt = _flag(point, "timestep_verdict", q) if timestep else 1
-    if dt is None:
-        limits = _flag(point, "dt_within_run_limits")
-        beyond = " and dt beyond the run's own limits" if limits == 0 else ""
-        found.append(Reason(f"no time-step check of {q}{beyond}", "a repeat at dt/2"))
-    elif dt == 0:
-        found.append(Reason(f"{q} undecided at dt/2", "a longer repeat at dt/2"))
-    elif dt < 0:
-        found.append(Reason(f"{q} changes at dt/2", "a smaller dt"))
+    if timestep:
+        found += _timestep_reasons(point, q)
     if q in DRIFTING:
         if f"{q}_stationary" not in point:
             found.append(Reason(f"no stationarity test of {q}", "a summary with "
