@@ -24,8 +24,7 @@ def open_points(paths) -> xr.Dataset:
     """All point files of a campaign as one dataset over (mach, eta0, dt_factor, seed);
     a file of another kind, or files that do not combine into one grid (the same point
     twice with other values), are refused naming them. Each file is read once, into
-    memory: four times as fast as a second, lazy open of them all (open_mfdataset), and the
-    same dataset."""
+    memory."""
     points = [read_dataset(path, kind="point") for path in paths]
     try:
         return xr.combine_by_coords(points, data_vars="all", join="outer",
