@@ -22,6 +22,7 @@ relax:
 shear:
   steps: 1100000        # > 1e6 after the start-up transient, as in the paper
   sample_every: 100
+  stress_every: 10      # the stress summed at every 10th step, at every step where kinetic
   accel_every: 1000
   target_stderr: 0      # > 0: each run stops once every eta is this precise (a fraction of
   check_every: 0        # |eta_total|; steps the cap), tested every check_every steps (docs/protocol.md)

@@ -213,11 +213,11 @@ def poisoned(monkeypatch):
     original = Integrator.advance
     calls = {"n": 0}
 
-    def advance(self, n_steps, dt):
+    def advance(self, n_steps, dt, stress_every=1):
         calls["n"] += 1
         if calls["n"] == 3:
             self.vx[5] = np.nan
-        return original(self, n_steps, dt)
+        return original(self, n_steps, dt, stress_every)
 
     monkeypatch.setattr(Integrator, "advance", advance)
 
@@ -265,13 +265,15 @@ def test_truncated_or_corrupt_files_are_refused(state_file, tmp_path):
         sph.read_dataset(incomplete, kind="state")
 
 
-@pytest.mark.parametrize("density", ["summation", "continuity"])
-def test_engine_saved_mid_run_continues_bit_for_bit(density):
+@pytest.mark.parametrize("density, stress_every", [("summation", 1), ("continuity", 1),
+                                                   ("summation", 10)])
+def test_engine_saved_mid_run_continues_bit_for_bit(density, stress_every):
     """An integrator restored from :meth:`save` halfway through 400 steps at Ma 3 (list
     rebuilds and reorders on the way) ends where the uninterrupted one does, to the bit
     (in the same blocks of steps: the skin adapts at their ends):
     with the continuity density too, whose densities are a state that the save holds and
-    every reorder carries."""
+    every reorder carries; with the stress summed at every 10th step, its last block's
+    observables and the count of steps summed too."""
     params = sph.Params(n_side=16, mach=3.0, eta0=3e-4, density=density)
     rng = np.random.default_rng(7)
     x, y = sph.run.lattice.perturbed_lattice(params, 0.3, rng)
@@ -280,11 +282,11 @@ def test_engine_saved_mid_run_continues_bit_for_bit(density):
     whole = Integrator(sph.run.engine_setup.engine_setup(params), x, y, vx, vy)
     halves = Integrator(sph.run.engine_setup.engine_setup(params), x, y, vx, vy)
     for engine in (whole, halves):
-        engine.advance(200, dt)
-    whole.advance(200, dt)
+        engine.advance(200, dt, stress_every)
+    last = whole.advance(200, dt, stress_every)
     resumed = Integrator.restore(sph.run.engine_setup.engine_setup(params), halves.save())
-    resumed.advance(200, dt)
-    assert resumed.rebuilds > 1
+    assert np.array_equal(resumed.advance(200, dt, stress_every), last)
+    assert resumed.rebuilds > 1 and resumed.summed_steps == whole.summed_steps
     for name in ("x", "vx", "d", "fx", "ids"):
         assert np.array_equal(getattr(resumed, name), getattr(whole, name)), name
 

@@ -52,6 +52,10 @@ BAD_CONFIGS = {
     "precision checks not at records": ("shear: {target_stderr: 0.05, check_every: 150}\n",
                                         "shear.check_every = 150"),
     "target precision not a fraction": ("shear: {target_stderr: 1.0}\n", "target_stderr"),
+    "stress summed at no whole record": ("shear: {stress_every: 7}\n",
+                                         "shear.stress_every = 7 is not allowed: it must divide "
+                                         "shear.sample_every = 20"),
+    "stress summed at no step": ("shear: {stress_every: 0}\n", "shear.stress_every"),
     "replica point not in the grid": ("replicas: {seeds: [2], points: [{mach: 0.5, eta0: 1.0e-2}]}\n",
                                       "replicas.points[0].mach"),
     "size study n_side too small": ("size: {n_side: [2]}\n", "size.n_side[0]"),

@@ -293,6 +293,62 @@ def test_the_pairs_are_built_at_every_step_only_while_a_list_would_not_last(rela
     assert not calm.lists_direct and calm.rebuilds - before <= 640 / 8
 
 
+def test_a_stress_summed_every_kth_step_is_the_mean_over_those_steps(relaxed_ma01):
+    """Ma 0.1, eta0 = 0.01, the stress summed at every 10th step: 100 steps in one block
+    give, to the bit, the mean of what ten blocks of 10 give (each the stress of its last
+    step), and the same trajectory: which steps are summed is fixed by their number in
+    the run, not by the blocks."""
+    p, whole = sheared_engine(relaxed_ma01, 1e-2)
+    _, cut = sheared_engine(relaxed_ma01, 1e-2)
+    dt = choose_time_step(p).dt
+    mean = whole.advance(100, dt, 10)
+    total = np.zeros_like(mean)
+    for _ in range(10):
+        total += cut.advance(10, dt, 10)
+    assert np.array_equal(mean, total / 10)
+    assert whole.summed_steps == cut.summed_steps == 10
+    for name in ("x", "y", "vx", "vy", "fx"):
+        assert np.array_equal(getattr(whole, name), getattr(cut, name)), name
+    with pytest.raises(ValueError, match="stress_every = 10 sums no step of steps 101-105"):
+        whole.advance(5, dt, 10)
+
+
+def test_the_sums_leave_the_forces_as_they_are(relaxed_ma01):
+    """Ma 0.1, eta0 = 0.01: the forces of a step whose stress is not summed are those of a
+    step whose stress is, up to how LLVM contracts the multiply-adds of the pair loop
+    (a few ulp), so 200 steps summed at every step or at every 10th end with positions
+    within 1e-10 L and forces within 1e-10 of the largest (3e-13 measured: round-off
+    grown by 200 steps of a chaotic flow)."""
+    p, every = sheared_engine(relaxed_ma01, 1e-2)
+    _, tenth = sheared_engine(relaxed_ma01, 1e-2)
+    dt = choose_time_step(p).dt
+    every.advance(200, dt, 1)
+    tenth.advance(200, dt, 10)
+    assert every.summed_steps == 200 and tenth.summed_steps == 20
+    assert np.array_equal(every.ids, tenth.ids)
+    assert np.abs(every.x - tenth.x).max() < 1e-10 * p.box_length
+    assert np.abs(every.y - tenth.y).max() < 1e-10 * p.box_length
+    for forces in ((every.fx, tenth.fx), (every.fy, tenth.fy)):
+        scale = np.abs(forces[0]).max()
+        assert np.abs(forces[0] - forces[1]).max() < 1e-10 * scale
+
+
+def test_a_kinetic_flow_sums_the_stress_at_every_step(relaxed_small_ma3):
+    """Kinetic regime (Ma 3, eta0 = 1e-5, peculiar velocities of 3 c_s), where a step's
+    pair stresses are nearly independent of the last: once the engine builds the pairs at
+    every step, the stress is summed at every step whatever stress_every asks, until a
+    Verlet list lasts again."""
+    p, engine = sheared_engine(relaxed_small_ma3, 1e-5)
+    rng = np.random.default_rng(3)
+    engine.vx[:] += 3.0 * p.c_s * rng.standard_normal(p.n_particles)
+    engine.vy[:] += 3.0 * p.c_s * rng.standard_normal(p.n_particles)
+    dt = choose_time_step(p).dt
+    engine.advance(100, dt, 10)
+    assert engine.kinetic and engine.summed_steps == 10
+    engine.advance(100, dt, 10)
+    assert engine.summed_steps == 110
+
+
 def test_a_run_continued_from_a_series_goes_on_where_it_ended(relaxed_small_ma3):
     """Ma 3, eta0 = 1e-3: 200 steps, then 20 more continued from that series
     (``continue_from``, as the time-step check's run does), against 220 steps in one run.

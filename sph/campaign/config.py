@@ -16,7 +16,7 @@ from ..data.contract import format_value
 from ..errors import ConfigError, ParameterError
 from ..run.params import Params
 from ..run.relax import relaxation_settings
-from ..run.shear import schedule
+from ..run.shear import schedule, stress_interval
 
 #: the keys of shear: that set a run's schedule besides its steps
 SCHEDULE_KEYS = ("sample_every", "accel_every", "check_every")
@@ -199,6 +199,11 @@ def check_config(config: dict) -> None:
         if steps // shear["accel_every"] < 2:
             raise ConfigError(f"config error: shear.accel_every = {shear['accel_every']} is not "
                               f"allowed: it must be at most half of {key} = {steps}")
+    try:
+        stress_interval(shear["stress_every"], shear["sample_every"],
+                        names={k: f"shear.{k}" for k in ("stress_every", "sample_every")})
+    except ParameterError as err:
+        raise ConfigError(f"config error: {err}") from None
     check = config["timestep_check"]
     if format_value(check["dt_factor"]) == format_value(1.0):
         raise ConfigError(f"config error: timestep_check.dt_factor = {check['dt_factor']!r} is "

@@ -82,6 +82,8 @@ def shear_parser(sub, name: str, about: str, steps_help: str):
     _keyword_options(s, shear, (
         ("--dt-factor", float, "multiply the chosen dt by this (0.5 for the time-step check)"),
         ("--sample-every", int, "steps per record; each record is the mean over those steps"),
+        ("--stress-every", int, "the stress is summed at every this many steps (a divisor of "
+         "--sample-every), and at every step while the flow is kinetic"),
         ("--accel-every", int, "steps between samples of a_x and c_x of all particles (0: none)"),
         ("--snapshot-every", int, "steps between field snapshots (0: none)")))
     s.add_argument("--skin", type=float, default=None, help="Verlet skin [fraction of h]; "
@@ -185,7 +187,7 @@ def run_shear(args, stop_when=None, check_every: int = 0, inputs=()) -> None:
     checkpoint = _checkpointer(args)
     try:
         series = shear(state, params, steps=args.steps, sample_every=args.sample_every,
-                       accel_every=args.accel_every, snapshot_every=args.snapshot_every,
+                       stress_every=args.stress_every, accel_every=args.accel_every, snapshot_every=args.snapshot_every,
                        dt_factor=args.dt_factor, continue_from=earlier, stop_when=stop_when,
                        check_every=check_every, progress=not args.quiet,
                        inputs=[args.state, *([args.continue_from] if earlier is not None else []),

@@ -30,14 +30,15 @@ def format_value(value: float) -> str:
 COMPONENTS = ("kin", "pot", "diss")
 #: model and run attributes a point and a summary carry over from their series
 MODEL_ATTRS = ("n_side", "n_particles", "kappa", "kernel", "viscous_force", "density", "gamma",
-               "h", "c_s", "rho0", "box_length", "shear_rate", "steps", "sample_every", "accel_every",
-               "dimension")
+               "h", "c_s", "rho0", "box_length", "shear_rate", "steps", "sample_every", "stress_every",
+               "accel_every", "dimension")
 #: attributes of a state that fix the model a run from it must have
 STATE_MODEL = ("n_side", "kappa", "kernel", "viscous_force", "density", "mach", "gamma",
                "rho0", "box_length", "dimension")
 #: the value of a model attribute that files written before it existed lack: the
-#: dimension came with 3D, and every earlier file is 2D
-MODEL_DEFAULTS = {"dimension": 2}
+#: dimension came with 3D, and every earlier file is 2D; earlier runs summed the stress at
+#: every step
+MODEL_DEFAULTS = {"dimension": 2, "stress_every": 1}
 
 #: series variables along ``time`` (window means): long name and units
 SERIES_VARIABLES = {

@@ -48,12 +48,16 @@ def friction_limit(rate: float) -> float:
 def lattice_friction(kernel: str, viscous_force: str, kappa: float, dimension: int = 2) -> float:
     """The friction rate of a particle of the square (cubic, in 3D) lattice of spacing 1
     with support kappa, over eta0 / m (:meth:`sph.engine.forces.ViscousForce.lattice_rate`),
-    dimensionless, to compare models at one kappa."""
+    dimensionless, to compare models at one kappa.
+
+    The few dozen kernel values are taken from the kernels' Python functions, which give
+    the compiled ones' bits: loading the compiled scalar kernels would cost a run 0.7 s."""
     chosen, w0 = KERNELS[kernel], kernel_w0(kernel, kappa, dimension)
+    w, dw_over_r = chosen.w.py_func, chosen.dw_over_r.py_func
     k = np.arange(-math.ceil(kappa), math.ceil(kappa) + 1)
     axes = np.meshgrid(*[k] * dimension)
     q = (np.hypot(*axes) if dimension == 2 else np.sqrt(sum(c * c for c in axes))).ravel() / kappa
     q = [float(qj) for qj in q[(q > 0) & (q < 1)]]
-    d = chosen.w(0.0, w0) + sum(chosen.w(qj, w0) for qj in q)
-    dw_over_r = [abs(chosen.dw_over_r(qj, w0, kappa)) for qj in q]
-    return VISCOUS_FORCES[viscous_force].lattice_rate(dw_over_r, q, d, dimension)
+    d = w(0.0, w0) + sum(w(qj, w0) for qj in q)
+    rates = [abs(dw_over_r(qj, w0, kappa)) for qj in q]
+    return VISCOUS_FORCES[viscous_force].lattice_rate(rates, q, d, dimension)

@@ -67,7 +67,8 @@ def _start(state: xr.Dataset, continue_from: xr.Dataset | None, params: Params):
 
 def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
           sample_every: int = 100, accel_every: int = 1000, snapshot_every: int = 0,
-          dt_factor: float = 1.0, continue_from: xr.Dataset | None = None,
+          stress_every: int = 1, dt_factor: float = 1.0,
+          continue_from: xr.Dataset | None = None,
           stop_when: Callable[[xr.Dataset], str | None] | None = None, check_every: int = 0,
           progress: bool = True, inputs=(), checkpoint: Checkpointer | None = None,
           limits: HealthLimits = HealthLimits()) -> xr.Dataset:
@@ -80,7 +81,9 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     means over those steps of P_xy_kin, P_xy_pot, P_xy_diss and the other
     SERIES_VARIABLES observables are recorded, and the mean peculiar velocity c_x in
     PROFILE_BINS slabs of y (the deviation of <v_x>(y) from the imposed profile,
-    at the end of each window); every ``accel_every`` steps (0: never)
+    at the end of each window); the stress (all the observables of a record) is summed at
+    every ``stress_every``-th step of the run, or at every step while the flow is kinetic
+    (:meth:`sph.engine.integrate.Integrator.advance`); every ``accel_every`` steps (0: never)
     a_x and c_x of all particles and the histogram of pair distances (g(r)); every
     ``snapshot_every`` steps (0: never) the fields.
     ``inputs`` are paths whose sha256 goes into the provenance (the state file).
@@ -103,6 +106,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     """
     steps, sample_every, accel_every, snapshot_every, check_every = schedule(
         steps, sample_every, accel_every, snapshot_every, check_every, stop_when)
+    stress_every = stress_interval(stress_every, sample_every)
     own = state_params(state)
     params = own if params is None else params
     _same_model(params, own, "of the state: relax a state with these parameters")
@@ -118,7 +122,8 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
     if not all(state[v].size == params.n_particles for v in state_names(params)):
         raise FileContractError(f"the state has {state['x'].size} particles, but its n_side = "
                                 f"{params.n_side} needs {params.n_particles}")
-    run = {"steps": steps, "sample_every": sample_every, "accel_every": accel_every,
+    run = {"steps": steps, "sample_every": sample_every, "stress_every": stress_every,
+           "accel_every": accel_every,
            "snapshot_every": snapshot_every, "dt_factor": dt_factor,
            **({"stop_when": getattr(stop_when, "description", None)
                or getattr(stop_when, "__qualname__", type(stop_when).__name__),
@@ -150,6 +155,17 @@ def schedule(steps, sample_every, accel_every, snapshot_every, check_every, stop
     return steps, sample_every, accel_every, snapshot_every, check_every
 
 
+def stress_interval(stress_every, sample_every: int, names: dict | None = None) -> int:
+    """``stress_every`` as an int that divides ``sample_every`` (so that every record sums
+    the same steps); a refusal names the keys as ``names`` does, else by the options' names."""
+    label = lambda name: (names or {}).get(name, name)
+    stress_every = positive_int(label("stress_every"), stress_every)
+    if sample_every % stress_every:
+        raise ParameterError(f"{label('stress_every')} = {stress_every} is not allowed: it must "
+                             f"divide {label('sample_every')} = {sample_every}")
+    return stress_every
+
+
 class _ShearRun(RunLoop):
     """Blocks of ``sample_every`` steps under Lees-Edwards shear, each recorded, from
     ``start`` ((x, y, vx, vy[, z, vz], time, how): :func:`_start`); ``run`` is the schedule
@@ -159,6 +175,7 @@ class _ShearRun(RunLoop):
                  stop_when, limits: HealthLimits, **loop):
         self.params, self.step, self.stop_when, self.limits = params, step, stop_when, limits
         self.sample_every, self.accel_every = run["sample_every"], run["accel_every"]
+        self.stress_every = run["stress_every"]
         self.snapshot_every, self.check_every = run["snapshot_every"], run.get("check_every", 0)
         *self.initial, self.start_time, how = start
         self.n_records = run["steps"] // self.sample_every
@@ -192,7 +209,8 @@ class _ShearRun(RunLoop):
 
     def advance(self) -> None:
         engine, params, recorded = self.engine, self.params, self.recorded
-        values = observables(engine.advance(self.sample_every, self.step.dt), params.mass,
+        values = observables(engine.advance(self.sample_every, self.step.dt, self.stress_every),
+                             params.mass,
                              params.volume, params.n_particles, params.dimension)
         a = engine.accelerations()
         c = engine.peculiar_velocities()
@@ -234,7 +252,8 @@ class _ShearRun(RunLoop):
                                    self.params.h)
         ds.attrs = {"sph_kind": "series", "status": status, **self.config,
                     **self.recorded.limit_attrs(self.step.dt),
-                    "neighbour_rebuilds": self.engine.rebuilds, "resumed": int(self.resumed),
+                    "neighbour_rebuilds": self.engine.rebuilds,
+                    "stress_summed_steps": self.engine.summed_steps, "resumed": int(self.resumed),
                     **self.state_provenance, **extra,
                     **({"final_time": self.engine.time} if status == "complete" else {})}
         return ds

@@ -16,6 +16,7 @@ SHEAR_SHELL = (
     "export NUMBA_NUM_THREADS={threads}; "
     "sph {params.command} {input.state} --eta0 {wildcards.eta0} --dt-factor {wildcards.factor} "
     "--steps {params.steps} --sample-every {params.shear[sample_every]} "
+    "--stress-every {params.shear[stress_every]} "
     "--accel-every {params.shear[accel_every]} --snapshot-every {params.snapshot_every} "
     "{params.start}--on-failure record "
     "--out {output.series} > {log} 2>&1")
