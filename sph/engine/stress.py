@@ -72,25 +72,24 @@ def observables(obs_mean: np.ndarray, mass: float, volume: float, n_particles: i
     pressure (mean normal stress, all parts), kinetic_energy (peculiar),
     dissipation [energy/time] and rho_mean [mass/length^D].
     """
-    o = dict(zip(OBSERVABLES, obs_mean))
-    kin = mass * np.array([[o["K_xx"], o["K_xy"]], [o["K_xy"], o["K_yy"]]])
-    pot = np.array([[o["Wc_xx"], o["Wc_xy"]], [o["Wc_xy"], o["Wc_yy"]]])
-    # W^ab = sum r^a F^b, so the (A5) ordering F^a r^b is its transpose.
-    diss = np.array([[o["Wd_xx"], o["Wd_yx"]], [o["Wd_xy"], o["Wd_yy"]]])
-    total = (kin + pot + diss) / volume
-    normal = 0.5 * (total[0, 0] + total[1, 1])
-    kinetic_energy = 0.5 * (kin[0, 0] + kin[1, 1])
+    o = obs_mean
+    kxx, kxy, kyy = mass * o[K_XX], mass * o[K_XY], mass * o[K_YY]
+    # W^ab = sum r^a F^b, so the (A5) ordering F^a r^b is its transpose: P_xy_diss is Wd_yx
+    total_xx = (kxx + o[WC_XX] + o[WD_XX]) / volume
+    total_yy = (kyy + o[WC_YY] + o[WD_YY]) / volume
+    normal = 0.5 * (total_xx + total_yy)
+    kinetic_energy = 0.5 * (kxx + kyy)
     if dimension == 3:
-        zz = (mass * o["K_zz"] + o["Wc_zz"] + o["Wd_zz"]) / volume
-        normal = (total[0, 0] + total[1, 1] + zz) / 3.0
-        kinetic_energy += 0.5 * mass * o["K_zz"]
+        total_zz = (mass * o[K_ZZ] + o[WC_ZZ] + o[WD_ZZ]) / volume
+        normal = (total_xx + total_yy + total_zz) / 3.0
+        kinetic_energy += 0.5 * mass * o[K_ZZ]
     return {
-        "P_xy_kin": kin[0, 1] / volume,
-        "P_xy_pot": pot[0, 1] / volume,
-        "P_xy_diss": diss[0, 1] / volume,
-        "P_xy_diss_transposed": diss[1, 0] / volume,
+        "P_xy_kin": kxy / volume,
+        "P_xy_pot": o[WC_XY] / volume,
+        "P_xy_diss": o[WD_YX] / volume,
+        "P_xy_diss_transposed": o[WD_XY] / volume,
         "pressure": normal,
         "kinetic_energy": kinetic_energy,
-        "dissipation": o["D"],
-        "rho_mean": mass * o["sum_d"] / n_particles,
+        "dissipation": o[D],
+        "rho_mean": mass * o[SUM_D] / n_particles,
     }

@@ -41,7 +41,9 @@ def diagnose(engine: Integrator, params: Params, step: TimeStep, limits: HealthL
              dt_force_min: float) -> str | None:
     """None if the configuration of ``engine``, a run of ``params`` at ``step``, is sane, else
     what is wrong, where, and the likely cause."""
-    where = f"at step {engine.steps} (t = {engine.time:.6g})"
+    problem = _problem(engine, params, limits)
+    if problem is None:
+        return None
     if dt_force_min < step.dt:
         cause = (f"dt = {step.dt:.3g} is above the force limit {dt_force_min:.3g} "
                  f"reached in this run: use a smaller dt (--dt or --dt-factor)")
@@ -49,29 +51,35 @@ def diagnose(engine: Integrator, params: Params, step: TimeStep, limits: HealthL
         cause = (f"dt = {step.dt:.3g} ({step.source}) may still be too large for this flow "
                  f"(sound limit {step.limit_sound:.3g}, viscous limit {step.limit_viscous:.3g}); "
                  "try --dt-factor 0.5")
+    return f"at step {engine.steps} (t = {engine.time:.6g}): {problem}; {cause}"
+
+
+def _problem(engine: Integrator, params: Params, limits: HealthLimits) -> str | None:
+    """What is wrong with the configuration of ``engine``, or None (at every record of a
+    run: each test looks at whole arrays first, and for the particle only on a failure)."""
     axes = "xyz"[:len(engine.positions)]
     for name, values in (*zip(axes, engine.positions),
                          *zip((f"v_{a}" for a in axes), engine.velocities), ("density", engine.d)):
-        bad = np.flatnonzero(~np.isfinite(values))
-        if bad.size:
-            return f"{where}: {name} of particle {engine.ids[bad[0]]} is {values[bad[0]]}; {cause}"
+        if not np.isfinite(values).all():
+            bad = np.flatnonzero(~np.isfinite(values))[0]
+            return f"{name} of particle {engine.ids[bad]} is {values[bad]}"
     for name, values in zip(axes, engine.positions):
         # the wrap moves a particle back by one box length: one that crossed more in a
         # step is left outside
-        bad = np.flatnonzero((values < 0) | (values >= params.box_length))
-        if bad.size:
-            return (f"{where}: particle {engine.ids[bad[0]]} moved farther than the box in one "
-                    f"step ({name} = {values[bad[0]]:.3g}, L = {params.box_length:g}); {cause}")
-    rho = params.mass * engine.d / params.rho0
-    for i, bound, word in ((int(np.argmin(rho)), limits.density[0], "below"),  # 0: never
-                           (int(np.argmax(rho)), limits.density[1], "above")):
-        if (rho[i] < bound) if word == "below" else (rho[i] > bound):
-            return (f"{where}: density of particle {engine.ids[i]} is {rho[i]:.3g} rho0, {word} "
-                    f"the bound {bound:g} rho0; {cause}")
+        if values.min() < 0 or values.max() >= params.box_length:
+            bad = np.flatnonzero((values < 0) | (values >= params.box_length))[0]
+            return (f"particle {engine.ids[bad]} moved farther than the box in one step "
+                    f"({name} = {values[bad]:.3g}, L = {params.box_length:g})")
+    d = engine.d
+    for i, bound, word in ((int(np.argmin(d)), limits.density[0], "below"),  # 0: never
+                           (int(np.argmax(d)), limits.density[1], "above")):
+        rho = params.mass * d[i] / params.rho0
+        if (rho < bound) if word == "below" else (rho > bound):
+            return (f"density of particle {engine.ids[i]} is {rho:.3g} rho0, {word} "
+                    f"the bound {bound:g} rho0")
     closest = engine.closest_pair() if limits.min_separation > 0 else None
     if closest is not None and closest[0] < limits.min_separation * params.spacing:
         r, i, j = closest
-        return (f"{where}: particles {engine.ids[i]} and {engine.ids[j]} are "
-                f"{r / params.spacing:.3g} spacings apart, closer than {limits.min_separation:g}; "
-                f"{cause}")
+        return (f"particles {engine.ids[i]} and {engine.ids[j]} are "
+                f"{r / params.spacing:.3g} spacings apart, closer than {limits.min_separation:g}")
     return None
