@@ -1,9 +1,9 @@
 # The paper's campaign (Ellero, Espanol & Adams, PRE 82, 046702, 2010, Sec. IV) and the
 # default. Every key is described in workflow/schemas/config.schema.yaml.
 # Numbers in exponent form need a dot in YAML: 1.0e-5, not 1e-5.
-# Cost: 2 Mach x 12 eta0 = 24 runs of 1.1e6 steps at N = 1024 (about 3.3 min a million
-# steps on one core, about 6 min in the kinetic regime, Ma 3 and eta0 <= 1e-4), and the
-# same 24 again at dt/2, each continuing from the end of its run at dt and stopping once
+# Cost: 2 Mach x 12 eta0 = 24 runs of 1.1e6 steps at N = 1024 (2.5-3 min a million steps
+# on one core, 5-6 min in the kinetic regime, Ma 3 and eta0 <= 1e-4), and the same 24
+# again at dt/2, each continuing from the end of its run at dt and stopping once
 # its check is decided (at most 1.1e6 steps). The studies beyond the paper (kappa, N,
 # replicas, schemes) are campaigns of their own: make studies.
 campaign: paper
