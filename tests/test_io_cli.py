@@ -102,6 +102,11 @@ def test_info_prints_parameters_and_provenance(files, capsys):
       "--continue-from", "{series}", "--out", "{tmp}/x.nc"], "of the series to continue"),
     (["shear", "{state}", "--eta0", "1", "--steps", "15", "--sample-every", "10", "--out",
       "{tmp}/x.nc"], "multiple of sample_every"),
+    (["shear", "{state}", "--eta0", "1", "--steps", "20", "--sample-every", "10",
+      "--stress-every", "3", "--out", "{tmp}/x.nc"], "stress_every = 3 is not allowed: it must "
+     "divide sample_every = 10"),
+    (["shear", "{state}", "--eta0", "1", "--steps", "20", "--sample-every", "10",
+      "--stress-every", "0", "--out", "{tmp}/x.nc"], "stress_every = 0"),
     (["shear-to-precision", "{state}", "--eta0", "1e-3", "--steps", "200", "--target-stderr",
       "0", "--out", "{tmp}/x.nc"], "target_stderr = 0.0"),
     (["shear-to-precision", "{state}", "--eta0", "1e-3", "--steps", "200", "--target-stderr",
