@@ -429,8 +429,10 @@ class Integrator:
         whose number (counted over the run, from 1) is a multiple of ``stress_every``, or
         over every step while the flow is kinetic (:attr:`kinetic`).
 
-        Every step's forces are the same either way: only the virials and the kinetic
-        tensor are summed less often, which takes 10-13% off a step with a Verlet list.
+        The forces are computed at every step (those of a step not summed to within a few
+        ulp of a summed one's: LLVM contracts the pair loop's multiply-adds otherwise); only
+        the virials and the kinetic tensor are summed less often, which takes 13-19% off a
+        step with a Verlet list.
         """
         every = 1 if self.kinetic else int(stress_every)
         if every < 1 or (n_steps > 0 and (self.steps + n_steps) // every == self.steps // every):
