@@ -40,7 +40,7 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 from numba.extending import overload
 
 from .box import minimum_image
@@ -473,29 +473,31 @@ def _pair_terms(geometry, work, geometry_dz, work_z, k, m2, inv_h, h, w0, viscou
 
 
 def _z_pair_forces(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
-                   lanes, summed, kernel, viscous_force):
-    """3D: F_ij^z of the first ``n_pairs`` pairs into row 5 of ``work``, and, if
-    ``summed``, the zz parts of both virials into rows 8 and 9 of ``lanes``; nothing in 2D
-    (``geometry_dz`` None); compiled code only."""
+                   lanes, kernel, viscous_force):
+    """3D: F_ij^z of the first ``n_pairs`` pairs into row 5 of ``work``, and the zz parts
+    of both virials into rows 8 and 9 of ``lanes`` (none if ``lanes`` is None); nothing in
+    2D (``geometry_dz`` None); compiled code only."""
     raise NotImplementedError("_z_pair_forces is resolved at compile time in numba code")
 
 
 @overload(_z_pair_forces, inline="always")
 def _z_pair_forces_overload(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0,
-                            viscous, lanes, summed, kernel, viscous_force):
+                            viscous, lanes, kernel, viscous_force):
     if dimension_of(geometry_dz) == 2:
         return (lambda geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
-                lanes, summed, kernel, viscous_force: None)
-
-    def z_part(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
-               lanes, summed, kernel, viscous_force):
-        if not summed:
+                lanes, kernel, viscous_force: None)
+    if isinstance(lanes, types.NoneType):
+        def z_forces(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
+                     lanes, kernel, viscous_force):
             for k in range(np.uint64(n_pairs)):
                 _, _, dz, _, _, _, fc, _, _, fdz = _pair_terms(
                     geometry, work, geometry_dz, work_z, k, m2, inv_h, h, w0, viscous, kernel,
                     viscous_force)
                 work[5, k] = fc * dz + fdz
-            return
+        return z_forces
+
+    def z_part(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
+               lanes, kernel, viscous_force):
         for start in range(np.uint64(0), np.uint64(n_pairs), np.uint64(SUM_LANES)):
             for lane in range(min(np.uint64(SUM_LANES), np.uint64(n_pairs) - start)):
                 k = start + lane
@@ -509,12 +511,12 @@ def _z_pair_forces_overload(geometry, work, geometry_dz, work_z, n_pairs, m2, in
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy")
-def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, summed, kernel,
+def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, kernel,
                  viscous_force):
     """F_ij (Eqs. 4 and 5) of the first ``n_pairs`` pairs into rows 0 and 1 of ``work``
     (over their v_ij; in 3D F_ij^z into its row 5, from v_ij^z in ``work_z`` and the
-    pairs' dz in ``geometry_dz``; both None in 2D), and, if ``summed``, the virials and
-    the dissipation rate into ``obs`` (the sums are about 40% of the loop).
+    pairs' dz in ``geometry_dz``; both None in 2D), and the virials and the dissipation
+    rate into ``obs``.
 
     Every access is to the pair's own column or lane, so LLVM runs the loop in vector
     registers (see :data:`SUM_LANES`). It does so only while it has few arrays to prove
@@ -527,17 +529,9 @@ def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, summe
     m2 = mass * mass
     viscous = viscous_constants(viscous_force, model.eta0, m2, model.rho0, h, geometry_dz)
     inv_h = 1.0 / h
-    lanes = np.zeros((N_SUMS + choose(geometry_dz, 0, 2), SUM_LANES if summed else 0))
+    lanes = np.zeros((N_SUMS + choose(geometry_dz, 0, 2), SUM_LANES))
     _z_pair_forces(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
-                   lanes, summed, kernel, viscous_force)
-    if not summed:
-        for k in range(np.uint64(n_pairs)):
-            dx, dy, _, _, _, _, fc, fdx, fdy, _ = _pair_terms(
-                geometry, work, geometry_dz, work_z, k, m2, inv_h, h, w0, viscous, kernel,
-                viscous_force)
-            work[0, k] = fc * dx + fdx
-            work[1, k] = fc * dy + fdy
-        return
+                   lanes, kernel, viscous_force)
     # unsigned indices: numba tests a signed index for a negative value (from the end)
     for start in range(np.uint64(0), np.uint64(n_pairs), np.uint64(SUM_LANES)):
         for lane in range(min(np.uint64(SUM_LANES), np.uint64(n_pairs) - start)):
@@ -566,6 +560,26 @@ def _pair_forces(geometry, work, geometry_dz, work_z, n_pairs, model, obs, summe
         for lane in range(SUM_LANES):
             total += lanes[row, lane]
         obs[WC_ZZ + row - N_SUMS] += total
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _pair_forces_unsummed(geometry, work, geometry_dz, work_z, n_pairs, model, kernel,
+                          viscous_force):
+    """F_ij as :func:`_pair_forces` gives them, without its sums (about 40% of its loop):
+    for a step whose stress is not summed. The same expressions, compiled apart, so LLVM
+    may contract their multiply-adds otherwise: the forces agree to a few ulp."""
+    mass, h, w0 = model.mass, model.h, model.w0
+    m2 = mass * mass
+    viscous = viscous_constants(viscous_force, model.eta0, m2, model.rho0, h, geometry_dz)
+    inv_h = 1.0 / h
+    _z_pair_forces(geometry, work, geometry_dz, work_z, n_pairs, m2, inv_h, h, w0, viscous,
+                   None, kernel, viscous_force)
+    for k in range(np.uint64(n_pairs)):
+        dx, dy, _, _, _, _, fc, fdx, fdy, _ = _pair_terms(
+            geometry, work, geometry_dz, work_z, k, m2, inv_h, h, w0, viscous, kernel,
+            viscous_force)
+        work[0, k] = fc * dx + fdx
+        work[1, k] = fc * dy + fdy
 
 
 def _z_force_row(pair_z, pair_work):
@@ -613,7 +627,7 @@ def _add_pair_forces(particles, lists):
 @njit(cache=True)
 def force_pass(particles, lists, model, obs, summed, kernel, viscous_force):
     """Pair forces into ``particles.fx``, ``fy`` [mass length/time^2]; virials into ``obs``
-    if ``summed`` (the same forces either way).
+    if ``summed`` (else :func:`_pair_forces_unsummed`).
 
     ``kernel`` and ``viscous_force`` are names (:data:`sph.engine.kernel.KERNELS`,
     :data:`VISCOUS_FORCES`) as literal strings: each pair compiles to its own loop.
@@ -629,6 +643,10 @@ def force_pass(particles, lists, model, obs, summed, kernel, viscous_force):
     """
     _pair_inputs(particles, lists, model)
     n_pairs = np.int64(lists.compact_first[particles.d.shape[0]])
-    _pair_forces(lists.compact_geo, lists.pair_work, lists.compact_dz, lists.pair_z, n_pairs,
-                 model, obs, summed, kernel, viscous_force)
+    if summed:
+        _pair_forces(lists.compact_geo, lists.pair_work, lists.compact_dz, lists.pair_z,
+                     n_pairs, model, obs, kernel, viscous_force)
+    else:
+        _pair_forces_unsummed(lists.compact_geo, lists.pair_work, lists.compact_dz,
+                              lists.pair_z, n_pairs, model, kernel, viscous_force)
     _add_pair_forces(particles, lists)
