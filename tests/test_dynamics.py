@@ -333,7 +333,7 @@ def test_the_sums_leave_the_forces_as_they_are(relaxed_ma01):
         assert np.abs(forces[0] - forces[1]).max() < 1e-10 * scale
 
 
-def test_a_kinetic_flow_sums_the_stress_at_every_step(relaxed_small_ma3):
+def test_a_kinetic_flow_sums_the_stress_at_every_step(relaxed_small_ma3, relaxed_ma01):
     """Kinetic regime (Ma 3, eta0 = 1e-5, peculiar velocities of 3 c_s), where a step's
     pair stresses are nearly independent of the last: once the engine builds the pairs at
     every step, the stress is summed at every step whatever stress_every asks, until a
@@ -347,6 +347,15 @@ def test_a_kinetic_flow_sums_the_stress_at_every_step(relaxed_small_ma3):
     assert engine.kinetic and engine.summed_steps == 10
     engine.advance(100, dt, 10)
     assert engine.summed_steps == 110
+
+    p, calm = sheared_engine(relaxed_ma01, 1e-2)  # a calm flow put in that mode
+    calm.direct = calm.kinetic = True
+    dt = choose_time_step(p).dt
+    for _ in range(DIRECT_WINDOWS + 1):  # the last window tries a Verlet list, which lasts
+        calm.advance(100, dt, 10)
+    assert not calm.kinetic and calm.summed_steps == 100 * (DIRECT_WINDOWS + 1)
+    calm.advance(100, dt, 10)
+    assert calm.summed_steps == 100 * (DIRECT_WINDOWS + 1) + 10
 
 
 def test_a_run_continued_from_a_series_goes_on_where_it_ended(relaxed_small_ma3):

@@ -51,7 +51,7 @@ def lattice_friction(kernel: str, viscous_force: str, kappa: float, dimension: i
     dimensionless, to compare models at one kappa.
 
     The few dozen kernel values are taken from the kernels' Python functions, which give
-    the compiled ones' bits: loading the compiled scalar kernels would cost a run 0.7 s."""
+    the compiled ones' bits: loading the compiled scalar kernels would cost a run 0.34 s."""
     chosen, w0 = KERNELS[kernel], kernel_w0(kernel, kappa, dimension)
     w, dw_over_r = chosen.w.py_func, chosen.dw_over_r.py_func
     k = np.arange(-math.ceil(kappa), math.ceil(kappa) + 1)

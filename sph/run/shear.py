@@ -123,8 +123,7 @@ def shear(state: xr.Dataset, params: Params | None = None, *, steps: int,
         raise FileContractError(f"the state has {state['x'].size} particles, but its n_side = "
                                 f"{params.n_side} needs {params.n_particles}")
     run = {"steps": steps, "sample_every": sample_every, "stress_every": stress_every,
-           "accel_every": accel_every,
-           "snapshot_every": snapshot_every, "dt_factor": dt_factor,
+           "accel_every": accel_every, "snapshot_every": snapshot_every, "dt_factor": dt_factor,
            **({"stop_when": getattr(stop_when, "description", None)
                or getattr(stop_when, "__qualname__", type(stop_when).__name__),
                "check_every": check_every} if stop_when is not None else {})}
@@ -209,9 +208,9 @@ class _ShearRun(RunLoop):
 
     def advance(self) -> None:
         engine, params, recorded = self.engine, self.params, self.recorded
-        values = observables(engine.advance(self.sample_every, self.step.dt, self.stress_every),
-                             params.mass,
-                             params.volume, params.n_particles, params.dimension)
+        obs = engine.advance(self.sample_every, self.step.dt, self.stress_every)
+        values = observables(obs, params.mass, params.volume, params.n_particles,
+                             params.dimension)
         a = engine.accelerations()
         c = engine.peculiar_velocities()
         recorded.meet_limits(params.h, float(np.sqrt(sum(v**2 for v in a)).max()),

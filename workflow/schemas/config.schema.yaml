@@ -117,7 +117,7 @@ properties:
         minimum: 1
         default: 100
       stress_every:
-        description: the stress (every observable of a record) is summed at every this many steps (a divisor of sample_every), and at every step while the flow is kinetic (the pairs built at every step), where a step's stress is nearly independent of the last; 1 sums every step. At 10 a step with a Verlet list costs 13% less, and the standard errors of the viscosities grow by at most 0.5% at the default grid's points that are not kinetic (docs/protocol.md)
+        description: the stress (every observable of a record) is summed at every this many steps (a divisor of sample_every), and at every step while the flow is kinetic (the pairs built at every step), where a step's stress is nearly independent of the last; 1 sums every step. At 10 a step with a Verlet list costs 13-19% less, and the standard errors of the viscosities grow by at most 0.5% at the default grid's points that are not kinetic (docs/protocol.md)
         type: integer
         minimum: 1
         default: 10
