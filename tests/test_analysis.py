@@ -23,6 +23,7 @@ from sph.analysis.statistics import (
     integrated_autocorrelation_time,
     kurtosis,
     kurtosis_factors,
+    kurtosis_without_each,
     mser_cut,
     radial_distribution,
     scaled_pdf,
@@ -372,6 +373,31 @@ def test_kurtosis_rejects_constant_input():
     """Zero variance leaves the kurtosis undefined; the error names a."""
     with pytest.raises(ValueError, match=r"^a has zero variance"):
         kurtosis(np.ones(10))
+
+
+def test_kurtosis_without_each_group_is_that_of_the_rest():
+    """The jackknife's replicates from the groups' power sums equal the kurtosis of the
+    samples left, computed directly, to 1e-12: heavy tails (Student t, 5 degrees, kurtosis
+    9) about a mean of 30 standard deviations, groups of 10 to 680 samples, each shifted
+    by 0.4 standard deviations more than the last. Round-off alone separates the two:
+    2e-15 here, at most 2e-12 on the 1.1e6 samples of a campaign's runs."""
+    rng = np.random.default_rng(5)
+    a = 40.0 + rng.standard_t(5, 4000)
+    group = np.repeat(np.arange(12), [10, 400, 300, 300, 330, 330, 330, 330, 330, 330, 330,
+                                      680])
+    a += 0.5 * group  # a group left out moves the mean: the power sums must follow it
+    found = kurtosis_without_each(a, group, 12)
+    expected = [kurtosis(a[group != g]) for g in range(12)]
+    np.testing.assert_allclose(found, expected, rtol=1e-12, atol=0)
+
+
+def test_kurtosis_without_each_refuses_an_undefined_replicate():
+    """Without a group that holds every sample, or all the spread, nothing is left to
+    take a kurtosis of."""
+    with pytest.raises(ValueError, match="holds every sample"):
+        kurtosis_without_each(np.arange(5.0), np.zeros(5, dtype=int), 2)
+    with pytest.raises(ValueError, match="zero variance without one of its groups"):
+        kurtosis_without_each(np.array([1.0, 1.0, 1.0, 7.0]), np.array([0, 0, 0, 1]), 2)
 
 
 # --- scaled_pdf --------------------------------------------------------------

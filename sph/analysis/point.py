@@ -48,9 +48,10 @@ def _kurtosis_with_error(samples: np.ndarray, times: np.ndarray) -> tuple[float,
     n_blocks = min(KURTOSIS_BLOCKS, unique.size)
     if n_blocks < 2:
         return value, float("nan")
-    block_of_time = np.minimum((np.arange(unique.size) * n_blocks) // unique.size, n_blocks - 1)
-    block = block_of_time[np.searchsorted(unique, times)]
-    leave_out = np.array([analysis.kurtosis(samples[block != b]) for b in range(n_blocks)])
+    # block b holds the sample times of index [b size / n_blocks, (b + 1) size / n_blocks)
+    first_times = unique[(np.arange(1, n_blocks) * unique.size + n_blocks - 1) // n_blocks]
+    block = np.searchsorted(first_times, times, side="right")
+    leave_out = analysis.kurtosis_without_each(samples, block, n_blocks)
     error = math.sqrt((n_blocks - 1) / n_blocks * np.sum((leave_out - leave_out.mean()) ** 2))
     return value, error
 

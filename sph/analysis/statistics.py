@@ -279,6 +279,30 @@ def kurtosis(a: np.ndarray) -> float:
     return float(np.mean(deviations**4) / second_moment**2)
 
 
+def kurtosis_without_each(a: np.ndarray, group: np.ndarray, n_groups: int) -> np.ndarray:
+    """The :func:`kurtosis` of ``a`` without the samples of each group in turn (the
+    jackknife's replicates; ``group`` in [0, n_groups) for each sample), from each
+    group's sums of the first four powers of the deviations from the mean of all: one
+    pass over ``a`` instead of one a group. The same as ``kurtosis(a[group != g])`` to
+    round-off: the mean of what is left moves by far less than a standard deviation."""
+    samples = _as_series(a, "a")
+    deviations = samples - samples.mean()
+    square = deviations * deviations
+    sums = np.stack([np.bincount(group, weights, n_groups)
+                     for weights in (None, deviations, square, square * deviations,
+                                     square * square)])
+    count, s1, s2, s3, s4 = sums.sum(axis=1, keepdims=True) - sums
+    if not np.all(count > 0):
+        raise ValueError("a group holds every sample; the kurtosis without it is undefined")
+    shift = s1 / count  # the mean of the rest about the mean of all
+    second_moment = s2 / count - shift * shift
+    if not np.all(second_moment > 0):
+        raise ValueError("a has zero variance without one of its groups; its kurtosis is "
+                         "undefined")
+    fourth_moment = (s4 - 4.0 * shift * s3 + 6.0 * shift * shift * s2) / count - 3.0 * shift ** 4
+    return fourth_moment / (second_moment * second_moment)
+
+
 def kurtosis_factors(a: np.ndarray) -> tuple[float, float]:
     """The kurtosis of samples pooled over sample times, split into a factor within a
     time and one across times: <a^4> / <a^2>^2 = K_within * K_across, with
