@@ -3,6 +3,7 @@
 import os
 
 import pytest
+import xarray as xr
 
 from sph.campaign.cost import campaign_cost, cost_csv, cost_summary
 from sph.cli import main
@@ -34,8 +35,52 @@ def test_the_cost_adds_the_jobs_by_kind(tmp_path):
     assert cost["kinds"]["shear, Ma 3, repeat at a smaller dt"] == (1, 30.0)
     assert cost["kinds"]["summarize"] == (1, 2.0)
     table = cost_csv(cost)
-    assert table.splitlines()[0] == "kind,jobs,core_seconds" and '"all",4,232' in table
+    assert table.splitlines()[0] == "kind,jobs,core_seconds,steps,us_per_step"
+    assert '"all",4,232,,' in table and '"summarize",1,2,,' in table
+    assert cost["steps"] == {} and cost["step_us"] == {}  # no series beside the benchmarks
     assert "core-hours" in cost_summary(cost) and cost["cpu"] in cost_summary(cost)
+    assert "µs" not in cost_summary(cost)
+
+
+def _series(root, relative, steps_run, rebuilds):
+    """A run's series as the workflow leaves it beside the benchmarks: its attributes only."""
+    path = root / relative
+    path.parent.mkdir(parents=True, exist_ok=True)
+    attrs = {"neighbour_rebuilds": rebuilds} | ({} if steps_run is None else
+                                                {"steps_run": steps_run})
+    xr.Dataset(attrs=attrs).to_netcdf(path)
+
+
+def test_the_cost_gives_the_steps_of_the_runs_and_what_a_step_cost(tmp_path):
+    """With the series beside the benchmarks: the steps of each kind of run and its µs a
+    step, and the median µs a step of the runs at dt in each regime (kinetic: the pairs
+    built at more than half of the steps). A run without its series, or whose series is
+    not complete (no steps_run) or not netCDF, counts in the core-seconds only."""
+    bench = tmp_path / "benchmarks"
+    run = "lucy/espanol-revenga/summation/n32/kappa3/ma3/eta{}"
+    for eta0, seconds, rebuilds in (("0.0001", 300.0, 1_000_000), ("0.01", 170.0, 8_000),
+                                    ("0.1", 190.0, 7_000), ("1", 151.0, 9_000)):
+        _job(bench, f"shear/{run.format(eta0)}/dt1_seed1.tsv", seconds, 2000.0)
+        _series(tmp_path, f"shear/{run.format(eta0)}/dt1_seed1.nc", 1_000_000, rebuilds)
+    _job(bench, f"shear/{run.format('0.1')}/dt0.5_seed1.tsv", 40.0, 2100.0)
+    _series(tmp_path, f"shear/{run.format('0.1')}/dt0.5_seed1.nc", 200_000, 1_500)
+    _job(bench, f"shear/{run.format('0.3')}/dt1_seed1.tsv", 99.0, 2000.0)  # no series
+    _job(bench, f"shear/{run.format('1')}/dt0.5_seed1.tsv", 9.0, 2100.0)
+    _series(tmp_path, f"shear/{run.format('1')}/dt0.5_seed1.nc", None, 10)  # failed
+    _job(bench, f"shear/{run.format('3')}/dt1_seed1.tsv", 1.0, 2000.0)
+    broken = tmp_path / f"shear/{run.format('3')}/dt1_seed1.nc"
+    broken.parent.mkdir(parents=True)
+    broken.write_text("not netCDF")
+    cost = campaign_cost(bench)
+    assert cost["steps"] == {"shear, Ma 3, at dt": (4_000_000, 811.0),
+                             "shear, Ma 3, repeat at a smaller dt": (200_000, 40.0)}
+    assert cost["step_us"] == {"calm": pytest.approx(170.0), "kinetic": pytest.approx(300.0)}
+    table = cost_csv(cost).splitlines()
+    assert table[0] == "kind,jobs,core_seconds,steps,us_per_step"
+    # the runs without a complete series count in the core-seconds, not in the µs a step
+    assert '"shear, Ma 3, at dt",6,911,4000000,203' in table
+    assert '"shear, Ma 3, repeat at a smaller dt",2,49,200000,200' in table
+    assert "170 µs a calm step and 300 µs a kinetic step" in cost_summary(cost)
 
 
 def test_the_command_writes_the_table_and_refuses_what_is_no_folder(tmp_path, capsys):

@@ -66,7 +66,8 @@ def register(sub) -> None:
     rs.add_argument("--out", required=True, help="summary file to write (netCDF)")
     rs.set_defaults(handler=_study_summary)
 
-    c = sub.add_parser("cost", help="a campaign's cost from its benchmark files (CSV)")
+    c = sub.add_parser("cost", help="a campaign's cost from its benchmark files (CSV), with "
+                       "the runs' steps from their series beside them (../shear/)")
     c.add_argument("benchmarks", help="folder of the campaign's Snakemake benchmark files")
     c.add_argument("--out", required=True, help="CSV file to write")
     c.set_defaults(handler=_cost)
