@@ -188,8 +188,9 @@ def run_shear(args, stop_when=None, check_every: int = 0, inputs=()) -> None:
     try:
         series = shear(state, params, steps=args.steps, sample_every=args.sample_every,
                        stress_every=args.stress_every, accel_every=args.accel_every,
-                       snapshot_every=args.snapshot_every, dt_factor=args.dt_factor, continue_from=earlier, stop_when=stop_when,
-                       check_every=check_every, progress=not args.quiet,
+                       snapshot_every=args.snapshot_every, dt_factor=args.dt_factor,
+                       continue_from=earlier, stop_when=stop_when, check_every=check_every,
+                       progress=not args.quiet,
                        inputs=[args.state, *([args.continue_from] if earlier is not None else []),
                                *inputs],
                        checkpoint=checkpoint)
